@@ -1,0 +1,182 @@
+#include "Decks_Deck.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <Teuchos_Array.hpp>
+#include <Teuchos_XMLParameterListHelpers.hpp>
+
+#include "Decks_Sections.hpp"
+
+namespace catena::decks {
+
+using Teuchos::Array;
+using Teuchos::ParameterList;
+
+namespace {
+
+const ParameterList& validDeck()
+{
+  static ParameterList pl = [] {
+    ParameterList v("Catena");
+    v.set("Title", std::string(""), "a one-line description");
+    ParameterList& m = v.sublist("Model");
+    m.set("Gravity", doubles({0.0, 0.0, -9.81}), "gravitational acceleration, world frame [m/s^2]");
+    m.sublist("Bodies");
+    m.sublist("Joints");
+    m.sublist("Generators");
+    ParameterList& loads = m.sublist("Loads");
+    loads.sublist("Body Loads");
+    loads.sublist("Point-to-Point");
+
+    ParameterList& ti = v.sublist("Time Integration");
+    ti.set("Method", std::string("Dormand-Prince 5"), "'Dormand-Prince 5' (adaptive) or 'Runge-Kutta 4' (fixed step)");
+    ti.set("Time Step", 1e-3, "RK4 step, or the first trial step of Dormand-Prince [s]");
+    ti.set("Final Time", 1.0, "end of the simulation [s]");
+    ti.set("Absolute Tolerance", 1e-8, "Dormand-Prince absolute error tolerance");
+    ti.set("Relative Tolerance", 1e-8, "Dormand-Prince relative error tolerance");
+    ti.set("Max Step", 0.0, "Dormand-Prince largest step, 0 = no limit [s]");
+
+    ParameterList& out = v.sublist("Output");
+    out.set("File", std::string(""), "results file (default: the deck name with .h5)");
+    out.set("Interval", 0.01, "simulated time between output rows [s]");
+    out.set("Flush Interval", 50, "output rows between flushes to disk");
+    out.set("Overwrite", false, "replace an existing results file");
+    out.set("Progress Interval", 2.0, "wall seconds between progress lines, 0 = silent");
+    return v;
+  }();
+  return pl;
+}
+
+std::string defaultResultsFile(const std::string& deckFile)
+{
+  const std::size_t slash = deckFile.find_last_of('/');
+  std::string base = slash == std::string::npos ? deckFile : deckFile.substr(slash + 1);
+  const std::size_t dot = base.rfind(".xml");
+  if (dot != std::string::npos && dot + 4 == base.size()) base = base.substr(0, dot);
+  return base + ".h5";
+}
+
+void readTimeIntegration(const ParameterList& ti, const DeckPath& where, Deck& deck)
+{
+  try {
+    deck.integration.method = dynamics::integrationMethodFromName(ti.get<std::string>("Method"));
+  } catch (const std::invalid_argument& e) {
+    where.fail(std::string("'Method': ") + e.what());
+  }
+  deck.integration.timeStep = ti.get<double>("Time Step");
+  deck.integration.absTol = ti.get<double>("Absolute Tolerance");
+  deck.integration.relTol = ti.get<double>("Relative Tolerance");
+  deck.integration.maxStep = ti.get<double>("Max Step");
+  deck.finalTime = ti.get<double>("Final Time");
+  if (!(deck.integration.timeStep > 0.0)) where.fail("'Time Step' must be positive");
+  if (!(deck.finalTime >= 0.0)) where.fail("'Final Time' must be >= 0");
+  if (!(deck.integration.absTol > 0.0) || !(deck.integration.relTol > 0.0))
+    where.fail("'Absolute Tolerance' and 'Relative Tolerance' must be positive");
+  if (deck.integration.maxStep < 0.0) where.fail("'Max Step' must be >= 0");
+}
+
+void readOutput(const ParameterList& out, const DeckPath& where, Deck& deck)
+{
+  deck.output.file = out.get<std::string>("File");
+  if (deck.output.file.empty()) deck.output.file = defaultResultsFile(deck.file);
+  deck.output.interval = out.get<double>("Interval");
+  deck.output.flushInterval = out.get<int>("Flush Interval");
+  deck.output.overwrite = out.get<bool>("Overwrite");
+  deck.output.progressInterval = out.get<double>("Progress Interval");
+  if (!(deck.output.interval > 0.0)) where.fail("'Interval' must be positive");
+  if (deck.output.flushInterval < 1) where.fail("'Flush Interval' must be at least 1");
+}
+
+// initial state in model order; neutral / zero where the deck is silent
+void initialState(const ModelInput& in, Deck& deck, const DeckPath& where)
+{
+  const model::Model& m = deck.model;
+  deck.q0 = m.neutralConfiguration();
+  deck.v0.assign(m.nv(), 0.0);
+  for (std::size_t j = 0; j < in.q0.size(); ++j) {
+    const int k = m.deckOrder()[j];
+    std::copy(in.q0[j].begin(), in.q0[j].end(), deck.q0.begin() + m.qAdr(k));
+    std::copy(in.v0[j].begin(), in.v0[j].end(), deck.v0.begin() + m.vAdr(k));
+    const model::JointType t = m.joint(k).type;
+    if (!model::hasScalarCoordinates(t)) {
+      double* quat = deck.q0.data() + m.qAdr(k) + (t == model::JointType::Free ? 3 : 0);
+      const double norm = std::sqrt(quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
+      if (!(norm > 1e-12))
+        where.sub("Model/Joints").sub(m.joint(k).name).fail("'Initial Position' has a zero quaternion");
+      model::normalizeCoordinates(t, deck.q0.data() + m.qAdr(k));
+    }
+    // a specified joint starts on its motion
+    if (m.isPrescribed(k))
+      for (int i = 0; i < m.qNum(k); ++i) {
+        deck.q0[m.qAdr(k) + i] = m.prescribed()[k].coordinate[i].value(0.0);
+        deck.v0[m.vAdr(k) + i] = m.prescribed()[k].coordinate[i].rate(0.0);
+      }
+  }
+}
+
+Deck parseList(ParameterList& top, const std::string& xml, const std::string& file)
+{
+  const DeckPath root{file, top.name()};
+  validateAndSetDefaults(top, validDeck(), root);
+  Deck deck;
+  deck.file = file;
+  deck.text = xml;
+  deck.title = top.get<std::string>("Title");
+
+  ParameterList& m = top.sublist("Model");
+  const DeckPath mp = root.sub("Model");
+  ModelInput in;
+  const std::vector<double> g = getArray(m, "Gravity", 3, mp);
+  in.builder.setGravity(model::Vec3(g[0], g[1], g[2]));
+  readBodies(m.sublist("Bodies"), mp.sub("Bodies"), in);
+  readGenerators(m.sublist("Generators"), mp.sub("Generators"), in);
+  readJoints(m.sublist("Joints"), mp.sub("Joints"), in);
+  readLoads(m.sublist("Loads"), mp.sub("Loads"), in);
+  try {
+    deck.model = in.builder.build();
+  } catch (const std::invalid_argument& e) {
+    mp.fail(e.what());
+  }
+  initialState(in, deck, root);
+  readTimeIntegration(top.sublist("Time Integration"), root.sub("Time Integration"), deck);
+  readOutput(top.sublist("Output"), root.sub("Output"), deck);
+  return deck;
+}
+
+std::string firstLine(const std::string& s)
+{
+  std::istringstream is(s);
+  std::string line, out;
+  while (std::getline(is, line))
+    if (line.find_first_not_of(" \t") != std::string::npos) {
+      out = line.substr(line.find_first_not_of(" \t"));
+      break;
+    }
+  return out;
+}
+
+}  // namespace
+
+Deck parseDeck(const std::string& xml, const std::string& file)
+{
+  Teuchos::RCP<ParameterList> top;
+  try {
+    top = Teuchos::getParametersFromXmlString(xml);
+  } catch (const std::exception& e) {
+    throw DeckError(file + ": not a valid Teuchos ParameterList XML deck: " + firstLine(e.what()));
+  }
+  return parseList(*top, xml, file);
+}
+
+Deck readDeck(const std::string& file)
+{
+  std::ifstream in(file);
+  if (!in) throw DeckError(file + ": cannot open the deck file for reading");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseDeck(ss.str(), file);
+}
+
+}  // namespace catena::decks

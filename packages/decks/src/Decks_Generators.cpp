@@ -1,0 +1,185 @@
+// Generator sublists: large systems of identical bodies in a few deck lines.
+//
+// Every generated body has its frame origin at its inboard joint, its mass
+// center at (L/2, 0, 0) and its outboard attachment at (L, 0, 0), L being the
+// 'Link Length': the paper's Fig. 4 chain is a Chain of unit bodies (mass 1,
+// principal moments 1, L = 1) with 'Axis Pattern' = Random.
+#include <cmath>
+#include <random>
+
+#include <Teuchos_Array.hpp>
+
+#include "Decks_Sections.hpp"
+#include "Spatial_Rotation.hpp"
+
+namespace catena::decks {
+
+using model::JointType;
+using model::Mat3;
+using model::Vec3;
+using Teuchos::Array;
+using Teuchos::ParameterList;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+const ParameterList& validGenerator()
+{
+  static ParameterList pl = [] {
+    ParameterList v("Generator");
+    v.set("Kind", std::string("Chain"), "Chain, Star or Tree");
+    v.set("Bodies", 8, "number of bodies, >= 1");
+    v.set("Name Prefix", std::string(""), "body/joint names are <prefix><i> and <prefix>-joint<i> (default: generator name)");
+    v.set("Attach To", std::string("ground"), "body the first body hangs from");
+    v.set("Attach Point", doubles({0.0, 0.0, 0.0}), "first joint's position in that body's frame [m]");
+    v.set("Joint Type", std::string("Revolute"), "joint type between generated bodies");
+    v.set("Hub Joint Type", std::string(""), "Star: joint of the hub (default: 'Joint Type')");
+    v.set("Axis", doubles({0.0, 0.0, 1.0}), "axis of axial joints for 'Fixed'");
+    v.set("Axis Pattern", std::string("Fixed"), "Fixed, Alternating (x, y, z in turn) or Random (unit vectors)");
+    v.set("Seed", 1, "seed of the Random patterns");
+    v.set("Link Length", 1.0, "distance between a body's joints [m]");
+    v.set("Mass", 1.0, "mass of each body [kg]");
+    v.set("Principal Moments", doubles({1.0, 1.0, 1.0}), "central principal inertia [kg m^2]");
+    v.set("Branching", 2, "Tree: children per body");
+    v.set("Damping", 0.0, "joint damping of every joint");
+    v.set("Initial Position", doubles({}), "coordinates of each joint (one value broadcasts over scalar coordinates; empty: neutral)");
+    v.set("Initial Position Pattern", std::string("Constant"), "Constant, Alternating (sign flips) or Random (uniform in +-value)");
+    v.set("Initial Velocity", doubles({}), "speeds of each joint (one value broadcasts; empty: zero)");
+    v.set("Initial Velocity Pattern", std::string("Constant"), "Constant, Alternating or Random");
+    return v;
+  }();
+  return pl;
+}
+
+// value of joint i's coordinates from a per-joint pattern
+std::vector<double> patterned(const std::vector<double>& base, int n, int i,
+                              const std::string& pattern, std::mt19937& rng,
+                              const DeckPath& where, const std::string& param)
+{
+  if (base.empty()) return {};
+  std::vector<double> x(n);
+  if (base.size() == 1)
+    std::fill(x.begin(), x.end(), base[0]);
+  else if (static_cast<int>(base.size()) == n)
+    x = base;
+  else
+    where.fail("'" + param + "' needs 1 or " + std::to_string(n) + " values, got " +
+               std::to_string(base.size()));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double& xi : x) {
+    if (pattern == "Alternating" && i % 2 == 1) xi = -xi;
+    if (pattern == "Random") xi *= u(rng);
+  }
+  return x;
+}
+
+}  // namespace
+
+void readGenerators(ParameterList& generators, const DeckPath& where, ModelInput& in)
+{
+  for (auto it = generators.begin(); it != generators.end(); ++it) {
+    const std::string gname = generators.name(it);
+    const DeckPath here = where.sub(gname);
+    if (!generators.entry(it).isList()) here.fail("each generator is a sublist");
+    ParameterList& pl = generators.sublist(gname);
+    validateAndSetDefaults(pl, validGenerator(), here);
+
+    const std::string kind = getChoice(pl, "Kind", {"Chain", "Star", "Tree"}, here);
+    const int n = pl.get<int>("Bodies");
+    if (n < 1) here.fail("'Bodies' must be at least 1, got " + std::to_string(n));
+    const int branching = pl.get<int>("Branching");
+    if (kind == "Tree" && branching < 1) here.fail("'Branching' must be at least 1");
+    std::string prefix = pl.get<std::string>("Name Prefix");
+    if (prefix.empty()) prefix = gname;
+    const double L = pl.get<double>("Link Length");
+    JointType type{}, hubType{};
+    try {
+      type = model::jointTypeFromName(pl.get<std::string>("Joint Type"));
+      const std::string hub = pl.get<std::string>("Hub Joint Type");
+      hubType = hub.empty() ? type : model::jointTypeFromName(hub);
+    } catch (const std::invalid_argument& e) {
+      here.fail(e.what());
+    }
+    const std::string axisPattern = getChoice(pl, "Axis Pattern", {"Fixed", "Alternating", "Random"}, here);
+    const std::vector<double> ax = getArray(pl, "Axis", 3, here);
+    const std::vector<double> pm = getArray(pl, "Principal Moments", 3, here);
+    const std::vector<double> ap = getArray(pl, "Attach Point", 3, here);
+    const std::vector<double> q0 = getArray(pl, "Initial Position", -1, here);
+    const std::vector<double> v0 = getArray(pl, "Initial Velocity", -1, here);
+    const std::string qPattern = getChoice(pl, "Initial Position Pattern", {"Constant", "Alternating", "Random"}, here);
+    const std::string vPattern = getChoice(pl, "Initial Velocity Pattern", {"Constant", "Alternating", "Random"}, here);
+    const std::string attachTo = pl.get<std::string>("Attach To");
+    int attach = -1;
+    if (attachTo != "ground") {
+      attach = in.builder.bodyIndex(attachTo);
+      if (attach < 0) here.fail("'Attach To' names body '" + attachTo + "', which is not defined before this generator");
+    }
+    std::mt19937 rng(static_cast<unsigned>(pl.get<int>("Seed")));
+    std::mt19937 rngState(static_cast<unsigned>(pl.get<int>("Seed")) + 1000u);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+
+    const int first = in.builder.bodyCount();
+    for (int i = 0; i < n; ++i) {
+      model::Body b;
+      b.name = prefix + std::to_string(i + 1);
+      b.mass = pl.get<double>("Mass");
+      b.com = Vec3(0.5 * L, 0.0, 0.0);
+      b.inertia = Vec3(pm[0], pm[1], pm[2]).asDiagonal();
+      try {
+        in.builder.addBody(b);
+      } catch (const std::invalid_argument& e) {
+        here.fail(e.what());
+      }
+
+      model::Joint j;
+      j.name = prefix + "-joint" + std::to_string(i + 1);
+      j.type = (kind == "Star" && i == 0) ? hubType : type;
+      j.child = first + i;
+      if (kind == "Chain") {
+        j.parent = i == 0 ? attach : first + i - 1;
+        if (i > 0) j.inParent.p = Vec3(L, 0.0, 0.0);
+      } else if (kind == "Star") {
+        // satellites sit on a ring around the hub's mass center, pointing outward
+        j.parent = i == 0 ? attach : first;
+        if (i > 0) {
+          const double phi = 2.0 * kPi * (i - 1) / std::max(1, n - 1);
+          j.inParent.p = Vec3(0.5 * L, 0.0, 0.0) + 0.5 * L * Vec3(std::cos(phi), std::sin(phi), 0.0);
+          j.inParent.R = spatial::rotZ(phi);
+        }
+      } else {  // k-ary tree, breadth-first numbering
+        const int parent = i == 0 ? -1 : (i - 1) / branching;
+        const int slot = i == 0 ? 0 : (i - 1) % branching;
+        j.parent = i == 0 ? attach : first + parent;
+        if (i > 0) j.inParent.p = Vec3(L, (slot - 0.5 * (branching - 1)) * 0.5 * L, 0.0);
+      }
+      if (i == 0) j.inParent.p = Vec3(ap[0], ap[1], ap[2]);
+
+      Vec3 axis(ax[0], ax[1], ax[2]);
+      if (axisPattern == "Alternating") axis = Vec3::Unit(i % 3);
+      if (axisPattern == "Random") {
+        do {
+          axis = Vec3(gauss(rng), gauss(rng), gauss(rng));
+        } while (axis.norm() < 1e-3);
+        axis.normalize();
+      }
+      const int nq = model::coordinateCount(j.type), nv = model::speedCount(j.type);
+      std::vector<double> q = patterned(q0, nq, i, qPattern, rngState, here, "Initial Position");
+      std::vector<double> v = patterned(v0, nv, i, vPattern, rngState, here, "Initial Velocity");
+      if (!q.empty()) model::normalizeCoordinates(j.type, q.data());
+      int idx = -1;
+      try {
+        idx = in.addJoint(j, axis, q, v);
+      } catch (const std::invalid_argument& e) {
+        here.fail(e.what());
+      }
+      if (pl.get<double>("Damping") != 0.0) {
+        model::JointLoad load;
+        load.damping = pl.get<double>("Damping");
+        in.builder.setJointLoad(idx, load);
+      }
+    }
+  }
+}
+
+}  // namespace catena::decks

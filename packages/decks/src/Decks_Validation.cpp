@@ -1,0 +1,127 @@
+#include "Decks_Validation.hpp"
+
+#include <algorithm>
+
+#include <Teuchos_Array.hpp>
+
+namespace catena::decks {
+
+namespace {
+
+std::size_t editDistance(const std::string& a, const std::string& b)
+{
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string typeName(const Teuchos::ParameterEntry& e)
+{
+  if (e.isList()) return "sublist";
+  const std::string t = e.getAny(false).typeName();
+  if (t == "double") return "double";
+  if (t == "int") return "int";
+  if (t == "bool") return "bool";
+  if (t.find("basic_string") != std::string::npos || t == "string") return "string";
+  if (t.find("Array<double>") != std::string::npos) return "Array(double)";
+  if (t.find("Array<int>") != std::string::npos) return "Array(int)";
+  if (t.find("Array<") != std::string::npos && t.find("string") != std::string::npos)
+    return "Array(string)";
+  return t;
+}
+
+std::string suggestion(const std::string& name, const Teuchos::ParameterList& valid)
+{
+  std::string best;
+  std::size_t bestDist = 4;
+  for (auto it = valid.begin(); it != valid.end(); ++it) {
+    const std::size_t d = editDistance(name, valid.name(it));
+    if (d < bestDist) {
+      bestDist = d;
+      best = valid.name(it);
+    }
+  }
+  if (!best.empty()) return " (did you mean '" + best + "'?)";
+  std::string all;
+  for (auto it = valid.begin(); it != valid.end(); ++it)
+    all += (all.empty() ? "" : ", ") + std::string("'") + valid.name(it) + "'";
+  return " (valid: " + all + ")";
+}
+
+}  // namespace
+
+void DeckPath::fail(const std::string& what) const { throw DeckError(file + ": " + path + ": " + what); }
+
+void validateAndSetDefaults(Teuchos::ParameterList& given, const Teuchos::ParameterList& valid,
+                            const DeckPath& where)
+{
+  for (auto it = given.begin(); it != given.end(); ++it) {
+    const std::string& name = given.name(it);
+    if (!valid.isParameter(name))
+      where.fail("unknown parameter '" + name + "'" + suggestion(name, valid));
+    const Teuchos::ParameterEntry& g = given.entry(it);
+    const Teuchos::ParameterEntry& v = *valid.getEntryPtr(name);
+    const std::string gt = typeName(g), vt = typeName(v);
+    if (gt == vt) continue;
+    if (vt == "double" && gt == "int") {
+      given.set(name, static_cast<double>(Teuchos::getValue<int>(g)));
+      continue;
+    }
+    if (vt == "Array(double)" && gt == "Array(int)") {
+      const auto a = Teuchos::getValue<Teuchos::Array<int>>(g);
+      given.set(name, Teuchos::Array<double>(a.begin(), a.end()));
+      continue;
+    }
+    where.fail("'" + name + "' has type " + gt + ", expected " + vt +
+               (v.docString().empty() ? "" : " (" + v.docString() + ")"));
+  }
+  for (auto it = valid.begin(); it != valid.end(); ++it) {
+    const std::string& name = valid.name(it);
+    const Teuchos::ParameterEntry& v = valid.entry(it);
+    if (v.isList()) {
+      // an empty valid sublist marks user-named entries checked by the caller
+      Teuchos::ParameterList& sub = given.sublist(name);
+      if (valid.sublist(name).numParams() > 0)
+        validateAndSetDefaults(sub, valid.sublist(name), where.sub(name));
+    } else if (!given.isParameter(name)) {
+      given.setEntry(name, v);
+    }
+  }
+}
+
+double getDouble(const Teuchos::ParameterList& pl, const std::string& name)
+{
+  return pl.get<double>(name);
+}
+
+std::vector<double> getArray(const Teuchos::ParameterList& pl, const std::string& name, int n,
+                             const DeckPath& where)
+{
+  const auto a = pl.get<Teuchos::Array<double>>(name);
+  if (n >= 0 && static_cast<int>(a.size()) != n)
+    where.fail("'" + name + "' needs " + std::to_string(n) + " values, got " +
+               std::to_string(a.size()));
+  return std::vector<double>(a.begin(), a.end());
+}
+
+std::string getChoice(const Teuchos::ParameterList& pl, const std::string& name,
+                      const std::vector<std::string>& choices, const DeckPath& where)
+{
+  const std::string value = pl.get<std::string>(name);
+  if (std::find(choices.begin(), choices.end(), value) != choices.end()) return value;
+  std::string all;
+  for (const auto& c : choices) all += (all.empty() ? "'" : ", '") + c + "'";
+  where.fail("'" + name + "' = '" + value + "' is not one of " + all);
+}
+
+}  // namespace catena::decks

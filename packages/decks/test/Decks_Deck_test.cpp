@@ -1,0 +1,210 @@
+#include <gtest/gtest.h>
+
+#include "Decks_Deck.hpp"
+#include "Decks_Validation.hpp"
+
+using namespace catena;
+using decks::DeckError;
+using decks::parseDeck;
+
+namespace {
+
+const char* kPendulum = R"(
+<ParameterList name="Catena">
+  <Parameter name="Title" type="string" value="pendulum"/>
+  <ParameterList name="Model">
+    <Parameter name="Gravity" type="Array(double)" value="{0, -9.81, 0}"/>
+    <ParameterList name="Bodies">
+      <ParameterList name="bob">
+        <Parameter name="Mass" type="double" value="2"/>
+        <Parameter name="Center of Mass" type="Array(double)" value="{0, -0.5, 0}"/>
+        <Parameter name="Inertia" type="Array(double)" value="{0.1, 0.1, 0.1, 0, 0, 0}"/>
+      </ParameterList>
+    </ParameterList>
+    <ParameterList name="Joints">
+      <ParameterList name="pivot">
+        <Parameter name="Type" type="string" value="Revolute"/>
+        <Parameter name="Child" type="string" value="bob"/>
+        <Parameter name="Initial Position" type="Array(double)" value="{0.5}"/>
+      </ParameterList>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Time Integration">
+    <Parameter name="Final Time" type="double" value="2"/>
+  </ParameterList>
+</ParameterList>
+)";
+
+std::string errorOf(const std::string& xml)
+{
+  try {
+    parseDeck(xml, "test.xml");
+  } catch (const DeckError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to)
+{
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST(Deck, ReadsAHandBuiltModel)
+{
+  const decks::Deck d = parseDeck(kPendulum, "pendulum.xml");
+  EXPECT_EQ(d.title, "pendulum");
+  ASSERT_EQ(d.model.nbody(), 1);
+  EXPECT_DOUBLE_EQ(d.model.body(0).mass, 2.0);
+  EXPECT_DOUBLE_EQ(d.model.gravity().y(), -9.81);
+  EXPECT_DOUBLE_EQ(d.q0[0], 0.5);
+  EXPECT_DOUBLE_EQ(d.finalTime, 2.0);
+  EXPECT_EQ(d.output.file, "pendulum.h5");
+  EXPECT_EQ(d.integration.method, dynamics::IntegratorOptions::Method::DormandPrince5);
+}
+
+TEST(Deck, MisspelledParameterIsNamedWithItsPathAndASuggestion)
+{
+  const std::string e = errorOf(replaced(kPendulum, "\"Mass\"", "\"Masss\""));
+  EXPECT_NE(e.find("test.xml: Catena/Model/Bodies/bob: unknown parameter 'Masss'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'Mass'"), std::string::npos) << e;
+}
+
+TEST(Deck, WrongTypeSaysWhatWasExpected)
+{
+  const std::string e = errorOf(replaced(kPendulum, R"(type="double" value="2")", R"(type="string" value="two")"));
+  EXPECT_NE(e.find("Catena/Model/Bodies/bob: 'Mass' has type string, expected double"), std::string::npos) << e;
+}
+
+TEST(Deck, IntegerStandsForDouble)
+{
+  const decks::Deck d = parseDeck(replaced(kPendulum, R"(type="double" value="2")", R"(type="int" value="3")"), "t.xml");
+  EXPECT_DOUBLE_EQ(d.model.body(0).mass, 3.0);
+}
+
+TEST(Deck, MissingBodyIsNamed)
+{
+  const std::string e = errorOf(replaced(kPendulum, R"(name="Child" type="string" value="bob")",
+                                         R"(name="Child" type="string" value="bobb")"));
+  EXPECT_NE(e.find("Catena/Model/Joints/pivot: 'Child' names body 'bobb', which is not defined"),
+            std::string::npos) << e;
+}
+
+TEST(Deck, CycleIsReported)
+{
+  const char* deck = R"(
+<ParameterList name="Catena">
+  <ParameterList name="Model">
+    <ParameterList name="Bodies">
+      <ParameterList name="a"/> <ParameterList name="b"/>
+    </ParameterList>
+    <ParameterList name="Joints">
+      <ParameterList name="ab"><Parameter name="Parent" type="string" value="a"/><Parameter name="Child" type="string" value="b"/></ParameterList>
+      <ParameterList name="ba"><Parameter name="Parent" type="string" value="b"/><Parameter name="Child" type="string" value="a"/></ParameterList>
+    </ParameterList>
+  </ParameterList>
+</ParameterList>)";
+  const std::string e = errorOf(deck);
+  EXPECT_NE(e.find("test.xml: Catena/Model: joints"), std::string::npos) << e;
+  EXPECT_NE(e.find("form a cycle"), std::string::npos) << e;
+}
+
+TEST(Deck, BadXmlAndMissingFileFailClearly)
+{
+  EXPECT_NE(errorOf("<ParameterList name=\"Catena\"><Parameter name=").find("test.xml: not a valid"),
+            std::string::npos);
+  try {
+    decks::readDeck("/nonexistent/deck.xml");
+    FAIL();
+  } catch (const DeckError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/deck.xml: cannot open"), std::string::npos);
+  }
+}
+
+TEST(Deck, BadChoiceListsTheChoices)
+{
+  const std::string e = errorOf(replaced(kPendulum, R"(<Parameter name="Final Time" type="double" value="2"/>)",
+                                         R"(<Parameter name="Method" type="string" value="Euler"/>)"));
+  EXPECT_NE(e.find("Catena/Time Integration: 'Method'"), std::string::npos) << e;
+  EXPECT_NE(e.find("Runge-Kutta 4"), std::string::npos) << e;
+}
+
+TEST(Deck, GeneratorsBuildLargeSystemsInAFewLines)
+{
+  const char* deck = R"(
+<ParameterList name="Catena">
+  <ParameterList name="Model">
+    <ParameterList name="Generators">
+      <ParameterList name="chain">
+        <Parameter name="Kind" type="string" value="Chain"/>
+        <Parameter name="Bodies" type="int" value="4096"/>
+        <Parameter name="Axis Pattern" type="string" value="Random"/>
+        <Parameter name="Initial Position" type="Array(double)" value="{0.1}"/>
+        <Parameter name="Initial Position Pattern" type="string" value="Alternating"/>
+      </ParameterList>
+      <ParameterList name="tree">
+        <Parameter name="Kind" type="string" value="Tree"/>
+        <Parameter name="Bodies" type="int" value="15"/>
+        <Parameter name="Branching" type="int" value="2"/>
+        <Parameter name="Attach To" type="string" value="chain1"/>
+      </ParameterList>
+      <ParameterList name="star">
+        <Parameter name="Kind" type="string" value="Star"/>
+        <Parameter name="Bodies" type="int" value="9"/>
+        <Parameter name="Hub Joint Type" type="string" value="Free"/>
+        <Parameter name="Joint Type" type="string" value="Spherical"/>
+      </ParameterList>
+    </ParameterList>
+  </ParameterList>
+</ParameterList>)";
+  const decks::Deck d = parseDeck(deck, "gen.xml");
+  EXPECT_EQ(d.model.nbody(), 4096 + 15 + 9);
+  const int c2 = d.model.jointIndex("chain-joint2"), c3 = d.model.jointIndex("chain-joint3");
+  EXPECT_DOUBLE_EQ(d.q0[d.model.qAdr(c2)], -0.1);
+  EXPECT_DOUBLE_EQ(d.q0[d.model.qAdr(c3)], 0.1);
+  // the binary tree: body 15's parent is body 7 (breadth-first numbering)
+  EXPECT_EQ(d.model.body(d.model.parent(d.model.bodyIndex("tree15"))).name, "tree7");
+  EXPECT_EQ(d.model.body(d.model.parent(d.model.bodyIndex("tree1"))).name, "chain1");
+  // the star: eight satellites on the hub
+  EXPECT_EQ(d.model.children(d.model.bodyIndex("star1")).size(), 8u);
+  EXPECT_EQ(d.model.joint(d.model.bodyIndex("star1")).type, model::JointType::Free);
+}
+
+TEST(Deck, LoadsAndSpecifiedMotion)
+{
+  std::string deck = replaced(kPendulum, "</ParameterList>\n  </ParameterList>\n  <ParameterList name=\"Time Integration\">",
+    R"(</ParameterList>
+    <ParameterList name="Loads">
+      <ParameterList name="Point-to-Point">
+        <ParameterList name="spring">
+          <Parameter name="Body B" type="string" value="bob"/>
+          <Parameter name="Stiffness" type="double" value="10"/>
+        </ParameterList>
+      </ParameterList>
+      <ParameterList name="Body Loads">
+        <ParameterList name="push">
+          <Parameter name="Body" type="string" value="bob"/>
+          <Parameter name="Force" type="Array(double)" value="{1, 0, 0}"/>
+          <Parameter name="Frame" type="string" value="Body"/>
+        </ParameterList>
+      </ParameterList>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Time Integration">)");
+  deck = replaced(deck, R"(<Parameter name="Initial Position" type="Array(double)" value="{0.5}"/>)",
+                  R"(<ParameterList name="Specified Motion"><ParameterList name="q0">
+                       <Parameter name="Polynomial" type="Array(double)" value="{0.2, 1.5}"/>
+                     </ParameterList></ParameterList>)");
+  const decks::Deck d = parseDeck(deck, "t.xml");
+  ASSERT_EQ(d.model.pointToPoint().size(), 1u);
+  EXPECT_DOUBLE_EQ(d.model.pointToPoint()[0].stiffness, 10.0);
+  ASSERT_EQ(d.model.bodyLoads().size(), 1u);
+  EXPECT_FALSE(d.model.bodyLoads()[0].inWorldFrame);
+  EXPECT_TRUE(d.model.isPrescribed(0));
+  EXPECT_DOUBLE_EQ(d.q0[0], 0.2);  // starts on its motion
+  EXPECT_DOUBLE_EQ(d.v0[0], 1.5);
+}

@@ -1,0 +1,64 @@
+#pragma once
+/// \file Dynamics_Integrator.hpp
+/// Time integration of x = [q; v] with Boost.Odeint: fixed-step RK4 or
+/// adaptive Dormand-Prince 5(4). Quaternion coordinates are renormalized after
+/// every accepted step; joints with specified motion follow their functions.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "Dynamics_Evaluator.hpp"
+
+namespace catena::dynamics {
+
+struct IntegratorOptions {
+  enum class Method { RungeKutta4, DormandPrince5 };
+  Method method = Method::DormandPrince5;
+  double timeStep = 1e-3;   ///< RK4: the step; Dormand-Prince: the first trial step [s]
+  double absTol = 1e-8;     ///< Dormand-Prince absolute tolerance
+  double relTol = 1e-8;     ///< Dormand-Prince relative tolerance
+  double maxStep = 0.0;     ///< Dormand-Prince largest step, 0 = unlimited [s]
+};
+
+IntegratorOptions::Method integrationMethodFromName(const std::string& name);
+
+/// Counters since construction.
+struct IntegratorStats {
+  std::int64_t steps = 0;        ///< accepted steps
+  std::int64_t rejected = 0;     ///< rejected trial steps (adaptive only)
+  std::int64_t evaluations = 0;  ///< calls of the dynamics
+  double lastStep = 0.0;         ///< size of the last accepted step [s]
+};
+
+/// Integrates one model with one dynamics evaluator. The state vector layout
+/// is [q (nq); v (nv)], model order, so a subchain owns contiguous slices of
+/// each half.
+class Integrator {
+public:
+  Integrator(const Model& m, DynamicsEvaluator& dynamics, const IntegratorOptions& options);
+  ~Integrator();
+
+  /// Advances (t, x) to exactly tEnd.
+  void advance(double& t, std::vector<double>& x, double tEnd);
+
+  /// dx/dt at (t, x): the right-hand side handed to Odeint.
+  void derivative(const std::vector<double>& x, std::vector<double>& dxdt, double t);
+
+  /// Overwrites the coordinates and speeds of specified joints with their values at t.
+  void applyPrescribed(double t, std::vector<double>& x) const;
+
+  const IntegratorStats& stats() const { return stats_; }
+
+private:
+  struct Steppers;
+  const Model& model_;
+  DynamicsEvaluator& dynamics_;
+  IntegratorOptions options_;
+  IntegratorStats stats_;
+  std::vector<double> scratch_, qdot_;
+  double trialStep_;
+  bool hasQuaternions_ = false, hasPrescribed_ = false;
+  Steppers* steppers_;
+};
+
+}  // namespace catena::dynamics

@@ -1,0 +1,55 @@
+#pragma once
+/// \file Dynamics_Recursive.hpp
+/// The state-space O(n) recursion of Anderson & Duan (section II.B, eqs.
+/// 3-26) over one subchain, and the evaluator that runs it over a model.
+///
+/// Three sweeps per evaluation:
+///   computeKinematicsBaseToTip  poses, S (eq. 6), P (eq. 9), velocities, A_t (eq. 4)
+///   triangularizeTipToBase      F (eq. 10), I-hat, F-hat, T (eqs. 14-22)
+///   solveBaseToTip              eta, eta-bar (eqs. 23-26): qdd
+#include <vector>
+
+#include "Dynamics_Evaluator.hpp"
+#include "Dynamics_SubchainData.hpp"
+
+namespace catena::dynamics {
+
+/// Positions, velocities, partial velocities and the qdd-free accelerations
+/// A_t of the subchain's bodies, base to tip.
+/// \param[in,out] kin world kinematics, model-indexed: parents outside the
+///   subchain are read from it, the subchain's bodies are written to it.
+void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
+                                SubchainData& d, BodyKinematics& kin);
+
+/// Forms F (eq. 10) from the applied loads, then the composite inertia and
+/// force of every body and the triangularization of eq. (22), tip to base.
+/// \pre computeKinematicsBaseToTip() for this state.
+void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
+                            const BodyKinematics& kin, SubchainData& d);
+
+/// eta and eta-bar (eqs. 24-26), base to tip: d.eta holds qdd when no
+/// cut-joint loads act. Specified joints take their specified qdd and get
+/// their driving force in d.drive.
+/// \pre triangularizeTipToBase().
+void solveBaseToTip(const Model& m, double t, SubchainData& d);
+
+/// The sequential O(n) method: the whole tree as one subchain.
+class RecursiveDynamics : public DynamicsEvaluator {
+public:
+  explicit RecursiveDynamics(const Model& m);
+
+  void accelerations(double t, const double* q, const double* v, double* qdd) override;
+  const BodyKinematics& kinematics() const override { return kin_; }
+  const std::vector<double>& drivingForces() const override { return drive_; }
+
+  const std::vector<SubchainData>& subchainData() const { return data_; }
+
+private:
+  const Model& model_;
+  BodyKinematics kin_;
+  AppliedLoads loads_;
+  std::vector<SubchainData> data_;
+  std::vector<double> drive_;
+};
+
+}  // namespace catena::dynamics

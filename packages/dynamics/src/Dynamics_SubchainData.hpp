@@ -1,0 +1,46 @@
+#pragma once
+/// \file Dynamics_SubchainData.hpp
+/// Per-subchain workspace of the state-space O(n) recursion (paper eqs.
+/// 3-26). Sized once from the model; every step overwrites it. Arrays are
+/// indexed by the body's position j in Subchain::bodies (parents first) or,
+/// for per-speed arrays, by the local speed address vAdr[j] .. + vNum[j].
+/// Everything is in world components about each body's mass center.
+#include <vector>
+
+#include "Model_Model.hpp"
+#include "Spatial_Shift.hpp"
+
+namespace catena::dynamics {
+
+using model::Model;
+using model::Subchain;
+using spatial::Mat3;
+using spatial::Mat6;
+using spatial::Shift;
+using spatial::Vec3;
+using spatial::Vec6;
+
+struct SubchainData {
+  SubchainData(const Model& m, const Subchain& sc);
+
+  int nbody = 0;                ///< bodies in the subchain
+  int nv = 0;                   ///< generalized speeds of their inboard joints
+  std::vector<int> body;        ///< model index of local body j                    (nbody)
+  std::vector<int> parent;      ///< local index of the parent, -1 outside          (nbody)
+  std::vector<int> vAdr, vNum;  ///< local speed slice of joint j                    (nbody)
+  std::vector<int> dAdr;        ///< first entry of joint j's M_kk^-1 in Dinv       (nbody)
+
+  std::vector<Shift> S;     ///< S^{ik}: parent mass center to body mass center, eq. (6)   (nbody)
+  std::vector<Vec6> P;      ///< P^{ik}: partial velocities at the mass center, eq. (9)     (nv)
+  std::vector<Vec6> At;     ///< A_t^{ik}: acceleration with all qdd = 0, eq. (4)          (nbody)
+  std::vector<Mat6> Ihat;   ///< I-hat^{ik}: composite inertia, eqs. (14), (18)            (nbody)
+  std::vector<Vec6> Fhat;   ///< F-hat^{ik}: composite force, eqs. (10), (15), (19)        (nbody)
+  std::vector<Vec6> U;      ///< I-hat P: the columns that T removes, eq. (22)            (nv)
+  std::vector<double> Dinv; ///< (M_kk)^-1 = (P^T I-hat P)^-1 of eq. (22), nu x nu each
+  std::vector<double> u;    ///< tau + P^T F-hat: right side of eq. (24) before the eta-bar term  (nv)
+  std::vector<Vec6> Abar;   ///< eta-bar^{ik}: the part of A^{ik} explicit in qdd, eq. (25)  (nbody)
+  std::vector<double> eta;  ///< eta^{ik}: qdd without cut-joint loads, eq. (24)           (nv)
+  std::vector<double> drive;  ///< driving generalized force of specified joints           (nv)
+};
+
+}  // namespace catena::dynamics

@@ -1,0 +1,176 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "Dynamics_MassMatrix.hpp"
+#include "Dynamics_Recursive.hpp"
+#include "Support_RandomModel.hpp"
+
+using namespace catena;
+using namespace catena::dynamics;
+using model::JointType;
+
+namespace {
+
+std::vector<double> accelerations(DynamicsEvaluator& e, const Model& m, double t,
+                                  const std::vector<double>& q, const std::vector<double>& v)
+{
+  std::vector<double> qdd(m.nv());
+  e.accelerations(t, q.data(), v.data(), qdd.data());
+  return qdd;
+}
+
+model::Body pointLikeBody(const std::string& name, double mass, const Vec3& com, double inertia)
+{
+  model::Body b;
+  b.name = name;
+  b.mass = mass;
+  b.com = com;
+  b.inertia = Mat3::Identity() * inertia;
+  return b;
+}
+
+}  // namespace
+
+// The O(n) recursion and the O(n^3) mass-matrix solve agree on random trees
+// of every joint type, with gravity, joint springs, dampers and forces, body
+// loads and point-to-point elements.
+TEST(RecursiveDynamics, MatchesMassMatrixOnRandomTrees)
+{
+  for (int nbody : {1, 2, 5, 12, 40}) {
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      test::RandomTreeOptions o;
+      o.nbody = nbody;
+      o.seed = seed * 31 + nbody;
+      const Model m = test::randomTree(o);
+      std::vector<double> q, v;
+      test::randomState(m, seed, q, v);
+      RecursiveDynamics rec(m);
+      MassMatrixDynamics dense(m);
+      const auto a = accelerations(rec, m, 0.3, q, v);
+      const auto b = accelerations(dense, m, 0.3, q, v);
+      EXPECT_LT(test::relativeDifference(a, b), 1e-10) << "nbody " << nbody << " seed " << seed;
+      // both formulations see the same world kinematics
+      for (int k = 0; k < m.nbody(); ++k) {
+        EXPECT_LT((rec.kinematics().V[k] - dense.kinematics().V[k]).norm(), 1e-12);
+        EXPECT_LT((rec.kinematics().com[k] - dense.kinematics().com[k]).norm(), 1e-12);
+      }
+    }
+  }
+}
+
+TEST(RecursiveDynamics, MatchesMassMatrixForEachJointTypeAlone)
+{
+  for (JointType t : {JointType::Revolute, JointType::Prismatic, JointType::Cylindrical,
+                      JointType::Universal, JointType::Spherical, JointType::Planar,
+                      JointType::Free}) {
+    test::RandomTreeOptions o;
+    o.nbody = 8;
+    o.types = {t};
+    o.seed = 7;
+    const Model m = test::randomTree(o);
+    std::vector<double> q, v;
+    test::randomState(m, 3, q, v);
+    RecursiveDynamics rec(m);
+    MassMatrixDynamics dense(m);
+    EXPECT_LT(test::relativeDifference(accelerations(rec, m, 0, q, v), accelerations(dense, m, 0, q, v)),
+              1e-10)
+        << model::jointTypeName(t);
+  }
+}
+
+// qdd = -m g l sin(theta) / (I_c + m l^2) for a body hanging at distance l
+// below a horizontal revolute axis.
+TEST(RecursiveDynamics, SimplePendulumMatchesAnalyticAcceleration)
+{
+  const double mass = 2.0, l = 0.75, Ic = 0.03, g = 9.81;
+  model::ModelBuilder b;
+  b.addBody(pointLikeBody("bob", mass, Vec3(0.0, -l, 0.0), Ic));
+  model::Joint j;
+  j.name = "pivot";
+  j.child = 0;
+  b.addJoint(j, Vec3::UnitZ());
+  b.setGravity(Vec3(0.0, -g, 0.0));
+  const Model m = b.build();
+  RecursiveDynamics rec(m);
+  for (double theta : {0.0, 0.3, -1.2, 2.5}) {
+    const auto qdd = accelerations(rec, m, 0.0, {theta}, {0.7});
+    EXPECT_NEAR(qdd[0], -mass * g * l * std::sin(theta) / (Ic + mass * l * l), 1e-13);
+  }
+}
+
+// Planar double pendulum of (nearly) point masses against the textbook
+// closed form in absolute angles th1, th2 from the downward vertical.
+TEST(RecursiveDynamics, DoublePendulumMatchesClosedForm)
+{
+  const double m1 = 1.3, m2 = 0.7, L1 = 1.1, L2 = 0.8, g = 9.81, eps = 1e-12;
+  model::ModelBuilder b;
+  b.addBody(pointLikeBody("upper", m1, Vec3(0.0, -L1, 0.0), eps));
+  b.addBody(pointLikeBody("lower", m2, Vec3(0.0, -L2, 0.0), eps));
+  model::Joint j1, j2;
+  j1.name = "shoulder";
+  j1.child = 0;
+  j2.name = "elbow";
+  j2.parent = 0;
+  j2.child = 1;
+  j2.inParent.p = Vec3(0.0, -L1, 0.0);
+  b.addJoint(j1);
+  b.addJoint(j2);
+  b.setGravity(Vec3(0.0, -g, 0.0));
+  const Model m = b.build();
+  RecursiveDynamics rec(m);
+  const double th1 = 0.6, th2 = -0.4, w1 = 1.2, w2 = -0.5;
+  const auto qdd = accelerations(rec, m, 0.0, {th1, th2 - th1}, {w1, w2 - w1});
+  const double den = 2 * m1 + m2 - m2 * std::cos(2 * th1 - 2 * th2);
+  const double a1 = (-g * (2 * m1 + m2) * std::sin(th1) - m2 * g * std::sin(th1 - 2 * th2) -
+                     2 * std::sin(th1 - th2) * m2 * (w2 * w2 * L2 + w1 * w1 * L1 * std::cos(th1 - th2))) /
+                    (L1 * den);
+  const double a2 = 2 * std::sin(th1 - th2) *
+                    (w1 * w1 * L1 * (m1 + m2) + g * (m1 + m2) * std::cos(th1) +
+                     w2 * w2 * L2 * m2 * std::cos(th1 - th2)) /
+                    (L2 * den);
+  EXPECT_NEAR(qdd[0], a1, 1e-9);
+  EXPECT_NEAR(qdd[1], a2 - a1, 1e-9);
+}
+
+// Specified joints: both formulations give the same free accelerations and
+// the same driving forces (the paper's D term).
+TEST(RecursiveDynamics, SpecifiedMotionMatchesMassMatrix)
+{
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    test::RandomTreeOptions o;
+    o.nbody = 10;
+    o.seed = 100 + seed;
+    o.types = {JointType::Revolute, JointType::Spherical, JointType::Prismatic, JointType::Universal};
+    const Model plain = test::randomTree(o);
+    // rebuild it through the builder with specified motion on joints 2 and 5
+    model::ModelBuilder b;
+    for (int k = 0; k < plain.nbody(); ++k) b.addBody(plain.body(k));
+    for (int k = 0; k < plain.nbody(); ++k) {
+      model::Joint j = plain.joint(k);
+      b.addJoint(j);  // the frames already carry the axis alignment
+    }
+    b.setGravity(plain.gravity());
+    for (int k : {2, 5}) {
+      model::PrescribedMotion pm;
+      pm.coordinate.resize(plain.qNum(k));
+      for (auto& f : pm.coordinate) {
+        f.polynomial = {0.1, 0.2, -0.3};
+        f.amplitude = 0.2;
+        f.frequency = 0.5;
+      }
+      b.setPrescribedMotion(k, pm);
+    }
+    const Model m = b.build();
+    std::vector<double> q, v;
+    test::randomState(m, seed, q, v);
+    RecursiveDynamics rec(m);
+    MassMatrixDynamics dense(m);
+    const double t = 0.4;
+    const auto a = accelerations(rec, m, t, q, v);
+    const auto c = accelerations(dense, m, t, q, v);
+    EXPECT_LT(test::relativeDifference(a, c), 1e-10);
+    EXPECT_LT(test::relativeDifference(rec.drivingForces(), dense.drivingForces()), 1e-10);
+    EXPECT_NEAR(a[m.vAdr(2)], m.prescribed()[2].coordinate[0].acceleration(t), 1e-15);
+  }
+}

@@ -1,0 +1,10 @@
+# Model and topology: bodies, joints, loads. No MPI, Tpetra or HDF5.
+add_library(catena_model src/Model_Joint.cpp src/Model_Loads.cpp src/Model_Model.cpp)
+target_include_directories(catena_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(catena_model PUBLIC catena_spatial)
+
+if(CATENA_BUILD_TESTS)
+  add_executable(model_test test/Model_Joint_test.cpp test/Model_Model_test.cpp)
+  target_link_libraries(model_test PRIVATE catena_model GTest::gtest_main)
+  gtest_discover_tests(model_test PROPERTIES LABELS unit)
+endif()

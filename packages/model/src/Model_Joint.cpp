@@ -1,0 +1,194 @@
+#include "Model_Joint.hpp"
+
+#include <stdexcept>
+
+#include "Spatial_Rotation.hpp"
+
+namespace catena::model {
+
+using spatial::quaternionRate;
+using spatial::rotationFromWxyz;
+using spatial::rotX;
+using spatial::rotY;
+using spatial::rotZ;
+
+int coordinateCount(JointType type)
+{
+  switch (type) {
+    case JointType::Revolute: return 1;
+    case JointType::Prismatic: return 1;
+    case JointType::Cylindrical: return 2;
+    case JointType::Universal: return 2;
+    case JointType::Spherical: return 4;
+    case JointType::Planar: return 3;
+    case JointType::Free: return 7;
+    case JointType::Weld: return 0;
+  }
+  return 0;
+}
+
+int speedCount(JointType type)
+{
+  switch (type) {
+    case JointType::Revolute: return 1;
+    case JointType::Prismatic: return 1;
+    case JointType::Cylindrical: return 2;
+    case JointType::Universal: return 2;
+    case JointType::Spherical: return 3;
+    case JointType::Planar: return 3;
+    case JointType::Free: return 6;
+    case JointType::Weld: return 0;
+  }
+  return 0;
+}
+
+bool hasScalarCoordinates(JointType type)
+{
+  return type != JointType::Spherical && type != JointType::Free;
+}
+
+std::string jointTypeName(JointType type)
+{
+  switch (type) {
+    case JointType::Revolute: return "Revolute";
+    case JointType::Prismatic: return "Prismatic";
+    case JointType::Cylindrical: return "Cylindrical";
+    case JointType::Universal: return "Universal";
+    case JointType::Spherical: return "Spherical";
+    case JointType::Planar: return "Planar";
+    case JointType::Free: return "Free";
+    case JointType::Weld: return "Weld";
+  }
+  return "?";
+}
+
+JointType jointTypeFromName(const std::string& name)
+{
+  for (JointType t : {JointType::Revolute, JointType::Prismatic, JointType::Cylindrical,
+                      JointType::Universal, JointType::Spherical, JointType::Planar,
+                      JointType::Free, JointType::Weld}) {
+    if (jointTypeName(t) == name) return t;
+  }
+  throw std::invalid_argument("unknown joint type '" + name +
+                              "' (expected Revolute, Prismatic, Cylindrical, Universal, "
+                              "Spherical, Planar, Free or Weld)");
+}
+
+void evaluateJoint(JointType type, const double* q, const double* v, JointKinematics& out)
+{
+  out.R.setIdentity();
+  out.p.setZero();
+  out.G.setZero();
+  out.c.setZero();
+  switch (type) {
+    case JointType::Revolute:
+      out.R = rotZ(q[0]);
+      out.G(2, 0) = 1.0;
+      break;
+    case JointType::Prismatic:
+      out.p.z() = q[0];
+      out.G(5, 0) = 1.0;
+      break;
+    case JointType::Cylindrical:
+      out.R = rotZ(q[0]);
+      out.p.z() = q[1];
+      out.G(2, 0) = 1.0;
+      out.G(5, 1) = 1.0;
+      break;
+    case JointType::Universal: {
+      // R = Rx(a) Ry(b): w = e_x adot + Rx(a) e_y bdot
+      const Mat3 Ra = rotX(q[0]);
+      out.R = Ra * rotY(q[1]);
+      out.G(0, 0) = 1.0;
+      out.G.block<3, 1>(0, 1) = Ra.col(1);
+      // d/dt (Rx(a) e_y) = (e_x adot) x (Rx(a) e_y)
+      out.c.head<3>() = Vec3::UnitX().cross(Ra.col(1)) * (v[0] * v[1]);
+      break;
+    }
+    case JointType::Spherical:
+      // w_rel = R w_c; d/dt(R) w_c = R (w_c x w_c) = 0
+      out.R = rotationFromWxyz(q);
+      out.G.block<3, 3>(0, 0) = out.R;
+      break;
+    case JointType::Planar:
+      out.R = rotZ(q[2]);
+      out.p << q[0], q[1], 0.0;
+      out.G(3, 0) = 1.0;
+      out.G(4, 1) = 1.0;
+      out.G(2, 2) = 1.0;
+      break;
+    case JointType::Free: {
+      // w_rel = R w_c, pdot = R v_c; d/dt(R) v_c = R (w_c x v_c)
+      out.R = rotationFromWxyz(q + 3);
+      out.p << q[0], q[1], q[2];
+      out.G.block<3, 3>(0, 0) = out.R;
+      out.G.block<3, 3>(3, 3) = out.R;
+      const Vec3 wc(v[0], v[1], v[2]), vc(v[3], v[4], v[5]);
+      out.c.tail<3>() = out.R * wc.cross(vc);
+      break;
+    }
+    case JointType::Weld:
+      break;
+  }
+}
+
+void coordinateRates(JointType type, const double* q, const double* v, double* qdot)
+{
+  switch (type) {
+    case JointType::Spherical: {
+      const Eigen::Vector4d d = quaternionRate(Eigen::Vector4d(q[0], q[1], q[2], q[3]),
+                                               Vec3(v[0], v[1], v[2]));
+      for (int i = 0; i < 4; ++i) qdot[i] = d[i];
+      break;
+    }
+    case JointType::Free: {
+      const Vec3 pdot = rotationFromWxyz(q + 3) * Vec3(v[3], v[4], v[5]);
+      const Eigen::Vector4d d = quaternionRate(Eigen::Vector4d(q[3], q[4], q[5], q[6]),
+                                               Vec3(v[0], v[1], v[2]));
+      for (int i = 0; i < 3; ++i) qdot[i] = pdot[i];
+      for (int i = 0; i < 4; ++i) qdot[3 + i] = d[i];
+      break;
+    }
+    default:
+      for (int i = 0; i < coordinateCount(type); ++i) qdot[i] = v[i];
+  }
+}
+
+void neutralCoordinates(JointType type, double* q)
+{
+  for (int i = 0; i < coordinateCount(type); ++i) q[i] = 0.0;
+  if (type == JointType::Spherical) q[0] = 1.0;
+  if (type == JointType::Free) q[3] = 1.0;
+}
+
+void normalizeCoordinates(JointType type, double* q)
+{
+  double* quat = type == JointType::Spherical ? q : type == JointType::Free ? q + 3 : nullptr;
+  if (!quat) return;
+  const double n = std::sqrt(quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] +
+                             quat[3] * quat[3]);
+  for (int i = 0; i < 4; ++i) quat[i] /= n;
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> partialVelocities(JointType type, const double* q)
+{
+  const int nu = speedCount(type);
+  double zero[6] = {0, 0, 0, 0, 0, 0};
+  JointKinematics jk;
+  evaluateJoint(type, q, zero, jk);
+  // rotate the Jp-coordinate columns into Jc coordinates
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> P(6, nu);
+  for (int i = 0; i < nu; ++i) {
+    P.block<3, 1>(0, i) = jk.R.transpose() * jk.G.block<3, 1>(0, i);
+    P.block<3, 1>(3, i) = jk.R.transpose() * jk.G.block<3, 1>(3, i);
+  }
+  return P;
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 6, 6> orthogonalComplement(JointType type,
+                                                                         const double* q)
+{
+  return spatial::orthogonalComplement(partialVelocities(type, q));
+}
+
+}  // namespace catena::model

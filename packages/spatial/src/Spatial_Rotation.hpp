@@ -1,0 +1,86 @@
+#pragma once
+/// \file Spatial_Rotation.hpp
+/// Rotations used by the joint models: elementary rotations, quaternion
+/// kinematics, and an orthonormal complement of a set of columns.
+#include <cmath>
+
+#include <Eigen/QR>
+
+#include "Spatial_Types.hpp"
+
+namespace catena::spatial {
+
+/// Rotation by angle a about the z axis (columns are the rotated x, y, z axes).
+inline Mat3 rotZ(double a)
+{
+  const double c = std::cos(a), s = std::sin(a);
+  Mat3 m;
+  m << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return m;
+}
+
+inline Mat3 rotX(double a)
+{
+  const double c = std::cos(a), s = std::sin(a);
+  Mat3 m;
+  m << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
+  return m;
+}
+
+inline Mat3 rotY(double a)
+{
+  const double c = std::cos(a), s = std::sin(a);
+  Mat3 m;
+  m << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
+  return m;
+}
+
+/// A rotation whose third column is the unit vector `axis`: it maps the local
+/// z axis onto `axis`. Used to place every axial joint on its local z axis.
+inline Mat3 frameWithZAxis(const Vec3& axis)
+{
+  const Vec3 z = axis.normalized();
+  const Vec3 helper = std::abs(z.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 x = (helper - helper.dot(z) * z).normalized();  // z = e_z gives the identity
+  Mat3 m;
+  m.col(0) = x;
+  m.col(1) = z.cross(x);
+  m.col(2) = z;
+  return m;
+}
+
+/// Time derivative of a unit quaternion q (parent-to-child rotation) whose
+/// body rotates with angular velocity w expressed in the child (body) frame:
+/// qdot = 1/2 q (x) (0, w).
+inline Eigen::Vector4d quaternionRate(const Eigen::Vector4d& wxyz, const Vec3& w_child)
+{
+  const double qw = wxyz[0], qx = wxyz[1], qy = wxyz[2], qz = wxyz[3];
+  Eigen::Vector4d d;
+  d[0] = 0.5 * (-qx * w_child.x() - qy * w_child.y() - qz * w_child.z());
+  d[1] = 0.5 * (qw * w_child.x() + qy * w_child.z() - qz * w_child.y());
+  d[2] = 0.5 * (qw * w_child.y() + qz * w_child.x() - qx * w_child.z());
+  d[3] = 0.5 * (qw * w_child.z() + qx * w_child.y() - qy * w_child.x());
+  return d;
+}
+
+/// Rotation matrix of a quaternion stored as (w, x, y, z); the quaternion need
+/// not be normalized exactly (it is normalized here).
+inline Mat3 rotationFromWxyz(const double* wxyz)
+{
+  return Quat(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).normalized().toRotationMatrix();
+}
+
+/// Rows spanning the orthogonal complement of the columns of A (6 x n, full
+/// column rank): a (6-n) x 6 matrix chi with chi * A = 0 and chi chi^T = U
+/// (the chi of eq. 32).
+inline Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 6, 6>
+orthogonalComplement(const Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>& A)
+{
+  const int n = static_cast<int>(A.cols());
+  if (n == 0) return Mat6::Identity();
+  Eigen::HouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(A);
+  const Mat6 Q = qr.householderQ();
+  return Q.rightCols(6 - n).transpose();
+}
+
+}  // namespace catena::spatial

@@ -1,0 +1,91 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "Spatial_Rotation.hpp"
+#include "Spatial_Shift.hpp"
+
+using namespace catena::spatial;
+
+namespace {
+Vec6 randomVec6(unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Vec6 x;
+  for (int i = 0; i < 6; ++i) x[i] = u(rng);
+  return x;
+}
+}  // namespace
+
+TEST(Shift, MatchesEquationSix)
+{
+  const Vec3 r(0.3, -0.7, 0.2);
+  const Shift S(r);
+  const Vec6 f = randomVec6(1), v = randomVec6(2);
+  // the action helpers are the explicit matrix S and its transpose
+  EXPECT_LT((S.shiftForce(f) - S.matrix() * f).norm(), 1e-15);
+  EXPECT_LT((S.shiftMotion(v) - S.matrix().transpose() * v).norm(), 1e-15);
+  Mat6 M = Mat6::Random();
+  M = (M * M.transpose()).eval();
+  EXPECT_LT((S.shiftInertia(M) - S.matrix() * M * S.matrix().transpose()).norm(), 1e-13);
+}
+
+TEST(Shift, PreservesPowerAndComposes)
+{
+  const Shift Sij(Vec3(0.3, 0.0, 0.1)), Sjk(Vec3(0.0, -0.2, 0.5));
+  const Vec6 v = randomVec6(3), f = randomVec6(4);
+  // power is the same whichever point the pair refers to: f_i . v_i = f_k . v_k
+  EXPECT_NEAR(f.dot(Sij.shiftMotion(v)), Sij.shiftForce(f).dot(v), 1e-15);
+  // S^{ik} = S^{ij} S^{jk}
+  EXPECT_LT((Sij.then(Sjk).matrix() - Sij.matrix() * Sjk.matrix()).norm(), 1e-15);
+}
+
+TEST(Shift, MovesRigidBodyVelocity)
+{
+  // v_B = v_A + w x r_AB for points A, B of one rigid body
+  const Vec3 w(0.1, 0.4, -0.3), vA(1.0, 2.0, 3.0), r(0.5, -0.1, 0.25);
+  const Vec6 at_B = Shift(r).shiftMotion(stack(w, vA));
+  EXPECT_LT((linear(at_B) - (vA + w.cross(r))).norm(), 1e-15);
+  // a force f at B has moment r x f about A
+  const Vec3 f(0.2, -1.0, 0.6);
+  const Vec6 at_A = Shift(r).shiftForce(stack(Vec3::Zero(), f));
+  EXPECT_LT((angular(at_A) - r.cross(f)).norm(), 1e-15);
+}
+
+TEST(Rotation, ElementaryRotationsAndZAxisFrames)
+{
+  EXPECT_LT((rotZ(0.3) * Vec3::UnitX() - Vec3(std::cos(0.3), std::sin(0.3), 0)).norm(), 1e-15);
+  EXPECT_LT((rotX(0.3) * Vec3::UnitY() - Vec3(0, std::cos(0.3), std::sin(0.3))).norm(), 1e-15);
+  EXPECT_LT((rotY(0.3) * Vec3::UnitZ() - Vec3(std::sin(0.3), 0, std::cos(0.3))).norm(), 1e-15);
+  for (const Vec3& a : {Vec3(1, 2, 3), Vec3(1, 0, 0), Vec3(0, 0, -1), Vec3(0.01, 1, 0)}) {
+    const Mat3 F = frameWithZAxis(a);
+    EXPECT_LT((F * Vec3::UnitZ() - a.normalized()).norm(), 1e-15);
+    EXPECT_LT((F.transpose() * F - Mat3::Identity()).norm(), 1e-14);
+    EXPECT_NEAR(F.determinant(), 1.0, 1e-14);
+  }
+}
+
+TEST(Rotation, QuaternionRateMatchesBodyAngularVelocity)
+{
+  // q(t + h) ~ q(t) (x) exp(w h / 2) for constant body-frame w
+  const Eigen::Vector4d q = Eigen::Vector4d(0.9, 0.1, -0.3, 0.2).normalized();
+  const Vec3 w(0.4, -1.1, 0.7);
+  const double h = 1e-6;
+  const Quat q0(q[0], q[1], q[2], q[3]);
+  const Quat dq(Eigen::AngleAxisd(w.norm() * h, w.normalized()));
+  const Quat q1 = q0 * dq;
+  const Eigen::Vector4d fd = (Eigen::Vector4d(q1.w(), q1.x(), q1.y(), q1.z()) - q) / h;
+  EXPECT_LT((quaternionRate(q, w) - fd).norm(), 1e-6);
+}
+
+TEST(Rotation, OrthogonalComplement)
+{
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> A(6, 2);
+  A.col(0) = randomVec6(5);
+  A.col(1) = randomVec6(6);
+  const auto chi = orthogonalComplement(A);
+  ASSERT_EQ(chi.rows(), 4);
+  EXPECT_LT((chi * A).norm(), 1e-14);
+  EXPECT_LT((chi * chi.transpose() - Eigen::Matrix4d::Identity()).norm(), 1e-14);
+}

@@ -1,0 +1,32 @@
+#pragma once
+/// \file Support_RandomModel.hpp
+/// Random trees and states for tests that compare formulations.
+#include <vector>
+
+#include "Model_Model.hpp"
+
+namespace catena::test {
+
+struct RandomTreeOptions {
+  int nbody = 10;
+  unsigned seed = 1;
+  /// Joint types drawn in turn; empty means every type.
+  std::vector<model::JointType> types;
+  /// Probability that a body hangs off a random earlier body instead of the previous one.
+  double branching = 0.4;
+  bool gravity = true;
+  /// Add joint springs/dampers, a body load and point-to-point elements.
+  bool loads = true;
+};
+
+/// A tree with random mass properties, joint frames and joint types.
+model::Model randomTree(const RandomTreeOptions& options);
+
+/// Random coordinates (unit quaternions) and speeds for the model.
+void randomState(const model::Model& m, unsigned seed, std::vector<double>& q,
+                 std::vector<double>& v);
+
+/// Largest |a_i - b_i| / max(1, max_j |b_j|): the relative difference used by the comparisons.
+double relativeDifference(const std::vector<double>& a, const std::vector<double>& b);
+
+}  // namespace catena::test
