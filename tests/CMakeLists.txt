@@ -2,3 +2,14 @@
 add_library(catena_test_support STATIC support/Support_RandomModel.cpp)
 target_include_directories(catena_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(catena_test_support PUBLIC catena_model)
+
+add_executable(regression_decks_test Regression_Decks_test.cpp)
+target_link_libraries(regression_decks_test PRIVATE catena_decks catena_dynamics catena_test_support GTest::gtest_main)
+target_compile_definitions(regression_decks_test PRIVATE CATENA_DECK_DIR="${PROJECT_SOURCE_DIR}/input-decks")
+gtest_discover_tests(regression_decks_test PROPERTIES LABELS regression)
+
+# The driver end to end: every command on the example decks, error handling,
+# the results file (read back with h5py).
+add_test(NAME driver_cli
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/driver_cli_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
+set_tests_properties(driver_cli PROPERTIES LABELS regression TIMEOUT 600)

@@ -143,7 +143,7 @@ TEST(RecursiveDynamics, SpecifiedMotionMatchesMassMatrix)
     o.seed = 100 + seed;
     o.types = {JointType::Revolute, JointType::Spherical, JointType::Prismatic, JointType::Universal};
     const Model plain = test::randomTree(o);
-    // rebuild it through the builder with specified motion on joints 2 and 5
+    // rebuild it through the builder with specified motion on two joints
     model::ModelBuilder b;
     for (int k = 0; k < plain.nbody(); ++k) b.addBody(plain.body(k));
     for (int k = 0; k < plain.nbody(); ++k) {
@@ -151,7 +151,11 @@ TEST(RecursiveDynamics, SpecifiedMotionMatchesMassMatrix)
       b.addJoint(j);  // the frames already carry the axis alignment
     }
     b.setGravity(plain.gravity());
-    for (int k : {2, 5}) {
+    std::vector<int> specified;  // two joints with scalar coordinates, past the root
+    for (int k = 1; k < plain.nbody() && specified.size() < 2; ++k)
+      if (model::hasScalarCoordinates(plain.joint(k).type)) specified.push_back(k);
+    ASSERT_EQ(specified.size(), 2u);
+    for (int k : specified) {
       model::PrescribedMotion pm;
       pm.coordinate.resize(plain.qNum(k));
       for (auto& f : pm.coordinate) {
@@ -171,6 +175,7 @@ TEST(RecursiveDynamics, SpecifiedMotionMatchesMassMatrix)
     const auto c = accelerations(dense, m, t, q, v);
     EXPECT_LT(test::relativeDifference(a, c), 1e-10);
     EXPECT_LT(test::relativeDifference(rec.drivingForces(), dense.drivingForces()), 1e-10);
-    EXPECT_NEAR(a[m.vAdr(2)], m.prescribed()[2].coordinate[0].acceleration(t), 1e-15);
+    const int k = specified[0];
+    EXPECT_NEAR(a[m.vAdr(k)], m.prescribed()[k].coordinate[0].acceleration(t), 1e-15);
   }
 }

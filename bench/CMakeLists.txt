@@ -1,0 +1,4 @@
+# Benchmarks: programs, not tests. Run them through scripts/run-benchmarks.sh.
+add_executable(catena-bench-recursion Bench_Recursion.cpp)
+target_include_directories(catena-bench-recursion PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(catena-bench-recursion PRIVATE catena_decks catena_dynamics)
