@@ -27,6 +27,13 @@ if(NOT HDF5_IS_PARALLEL)
   message(WARNING "HDF5 is not the MPI build: install libhdf5-openmpi-dev")
 endif()
 
+# The Debian python3 (with python3-h5py, python3-matplotlib) for plots and
+# the end-to-end tests, even where another python3 comes first on PATH.
+find_program(CATENA_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT CATENA_PYTHON)
+  find_program(CATENA_PYTHON NAMES python3 REQUIRED)
+endif()
+
 # Teuchos as one imported target, so packages name it like any other.
 add_library(catena_teuchos INTERFACE)
 target_include_directories(catena_teuchos SYSTEM INTERFACE ${Teuchos_INCLUDE_DIRS} ${Teuchos_TPL_INCLUDE_DIRS})

@@ -11,5 +11,5 @@ gtest_discover_tests(regression_decks_test PROPERTIES LABELS regression)
 # The driver end to end: every command on the example decks, error handling,
 # the results file (read back with h5py).
 add_test(NAME driver_cli
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/driver_cli_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/driver_cli_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
 set_tests_properties(driver_cli PROPERTIES LABELS regression TIMEOUT 600)

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# On a fresh Debian 12 machine: install the dependencies, build, run the
+# 32-body spatial chain deck and plot its results.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+mkdir -p results
+./build/src/catena info input-decks/spatial-chain-32.xml
+./build/src/catena run input-decks/spatial-chain-32.xml --output results/spatial-chain-32.h5 --overwrite
+./build/src/catena plot results/spatial-chain-32.h5 -o results/spatial-chain-32.png
+echo "quickstart: results in results/spatial-chain-32.h5, plot in results/spatial-chain-32.png"

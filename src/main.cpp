@@ -1,0 +1,66 @@
+// catena: run, inspect and time multibody input decks.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+
+#include "Driver_Commands.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: catena <command> [options]\n"
+    "  run DECK.xml [--output FILE] [--overwrite] [--quiet]\n"
+    "                          simulate and write the results (HDF5)\n"
+    "  accel DECK.xml [--method recursive|mass-matrix] [--repeat K]\n"
+    "                          print qdd at the initial state (deck joint order)\n"
+    "  info DECK.xml           summarize the model\n"
+    "  plot RESULTS.h5 [-o OUT.png] [--coords a.q0,b.q0]\n"
+    "                          plot energy and coordinates to PNG\n";
+
+catena::driver::CommandLine parse(int argc, char** argv)
+{
+  catena::driver::CommandLine cl;
+  if (argc < 2) throw catena::driver::UsageError{"no command given"};
+  cl.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--", 0) == 0 || a == "-o") {
+      const std::string name = a == "-o" ? "output" : a.substr(2);
+      const bool flag = name == "overwrite" || name == "quiet" || name == "help";
+      if (flag) {
+        cl.options.emplace_back(name, "");
+      } else {
+        if (i + 1 >= argc) throw catena::driver::UsageError{"option " + a + " needs a value"};
+        cl.options.emplace_back(name, argv[++i]);
+      }
+    } else {
+      cl.args.push_back(a);
+    }
+  }
+  return cl;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  using namespace catena::driver;
+  try {
+    const CommandLine cl = parse(argc, argv);
+    if (cl.command == "help" || cl.command == "--help" || cl.has("help")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (cl.command == "run") return runCommand(cl);
+    if (cl.command == "accel") return accelCommand(cl);
+    if (cl.command == "info") return infoCommand(cl);
+    if (cl.command == "plot") return plotCommand(cl);
+    throw UsageError{"unknown command '" + cl.command + "'"};
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "catena: %s\n%s", e.message.c_str(), kUsage);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "catena: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the catena driver on the example decks.
+
+usage: driver_cli_test.py CATENA_EXECUTABLE SOURCE_DIR
+
+Each check computes its expectation independently (an analytic pendulum, the
+O(n^3) method against the O(n) one, conservation laws) and reads the HDF5
+results back with h5py. Prints 'N passed, N failed' and exits non-zero on a
+failure.
+"""
+import hashlib
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+CATENA, SRC = sys.argv[1], sys.argv[2]
+DECKS = os.path.join(SRC, "input-decks")
+TMP = tempfile.mkdtemp(prefix="catena-cli-")
+passed, failed = 0, 0
+
+
+def run(*args, timeout=300):
+    return subprocess.run([CATENA, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+        print(f"PASS {name}")
+    else:
+        failed += 1
+        print(f"FAIL {name} {detail}")
+
+
+def deck(name):
+    return os.path.join(DECKS, name)
+
+
+def write_deck(name, text):
+    path = os.path.join(TMP, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def sha(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+all_decks = sorted(f for f in os.listdir(DECKS) if f.endswith(".xml"))
+
+# info and accel on every deck; both methods agree
+for d in all_decks:
+    r = run("info", deck(d))
+    check(f"info {d}", r.returncode == 0 and "bodies" in r.stdout, r.stderr)
+    a = run("accel", deck(d))
+    b = run("accel", deck(d), "--method", "mass-matrix")
+    ok = a.returncode == 0 and b.returncode == 0
+    if ok:
+        x = np.array([float(v) for v in a.stdout.split()])
+        y = np.array([float(v) for v in b.stdout.split()])
+        scale = max(1.0, np.abs(y).max())
+        ok = x.shape == y.shape and np.abs(x - y).max() / scale < 1e-10
+    check(f"accel recursive == mass-matrix {d}", ok, a.stderr + b.stderr)
+
+# the pendulum against its analytic acceleration: qdd = -m g l sin(q) / (I + m l^2)
+a = run("accel", deck("pendulum.xml"))
+expected = -1.0 * 9.81 * 0.5 * math.sin(0.5) / (0.001 + 1.0 * 0.5**2)
+check("pendulum accel is analytic", a.returncode == 0 and abs(float(a.stdout) - expected) < 1e-13,
+      a.stdout)
+check("accel prints %.17g", len(a.stdout.strip()) >= 17, a.stdout)
+
+r = run("accel", deck("spatial-chain-32.xml"), "--repeat", "200")
+check("accel --repeat times on stderr", r.returncode == 0 and "median" in r.stderr and
+      len(r.stdout.split()) == 32, r.stderr)
+
+# run: a complete results file with conserved energy
+out = os.path.join(TMP, "pendulum.h5")
+r = run("run", deck("pendulum.xml"), "--output", out)
+check("run pendulum", r.returncode == 0 and os.path.exists(out), r.stderr)
+with h5py.File(out, "r") as f:
+    t = f["time"][:]
+    e = f["energy/total"][:]
+    q = f["q"][:]
+    check("results: rows every 0.01 s to 5 s", len(t) == 501 and abs(t[-1] - 5.0) < 1e-12, len(t))
+    check("results: status complete", f.attrs["status"] in (b"complete", "complete"), f.attrs["status"])
+    check("results: pendulum energy conserved", np.abs(e - e[0]).max() < 1e-8 * abs(e[0]),
+          np.abs(e - e[0]).max())
+    check("results: q starts at the deck's 0.5", abs(q[0, 0] - 0.5) < 1e-15)
+    check("results: model description", list(f["model/joint_names"].asstr()[:]) == ["pivot"])
+    # small-angle check: the swing period is near 2 pi sqrt((I + m l^2) / (m g l))
+    crossings = t[1:][np.diff(np.sign(q[:, 0])) != 0]
+    period = 2 * np.mean(np.diff(crossings))
+    t0 = 2 * math.pi * math.sqrt((0.001 + 0.25) / (9.81 * 0.5))
+    check("results: period within the amplitude correction", 1.0 < period / t0 < 1.03, period / t0)
+
+# an existing file is refused and left untouched; --overwrite replaces it
+before = sha(out)
+r = run("run", deck("pendulum.xml"), "--output", out)
+check("existing results file refused", r.returncode != 0 and out in r.stderr and
+      "overwrite" in r.stderr.lower() and len(r.stderr.strip().splitlines()) == 1, r.stderr)
+check("refused file untouched", sha(out) == before)
+r = run("run", deck("pendulum.xml"), "--output", out, "--overwrite", "--quiet")
+check("--overwrite replaces it", r.returncode == 0, r.stderr)
+
+# momentum of the free-floating tree
+out = os.path.join(TMP, "free.h5")
+r = run("run", deck("free-floating-tree.xml"), "--output", out)
+with h5py.File(out, "r") as f:
+    L = f["momentum/angular"][:]
+    p = f["momentum/linear"][:]
+    e = f["energy/total"][:]
+    check("free-floating tree: angular momentum conserved",
+          np.abs(L - L[0]).max() < 1e-7 * np.abs(L[0]).max(), np.abs(L - L[0]).max())
+    check("free-floating tree: linear momentum conserved", np.abs(p - p[0]).max() < 1e-8)
+    check("free-floating tree: energy conserved", np.abs(e - e[0]).max() < 1e-7 * abs(e[0]))
+
+# specified motion: the drive torque is recorded, the crank follows q = 2 t
+out = os.path.join(TMP, "crank.h5")
+r = run("run", deck("crank-driven-arm.xml"), "--output", out)
+with h5py.File(out, "r") as f:
+    t, q = f["time"][:], f["q"][:]
+    drive = f["joints/driving_force"][:]
+    check("specified joint follows q = 2 t", np.abs(q[:, 0] - 2 * t).max() < 1e-9)
+    check("driving torque recorded", np.abs(drive[:, 0]).max() > 0.1 and np.all(drive[:, 1] == 0))
+
+# plot
+png = os.path.join(TMP, "pendulum.png")
+r = run("plot", os.path.join(TMP, "pendulum.h5"), "-o", png)
+check("plot writes a PNG", r.returncode == 0 and os.path.getsize(png) > 10000, r.stderr)
+
+# bad input: one line naming the file and the parameter, non-zero exit
+with open(deck("pendulum.xml")) as f:
+    good = f.read()
+bad = write_deck("misspelled.xml", good.replace('"Mass"', '"Mas"'))
+r = run("accel", bad)
+check("misspelled parameter", r.returncode == 1 and "misspelled.xml" in r.stderr and "'Mas'" in r.stderr
+      and "did you mean 'Mass'" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr)
+bad = write_deck("wrongtype.xml", good.replace('name="Final Time" type="double" value="5.0"',
+                                               'name="Final Time" type="string" value="long"'))
+r = run("run", bad)
+check("wrong type", r.returncode == 1 and "'Final Time' has type string, expected double" in r.stderr, r.stderr)
+bad = write_deck("broken.xml", good[: len(good) // 2])
+r = run("info", bad)
+check("broken XML", r.returncode == 1 and "broken.xml" in r.stderr, r.stderr)
+r = run("info", os.path.join(TMP, "absent.xml"))
+check("missing deck", r.returncode == 1 and "cannot open" in r.stderr, r.stderr)
+r = run("frobnicate")
+check("unknown command exits 2", r.returncode == 2 and "usage" in r.stderr, r.stderr)
+
+# a killed run keeps every row up to the last flush, and the file opens
+long_deck = write_deck("long.xml", open(deck("spatial-chain-32.xml")).read()
+                       .replace('name="Final Time" type="double" value="2.0"',
+                                'name="Final Time" type="double" value="1000.0"')
+                       .replace('name="Interval" type="double" value="0.02"',
+                                'name="Interval" type="double" value="0.005"/>\n'
+                                '    <Parameter name="Flush Interval" type="int" value="5"'))
+out = os.path.join(TMP, "killed.h5")
+proc = subprocess.Popen([CATENA, "run", long_deck, "--output", out, "--quiet"])
+time.sleep(3.0)
+proc.send_signal(signal.SIGKILL)
+proc.wait()
+try:
+    with h5py.File(out, "r", swmr=True) as f:
+        rows = int(f.attrs["rows_written"])
+        t = f["time"][:rows]
+        q = f["q"][:rows]
+        ok = rows >= 5 and np.all(np.isfinite(q)) and np.all(np.diff(t) > 0)
+    check("SIGKILLed run leaves its flushed rows readable", ok, rows)
+except Exception as ex:  # noqa: BLE001 - report any failure to open
+    check("SIGKILLed run leaves its flushed rows readable", False, repr(ex))
+
+# SIGINT: a clean stop that says so
+out = os.path.join(TMP, "interrupted.h5")
+proc = subprocess.Popen([CATENA, "run", long_deck, "--output", out, "--quiet"],
+                        stderr=subprocess.PIPE, text=True)
+time.sleep(2.0)
+proc.send_signal(signal.SIGINT)
+_, err = proc.communicate(timeout=60)
+with h5py.File(out, "r") as f:
+    status = f.attrs["status"]
+    status = status.decode() if isinstance(status, bytes) else status
+check("SIGINT stops cleanly with status 'interrupted'", proc.returncode == 130 and
+      status.startswith("interrupted"), f"{proc.returncode} {status} {err}")
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
