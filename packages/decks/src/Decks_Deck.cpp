@@ -118,7 +118,7 @@ void initialState(const ModelInput& in, Deck& deck, const DeckPath& where)
 
 Deck parseList(ParameterList& top, const std::string& xml, const std::string& file)
 {
-  const DeckPath root{file, top.name()};
+  const DeckPath root{file, "Catena"};  // Teuchos names the parsed top list ANONYMOUS
   validateAndSetDefaults(top, validDeck(), root);
   Deck deck;
   deck.file = file;

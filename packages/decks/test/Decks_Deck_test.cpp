@@ -9,7 +9,7 @@ using decks::parseDeck;
 
 namespace {
 
-const char* kPendulum = R"(
+const char* kPendulum = R"X(
 <ParameterList name="Catena">
   <Parameter name="Title" type="string" value="pendulum"/>
   <ParameterList name="Model">
@@ -33,7 +33,7 @@ const char* kPendulum = R"(
     <Parameter name="Final Time" type="double" value="2"/>
   </ParameterList>
 </ParameterList>
-)";
+)X";
 
 std::string errorOf(const std::string& xml)
 {
@@ -76,27 +76,27 @@ TEST(Deck, MisspelledParameterIsNamedWithItsPathAndASuggestion)
 
 TEST(Deck, WrongTypeSaysWhatWasExpected)
 {
-  const std::string e = errorOf(replaced(kPendulum, R"(type="double" value="2")", R"(type="string" value="two")"));
+  const std::string e = errorOf(replaced(kPendulum, R"X(type="double" value="2")X", R"X(type="string" value="two")X"));
   EXPECT_NE(e.find("Catena/Model/Bodies/bob: 'Mass' has type string, expected double"), std::string::npos) << e;
 }
 
 TEST(Deck, IntegerStandsForDouble)
 {
-  const decks::Deck d = parseDeck(replaced(kPendulum, R"(type="double" value="2")", R"(type="int" value="3")"), "t.xml");
+  const decks::Deck d = parseDeck(replaced(kPendulum, R"X(type="double" value="2")X", R"X(type="int" value="3")X"), "t.xml");
   EXPECT_DOUBLE_EQ(d.model.body(0).mass, 3.0);
 }
 
 TEST(Deck, MissingBodyIsNamed)
 {
-  const std::string e = errorOf(replaced(kPendulum, R"(name="Child" type="string" value="bob")",
-                                         R"(name="Child" type="string" value="bobb")"));
+  const std::string e = errorOf(replaced(kPendulum, R"X(name="Child" type="string" value="bob")X",
+                                         R"X(name="Child" type="string" value="bobb")X"));
   EXPECT_NE(e.find("Catena/Model/Joints/pivot: 'Child' names body 'bobb', which is not defined"),
             std::string::npos) << e;
 }
 
 TEST(Deck, CycleIsReported)
 {
-  const char* deck = R"(
+  const char* deck = R"X(
 <ParameterList name="Catena">
   <ParameterList name="Model">
     <ParameterList name="Bodies">
@@ -107,7 +107,7 @@ TEST(Deck, CycleIsReported)
       <ParameterList name="ba"><Parameter name="Parent" type="string" value="b"/><Parameter name="Child" type="string" value="a"/></ParameterList>
     </ParameterList>
   </ParameterList>
-</ParameterList>)";
+</ParameterList>)X";
   const std::string e = errorOf(deck);
   EXPECT_NE(e.find("test.xml: Catena/Model: joints"), std::string::npos) << e;
   EXPECT_NE(e.find("form a cycle"), std::string::npos) << e;
@@ -127,15 +127,15 @@ TEST(Deck, BadXmlAndMissingFileFailClearly)
 
 TEST(Deck, BadChoiceListsTheChoices)
 {
-  const std::string e = errorOf(replaced(kPendulum, R"(<Parameter name="Final Time" type="double" value="2"/>)",
-                                         R"(<Parameter name="Method" type="string" value="Euler"/>)"));
+  const std::string e = errorOf(replaced(kPendulum, R"X(<Parameter name="Final Time" type="double" value="2"/>)X",
+                                         R"X(<Parameter name="Method" type="string" value="Euler"/>)X"));
   EXPECT_NE(e.find("Catena/Time Integration: 'Method'"), std::string::npos) << e;
   EXPECT_NE(e.find("Runge-Kutta 4"), std::string::npos) << e;
 }
 
 TEST(Deck, GeneratorsBuildLargeSystemsInAFewLines)
 {
-  const char* deck = R"(
+  const char* deck = R"X(
 <ParameterList name="Catena">
   <ParameterList name="Model">
     <ParameterList name="Generators">
@@ -160,7 +160,7 @@ TEST(Deck, GeneratorsBuildLargeSystemsInAFewLines)
       </ParameterList>
     </ParameterList>
   </ParameterList>
-</ParameterList>)";
+</ParameterList>)X";
   const decks::Deck d = parseDeck(deck, "gen.xml");
   EXPECT_EQ(d.model.nbody(), 4096 + 15 + 9);
   const int c2 = d.model.jointIndex("chain-joint2"), c3 = d.model.jointIndex("chain-joint3");
@@ -177,7 +177,7 @@ TEST(Deck, GeneratorsBuildLargeSystemsInAFewLines)
 TEST(Deck, LoadsAndSpecifiedMotion)
 {
   std::string deck = replaced(kPendulum, "</ParameterList>\n  </ParameterList>\n  <ParameterList name=\"Time Integration\">",
-    R"(</ParameterList>
+    R"X(</ParameterList>
     <ParameterList name="Loads">
       <ParameterList name="Point-to-Point">
         <ParameterList name="spring">
@@ -194,11 +194,11 @@ TEST(Deck, LoadsAndSpecifiedMotion)
       </ParameterList>
     </ParameterList>
   </ParameterList>
-  <ParameterList name="Time Integration">)");
-  deck = replaced(deck, R"(<Parameter name="Initial Position" type="Array(double)" value="{0.5}"/>)",
-                  R"(<ParameterList name="Specified Motion"><ParameterList name="q0">
+  <ParameterList name="Time Integration">)X");
+  deck = replaced(deck, R"X(<Parameter name="Initial Position" type="Array(double)" value="{0.5}"/>)X",
+                  R"X(<ParameterList name="Specified Motion"><ParameterList name="q0">
                        <Parameter name="Polynomial" type="Array(double)" value="{0.2, 1.5}"/>
-                     </ParameterList></ParameterList>)");
+                     </ParameterList></ParameterList>)X");
   const decks::Deck d = parseDeck(deck, "t.xml");
   ASSERT_EQ(d.model.pointToPoint().size(), 1u);
   EXPECT_DOUBLE_EQ(d.model.pointToPoint()[0].stiffness, 10.0);
