@@ -47,7 +47,7 @@ if(CATENA_BUILD_TESTS)
 endif()
 
 # Layering: spatial <- model <- dynamics <- decks, results <- driver.
-foreach(dir packages/spatial packages/model packages/dynamics packages/decks packages/results
+foreach(dir packages/spatial packages/model packages/dynamics packages/cutjoint packages/decks packages/results
             src examples tests bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -2,3 +2,7 @@
 add_executable(catena-bench-recursion Bench_Recursion.cpp)
 target_include_directories(catena-bench-recursion PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(catena-bench-recursion PRIVATE catena_decks catena_dynamics)
+
+add_executable(catena-bench-hybrid Bench_Hybrid.cpp)
+target_include_directories(catena-bench-hybrid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(catena-bench-hybrid PRIVATE catena_decks catena_cutjoint catena_dynamics catena_teuchos)

@@ -1,4 +1,4 @@
-// catena accel DECK.xml [--method recursive|mass-matrix] [--repeat K]
+// catena accel DECK.xml [--method auto|recursive|mass-matrix|hybrid] [--repeat K]
 //
 // Prints qdd at the deck's initial state, one value per line (%.17g), in
 // deck joint order; with --repeat K also times K evaluations (stderr).
@@ -13,16 +13,18 @@
 
 namespace catena::driver {
 
-int accelCommand(const CommandLine& cl)
+int accelCommand(const CommandLine& cl, const ParallelSession& session)
 {
   if (cl.args.size() != 1) throw UsageError{"accel needs one deck file"};
-  const decks::Deck deck = decks::readDeck(cl.args[0]);
-  const std::string method = cl.value("method", "recursive");
-  std::unique_ptr<dynamics::DynamicsEvaluator> dyn = makeEvaluator(deck.model, method);
+  const decks::Deck deck = readDeckEverywhere(cl.args[0], session);
+  const std::string method = cl.value("method", "auto");
+  Evaluator e = makeEvaluator(deck, method, session);
+  dynamics::DynamicsEvaluator* dyn = e.dynamics.get();
   std::vector<double> qdd(deck.model.nv());
   dyn->accelerations(0.0, deck.q0.data(), deck.v0.data(), qdd.data());
-  for (const int k : deck.model.deckOrder())
-    for (int i = 0; i < deck.model.vNum(k); ++i) std::printf("%.17g\n", qdd[deck.model.vAdr(k) + i]);
+  if (session.rank() == 0)
+    for (const int k : deck.model.deckOrder())
+      for (int i = 0; i < deck.model.vNum(k); ++i) std::printf("%.17g\n", qdd[deck.model.vAdr(k) + i]);
 
   if (cl.has("repeat")) {
     const long reps = std::stol(cl.value("repeat"));
@@ -34,8 +36,9 @@ int accelCommand(const CommandLine& cl)
       x = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     }
     std::sort(ns.begin(), ns.end());
-    std::fprintf(stderr, "%s: %ld evaluations, median %.0f ns, min %.0f ns per evaluation (%d bodies, %d dof)\n",
-                 method.c_str(), reps, ns[ns.size() / 2], ns.front(), deck.model.nbody(), deck.model.nv());
+    if (session.rank() == 0)
+      std::fprintf(stderr, "%s: %ld evaluations, median %.0f ns, min %.0f ns per evaluation (%d bodies, %d dof)\n",
+                   e.description.c_str(), reps, ns[ns.size() / 2], ns.front(), deck.model.nbody(), deck.model.nv());
   }
   return 0;
 }

@@ -5,7 +5,15 @@
 #include <string>
 #include <vector>
 
+#include "Decks_Deck.hpp"
+
+namespace catena::cutjoint {
+class ParallelSession;
+}
+
 namespace catena::driver {
+
+using cutjoint::ParallelSession;
 
 /// Parsed command line: the command, its positional arguments and --options.
 struct CommandLine {
@@ -32,9 +40,12 @@ struct UsageError {
   std::string message;
 };
 
-int runCommand(const CommandLine& cl);      ///< catena run DECK.xml
-int accelCommand(const CommandLine& cl);    ///< catena accel DECK.xml
-int infoCommand(const CommandLine& cl);     ///< catena info DECK.xml
-int plotCommand(const CommandLine& cl);     ///< catena plot RESULTS.h5
+int runCommand(const CommandLine& cl, const ParallelSession& session);    ///< catena run DECK.xml
+int accelCommand(const CommandLine& cl, const ParallelSession& session);  ///< catena accel DECK.xml
+int infoCommand(const CommandLine& cl, const ParallelSession& session);   ///< catena info DECK.xml
+int plotCommand(const CommandLine& cl);                                    ///< catena plot RESULTS.h5
+
+/// Reads the deck on rank 0 and parses the same text on every rank.
+decks::Deck readDeckEverywhere(const std::string& file, const ParallelSession& session);
 
 }  // namespace catena::driver

@@ -1,16 +1,19 @@
 // catena info DECK.xml: a model summary.
 #include <cstdio>
+#include <algorithm>
 #include <map>
 
+#include "CutJoint_Parallel.hpp"
 #include "Decks_Deck.hpp"
 #include "Driver_Commands.hpp"
 
 namespace catena::driver {
 
-int infoCommand(const CommandLine& cl)
+int infoCommand(const CommandLine& cl, const ParallelSession& session)
 {
   if (cl.args.size() != 1) throw UsageError{"info needs one deck file"};
-  const decks::Deck deck = decks::readDeck(cl.args[0]);
+  const decks::Deck deck = readDeckEverywhere(cl.args[0], session);
+  if (session.rank() != 0) return 0;
   const model::Model& m = deck.model;
   std::map<std::string, int> types;
   int roots = 0, tips = 0;
@@ -36,7 +39,29 @@ int infoCommand(const CommandLine& cl)
   std::printf("loads         gravity (%g, %g, %g), %zu body loads, %zu point-to-point elements\n",
               m.gravity().x(), m.gravity().y(), m.gravity().z(), m.bodyLoads().size(),
               m.pointToPoint().size());
-  std::printf("subchains     %zu (no cut joints)\n", m.subchains().size());
+  // the cut system, with the numbering the deck asks for and with the other one
+  decks::CutOptions natural = deck.cuts, rcm = deck.cuts;
+  natural.reverseCuthillMcKee = false;
+  rcm.reverseCuthillMcKee = true;
+  const model::CutSet cuts = deck.cuts.cutSet(m, session.size());
+  const model::CutSet cn = natural.cutSet(m, session.size()), cr = rcm.cutSet(m, session.size());
+  std::size_t largest = 0, smallest = m.nbody();
+  for (const auto& s : cuts.subchains()) {
+    largest = std::max(largest, s.bodies.size());
+    smallest = std::min(smallest, s.bodies.size());
+  }
+  std::printf("subchains     %zu (%zu to %zu bodies), %zu cut joints\n", cuts.subchains().size(), smallest,
+              largest, cuts.cuts().size());
+  if (!cuts.cuts().empty()) {
+    std::printf("Gamma         %d rows, %d nonzero blocks, half-bandwidth %d (natural numbering %d, "
+                "reverse Cuthill-McKee %d)\n",
+                cuts.rowCount(), cuts.blockCount(), cuts.bandwidth(), cn.bandwidth(), cr.bandwidth());
+    std::string names;
+    for (std::size_t c = 0; c < cuts.cuts().size() && c < 12; ++c)
+      names += (c ? ", " : "") + m.joint(cuts.cuts()[c].joint).name;
+    if (cuts.cuts().size() > 12) names += ", ...";
+    std::printf("cut joints    %s\n", names.c_str());
+  }
   std::printf("integration   %s, final time %g s, output every %g s to %s\n",
               deck.integration.method == dynamics::IntegratorOptions::Method::RungeKutta4
                   ? "Runge-Kutta 4" : "Dormand-Prince 5",

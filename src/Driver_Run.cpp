@@ -1,9 +1,11 @@
-// catena run DECK.xml [--output FILE] [--overwrite] [--quiet] [--method recursive|mass-matrix]
+// catena run DECK.xml [--output FILE] [--overwrite] [--quiet] [--method M]
 //
 // Simulates the deck and writes the time history to HDF5, with a progress
 // line on stderr. The results file is created before the first step, so an
 // existing file is refused before any work is done; on an error or an
 // interrupt the rows already flushed stay readable and /status says why.
+// Under mpirun every rank sweeps its subchains and integrates the (shared)
+// state; rank 0 writes the file.
 #include <unistd.h>
 
 #include <atomic>
@@ -12,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "CutJoint_Parallel.hpp"
 #include "Decks_Deck.hpp"
 #include "Driver_Commands.hpp"
 #include "Driver_Evaluators.hpp"
@@ -31,9 +34,10 @@ using clock = std::chrono::steady_clock;
 struct Series {
   int time, q, v, qdd, kinetic, potential, total, linear, angular;
   int steps, rejected, stepSize, evaluations, wall, drive = -1;
+  int loads = -1, iterations = -1, residual = -1, condition = -1, solves = -1;
 };
 
-Series defineSeries(results::ResultsWriter& w, const model::Model& m)
+Series defineSeries(results::ResultsWriter& w, const model::Model& m, const Evaluator& e)
 {
   using results::Layout;
   Series s;
@@ -53,35 +57,65 @@ Series defineSeries(results::ResultsWriter& w, const model::Model& m)
   s.wall = w.defineSeries("stats/wall_time", 1, "wall-clock time since the start", "s");
   if (m.prescribedSpeedCount() > 0)
     s.drive = w.defineSeries("joints/driving_force", m.nv(), "generalized force that specified joints need (0 elsewhere)", "N, N m", Layout::Matrix);
+  if (e.hybrid && e.cuts->rowCount() > 0)
+    s.loads = w.defineSeries("cuts/loads", e.cuts->rowCount(), "F_c: constraint load measure numbers of the cut joints (eq. 35), rows as /cuts/row_joint", "N, N m", Layout::Matrix);
+  if (e.trilinos) {
+    s.iterations = w.defineSeries("solver/iterations", 1, "mean iterations per Gamma F_c = Psi solve since the last row", "");
+    s.residual = w.defineSeries("solver/residual", 1, "largest relative residual of the solves since the last row", "");
+    s.condition = w.defineSeries("solver/condition", 1, "Belos' condition estimate of the last solve (-1: not estimated)", "");
+    s.solves = w.defineSeries("solver/solves", 1, "solves so far", "");
+  }
   return s;
 }
 
-void writeRow(results::ResultsWriter& w, const Series& s, const model::Model& m, double t,
-              const std::vector<double>& x, dynamics::DynamicsEvaluator& dyn,
-              const dynamics::IntegratorStats& st, double wall, std::vector<double>& qdd,
-              double& totalEnergy)
+// solver statistics between two rows
+struct SolverWindow {
+  long long solves = 0, iterations = 0;
+};
+
+void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& ev, SolverWindow& window)
 {
+  if (s.loads >= 0) w.set(s.loads, ev.hybrid->cutLoads().data());
+  if (ev.trilinos) {
+    const cutjoint::SolveStats& st = ev.trilinos->stats();
+    const long long solves = st.solves - window.solves, its = st.totalIterations - window.iterations;
+    w.set(s.iterations, solves > 0 ? double(its) / double(solves) : 0.0);
+    w.set(s.residual, st.residual);
+    w.set(s.condition, st.condition);
+    w.set(s.solves, double(st.solves));
+    window.solves = st.solves;
+    window.iterations = st.totalIterations;
+  }
+}
+
+void writeRow(results::ResultsWriter* w, const Series& s, const model::Model& m, double t,
+              const std::vector<double>& x, Evaluator& ev, const dynamics::IntegratorStats& st,
+              double wall, std::vector<double>& qdd, double& totalEnergy, SolverWindow& window)
+{
+  dynamics::DynamicsEvaluator& dyn = *ev.dynamics;
   dyn.accelerations(t, x.data(), x.data() + m.nq(), qdd.data());
   const dynamics::Energy e = dynamics::computeEnergy(m, x.data(), dyn.kinematics());
   const dynamics::Momentum p = dynamics::computeMomentum(m, dyn.kinematics());
   totalEnergy = e.total();
-  w.beginRow();
-  w.set(s.time, t);
-  w.set(s.q, x.data());
-  w.set(s.v, x.data() + m.nq());
-  w.set(s.qdd, qdd.data());
-  w.set(s.kinetic, e.kinetic);
-  w.set(s.potential, e.potential);
-  w.set(s.total, e.total());
-  w.set(s.linear, p.linear.data());
-  w.set(s.angular, p.angular.data());
-  w.set(s.steps, static_cast<double>(st.steps));
-  w.set(s.rejected, static_cast<double>(st.rejected));
-  w.set(s.stepSize, st.lastStep);
-  w.set(s.evaluations, static_cast<double>(st.evaluations));
-  w.set(s.wall, wall);
-  if (s.drive >= 0) w.set(s.drive, dyn.drivingForces().data());
-  w.endRow();
+  if (!w) return;  // ranks other than 0 only evaluate (the evaluation is collective)
+  w->beginRow();
+  writeSolverColumns(*w, s, ev, window);
+  w->set(s.time, t);
+  w->set(s.q, x.data());
+  w->set(s.v, x.data() + m.nq());
+  w->set(s.qdd, qdd.data());
+  w->set(s.kinetic, e.kinetic);
+  w->set(s.potential, e.potential);
+  w->set(s.total, e.total());
+  w->set(s.linear, p.linear.data());
+  w->set(s.angular, p.angular.data());
+  w->set(s.steps, static_cast<double>(st.steps));
+  w->set(s.rejected, static_cast<double>(st.rejected));
+  w->set(s.stepSize, st.lastStep);
+  w->set(s.evaluations, static_cast<double>(st.evaluations));
+  w->set(s.wall, wall);
+  if (s.drive >= 0) w->set(s.drive, dyn.drivingForces().data());
+  w->endRow();
 }
 
 std::string seconds(double s)
@@ -95,24 +129,38 @@ std::string seconds(double s)
 
 }  // namespace
 
-int runCommand(const CommandLine& cl)
+int runCommand(const CommandLine& cl, const ParallelSession& session)
 {
   if (cl.args.size() != 1) throw UsageError{"run needs one deck file"};
-  decks::Deck deck = decks::readDeck(cl.args[0]);
+  decks::Deck deck = readDeckEverywhere(cl.args[0], session);
   const model::Model& m = deck.model;
-  const bool quiet = cl.has("quiet") || deck.output.progressInterval <= 0.0;
+  const bool root = session.rank() == 0;
+  const bool quiet = cl.has("quiet") || deck.output.progressInterval <= 0.0 || !root;
 
+  Evaluator ev = makeEvaluator(deck, cl.value("method", "auto"), session);
+
+  // rank 0 creates the file first: an existing one is refused before any work
   results::ResultsWriter::Options wo;
   wo.path = cl.value("output", deck.output.file);
   wo.overwrite = deck.output.overwrite || cl.has("overwrite");
   wo.flushInterval = deck.output.flushInterval;
-  results::ResultsWriter writer(wo, m, deck.text, deck.file);
-  const Series series = defineSeries(writer, m);
+  std::unique_ptr<results::ResultsWriter> writer;
+  std::string openError;
+  if (root) {
+    try {
+      writer = std::make_unique<results::ResultsWriter>(wo, m, deck.text, deck.file);
+    } catch (const std::exception& ex) {
+      openError = ex.what();
+    }
+  }
+  if (session.max(openError.empty() ? 0 : 1) != 0) throw std::runtime_error(openError);
+  Series series{};
+  if (writer) series = defineSeries(*writer, m, ev);
 
-  std::unique_ptr<dynamics::DynamicsEvaluator> dyn = makeEvaluator(m, cl.value("method", "recursive"));
-  dynamics::Integrator integ(m, *dyn, deck.integration);
+  dynamics::Integrator integ(m, *ev.dynamics, deck.integration);
   std::vector<double> x = deck.q0, qdd(m.nv());
   x.insert(x.end(), deck.v0.begin(), deck.v0.end());
+  if (root && !quiet) std::fprintf(stderr, "catena: %s: %s\n", deck.file.c_str(), ev.description.c_str());
 
   g_interrupted = false;
   std::signal(SIGINT, onSignal);
@@ -123,13 +171,18 @@ int runCommand(const CommandLine& cl)
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
 
   double t = 0.0, e0 = 0.0, e = 0.0;
+  SolverWindow window;
   const long rows = static_cast<long>(std::ceil(deck.finalTime / deck.output.interval - 1e-9));
+  bool interrupted = false;
   try {
-    writeRow(writer, series, m, t, x, *dyn, integ.stats(), 0.0, qdd, e0);
-    for (long i = 1; i <= rows && !g_interrupted; ++i) {
+    writeRow(writer.get(), series, m, t, x, ev, integ.stats(), 0.0, qdd, e0, window);
+    for (long i = 1; i <= rows; ++i) {
+      // all ranks stop together when any of them was interrupted
+      interrupted = session.max(g_interrupted ? 1 : 0) != 0;
+      if (interrupted) break;
       const double tOut = std::min(deck.finalTime, i * deck.output.interval);
       integ.advance(t, x, tOut);
-      writeRow(writer, series, m, t, x, *dyn, integ.stats(), wall(), qdd, e);
+      writeRow(writer.get(), series, m, t, x, ev, integ.stats(), wall(), qdd, e, window);
       if (!std::isfinite(e))
         throw std::runtime_error("the state became non-finite at t = " + std::to_string(t) + " s");
       const auto now = clock::now();
@@ -143,7 +196,7 @@ int runCommand(const CommandLine& cl)
       }
     }
   } catch (const std::exception& ex) {
-    writer.close(std::string("failed: ") + ex.what());
+    if (writer) writer->close(std::string("failed: ") + ex.what());
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     throw std::runtime_error(deck.file + ": simulation stopped at t = " + std::to_string(t) +
@@ -152,19 +205,31 @@ int runCommand(const CommandLine& cl)
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!quiet && tty) std::fputc('\n', stderr);
-  if (g_interrupted) {
-    writer.close("interrupted at t = " + std::to_string(t) + " s");
-    std::fprintf(stderr, "catena: interrupted at t = %g s; %lld rows are in %s\n", t, writer.rowsWritten(), wo.path.c_str());
+  if (interrupted) {
+    if (writer) {
+      writer->close("interrupted at t = " + std::to_string(t) + " s");
+      std::fprintf(stderr, "catena: interrupted at t = %g s; %lld rows are in %s\n", t, writer->rowsWritten(), wo.path.c_str());
+    }
     return 130;
   }
-  const long long written = writer.rowsWritten();
-  writer.close("complete");
+  if (!writer) return 0;
+  const long long written = writer->rowsWritten();
+  writer->close("complete");
   const dynamics::IntegratorStats& st = integ.stats();
+  std::string solverSummary;
+  if (ev.trilinos && ev.trilinos->stats().solves > 0) {
+    const cutjoint::SolveStats& ss = ev.trilinos->stats();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "; %lld solves, %.2f iterations per solve, residual <= %.2g",
+                  ss.solves, double(ss.totalIterations) / double(ss.solves), ss.maxResidual);
+    solverSummary = buf;
+  }
   std::fprintf(stderr,
                "catena: %s: t = %g s in %lld steps (%lld rejected, %lld evaluations), wall %s; "
-               "%lld rows in %s; energy %.9g -> %.9g J\n",
+               "%lld rows in %s; energy %.9g -> %.9g J%s\n",
                deck.file.c_str(), t, static_cast<long long>(st.steps), static_cast<long long>(st.rejected),
-               static_cast<long long>(st.evaluations), seconds(wall()).c_str(), written, wo.path.c_str(), e0, e);
+               static_cast<long long>(st.evaluations), seconds(wall()).c_str(), written, wo.path.c_str(), e0, e,
+               solverSummary.c_str());
   return 0;
 }
 

@@ -3,19 +3,22 @@
 #include <cstring>
 #include <exception>
 
+#include "CutJoint_Parallel.hpp"
 #include "Driver_Commands.hpp"
 
 namespace {
 
 const char* kUsage =
     "usage: catena <command> [options]\n"
-    "  run DECK.xml [--output FILE] [--overwrite] [--quiet]\n"
+    "  run DECK.xml [--output FILE] [--overwrite] [--quiet] [--method M]\n"
     "                          simulate and write the results (HDF5)\n"
-    "  accel DECK.xml [--method recursive|mass-matrix] [--repeat K]\n"
+    "  accel DECK.xml [--method M] [--repeat K]\n"
     "                          print qdd at the initial state (deck joint order)\n"
     "  info DECK.xml           summarize the model\n"
     "  plot RESULTS.h5 [-o OUT.png] [--coords a.q0,b.q0]\n"
-    "                          plot energy and coordinates to PNG\n";
+    "                          plot energy and coordinates to PNG\n"
+    "methods: auto (default: hybrid when the deck cuts joints or under mpirun),\n"
+    "         recursive (sequential O(n)), mass-matrix (O(n^3)), hybrid (cut joints)\n";
 
 catena::driver::CommandLine parse(int argc, char** argv)
 {
@@ -45,22 +48,25 @@ catena::driver::CommandLine parse(int argc, char** argv)
 int main(int argc, char** argv)
 {
   using namespace catena::driver;
+  catena::cutjoint::ParallelSession session(&argc, &argv);
+  const bool printer = session.rank() == 0;
   try {
     const CommandLine cl = parse(argc, argv);
     if (cl.command == "help" || cl.command == "--help" || cl.has("help")) {
       std::fputs(kUsage, stdout);
       return 0;
     }
-    if (cl.command == "run") return runCommand(cl);
-    if (cl.command == "accel") return accelCommand(cl);
-    if (cl.command == "info") return infoCommand(cl);
+    if (cl.command == "run") return runCommand(cl, session);
+    if (cl.command == "accel") return accelCommand(cl, session);
+    if (cl.command == "info") return infoCommand(cl, session);
     if (cl.command == "plot") return plotCommand(cl);
     throw UsageError{"unknown command '" + cl.command + "'"};
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "catena: %s\n%s", e.message.c_str(), kUsage);
+    if (printer) std::fprintf(stderr, "catena: %s\n%s", e.message.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "catena: %s\n", e.what());
+    // every rank sees the same deck and model errors; one of them says so
+    if (printer) std::fprintf(stderr, "catena: %s\n", e.what());
     return 1;
   }
 }

@@ -5,6 +5,7 @@ add_library(catena_dynamics
   src/Dynamics_SubchainData.cpp
   src/Dynamics_Recursive.cpp
   src/Dynamics_MassMatrix.cpp
+  src/Dynamics_Hybrid.cpp
   src/Dynamics_Integrator.cpp)
 target_include_directories(catena_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(catena_dynamics PUBLIC catena_model Boost::boost)
@@ -13,6 +14,7 @@ if(CATENA_BUILD_TESTS)
   add_executable(dynamics_test
     test/Dynamics_Recursive_test.cpp
     test/Dynamics_MassMatrix_test.cpp
+    test/Dynamics_Hybrid_test.cpp
     test/Dynamics_Integrator_test.cpp)
   target_link_libraries(dynamics_test PRIVATE catena_dynamics catena_test_support GTest::gtest_main)
   gtest_discover_tests(dynamics_test PROPERTIES LABELS unit)

@@ -59,9 +59,9 @@ model::Model randomTree(const RandomTreeOptions& o)
     j.child = k;
     // mostly a chain, with branches and now and then a second root on ground
     const double draw = u01(rng);
-    if (k == 0 || draw < 0.05)
+    if (k == 0 || draw < o.newRoot)
       j.parent = -1;
-    else if (draw < o.branching)
+    else if (draw < o.newRoot + o.branching)
       j.parent = static_cast<int>(u01(rng) * k);
     else
       j.parent = k - 1;

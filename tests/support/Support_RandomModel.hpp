@@ -14,6 +14,8 @@ struct RandomTreeOptions {
   std::vector<model::JointType> types;
   /// Probability that a body hangs off a random earlier body instead of the previous one.
   double branching = 0.4;
+  /// Probability that a body starts a new tree on ground.
+  double newRoot = 0.05;
   bool gravity = true;
   /// Add joint springs/dampers, a body load and point-to-point elements.
   bool loads = true;

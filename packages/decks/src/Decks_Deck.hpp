@@ -3,13 +3,32 @@
 /// An input deck: a Teuchos ParameterList XML file (format in
 /// docs/input-decks.md) read, validated and turned into a Model, an initial
 /// state and run options. Teuchos stays behind this header.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "Dynamics_Integrator.hpp"
+#include "Model_CutSet.hpp"
 #include "Model_Model.hpp"
 
+namespace Teuchos {
+class ParameterList;
+}
+
 namespace catena::decks {
+
+/// How the deck cuts the system ("Cut Joints").
+struct CutOptions {
+  enum class Method { None, All, List, Balanced };
+  Method method = Method::None;
+  std::vector<int> joints;  ///< model joint indices (List)
+  int subchains = 0;        ///< Balanced: subchains wanted, 0 = one per MPI rank
+  double handleCost = 0.4;  ///< Balanced: extra work per body of a subchain with distal cuts
+  bool reverseCuthillMcKee = true;
+
+  /// The cut set for this model; `ranks` stands in for Subchains = 0.
+  model::CutSet cutSet(const model::Model& m, int ranks) const;
+};
 
 struct OutputOptions {
   std::string file;            ///< results file; default: the deck's name with .h5
@@ -28,6 +47,10 @@ struct Deck {
   dynamics::IntegratorOptions integration;
   double finalTime = 1.0;
   OutputOptions output;
+  CutOptions cuts;
+  /// "Linear Solver" and "Preconditioner", validated for Catena's own keys;
+  /// the rest goes to Belos and Ifpack2 unchanged.
+  std::shared_ptr<const Teuchos::ParameterList> linearSolver, preconditioner;
 };
 
 /// Reads and checks a deck file; throws DeckError with "<file>: <path>: <what>".

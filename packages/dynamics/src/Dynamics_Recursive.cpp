@@ -10,20 +10,35 @@ using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
 using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
-// Joint kinematics, with the common revolute case spelled out: it is the
-// chain of the paper's examples and costs one sincos.
-inline void jointKinematics(model::JointType type, const double* q, const double* v,
-                            model::JointKinematics& jk)
+// sin and cos of one angle, within 2 ulp of std::sin and std::cos: the
+// library pair costs about 18 ns, a sixth of a revolute body's whole step.
+// x = n pi/2 + y with |y| <= pi/4 (pi/2 in three parts of 33 bits, so n pi/2
+// is exact for |n| < 2^20), then Taylor series to y^17 and y^18, whose
+// truncation error on |y| <= pi/4 is below 1e-18.
+inline void sinCos(double x, double& s, double& c)
 {
-  if (type == model::JointType::Revolute) {
-    const double c = std::cos(q[0]), s = std::sin(q[0]);
-    jk.R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-    jk.p.setZero();
-    jk.G.col(0) << 0.0, 0.0, 1.0, 0.0, 0.0, 0.0;
-    jk.c.setZero();
+  if (!(std::abs(x) < 1.0e5)) {  // large or not finite: the library's reduction
+    s = std::sin(x);
+    c = std::cos(x);
     return;
   }
-  model::evaluateJoint(type, q, v, jk);
+  const double n = std::nearbyint(x * 0.63661977236758134308);  // x / (pi/2)
+  const double y = ((x - n * 1.57079632673412561417e+00) - n * 6.07710050630396597660e-11) -
+                   n * 2.02226624871116645580e-21;
+  const double z = y * y;
+  const double ps =
+      -1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 + z * (-1.0 / 39916800 +
+      z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 + z * (1.0 / 355687428096000)))))));
+  const double pc =
+      1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 + z * (1.0 / 479001600 +
+      z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)))))));
+  const double sy = y + y * z * ps, cy = 1.0 - 0.5 * z + z * z * pc;
+  switch (static_cast<long>(n) & 3) {
+    case 0: s = sy; c = cy; break;
+    case 1: s = cy; c = -sy; break;
+    case 2: s = -sy; c = -cy; break;
+    default: s = -cy; c = sy; break;
+  }
 }
 
 }  // namespace
@@ -35,10 +50,12 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
   for (int j = 0; j < d.nbody; ++j) {
     const int k = d.body[j];
     const int p = m.parent(k);
-    const model::Joint& joint = m.joint(k);
-    const int nu = d.vNum[j];
+    // a floating base (the child of a cut joint) sweeps with its own 6 speeds;
+    // its joint's nu speeds give the cut joint's P and kappa (eqs. 31-33)
+    const bool floating = j == 0 && d.floatingBase;
+    const int nu = floating ? d.nuCut : d.vNum[j], a = d.vAdr[j];
+    const double* qk = q + m.qAdr(k);
     const double* vk = v + m.vAdr(k);
-    jointKinematics(joint.type, q + m.qAdr(k), vk, jk);
 
     // parent state: ground is at rest at the origin
     Mat3 Rp = Mat3::Identity();
@@ -53,28 +70,48 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
       if (d.parent[j] >= 0) Atp = d.At[d.parent[j]];
     }
 
-    // poses: parent joint frame Jp, then child joint frame Jc, then mass center
+    // pose of the parent joint frame Jp, then of the child joint frame Jc, and
+    // the joint's relative twist at the Jc origin: P's columns (eq. 9) before
+    // the shift to the mass center, their sum times qdot, and the qdd-free rate
     const model::Pose& tree = m.treePose(k);
     const Mat3 RpJ = Rp * tree.R;
     const Vec3 opJ = op + Rp * tree.p;
-    kin.R[k].noalias() = RpJ * jk.R;
-    kin.o[k] = opJ + RpJ * jk.p;
-    kin.com[k] = kin.o[k] + kin.R[k] * m.comInJointFrame(k);
-    const Vec3 dk = kin.com[k] - kin.o[k];  // Jc origin to mass center
-    const Vec3 r = kin.com[k] - cp;         // parent mass center to mass center, eq. (6)
-    d.S[j] = Shift(r);
-
-    // partial velocities at the mass center (eq. 9) and the relative twist
-    Vec3 wrel = Vec3::Zero(), prel = Vec3::Zero();
-    for (int i = 0; i < nu; ++i) {
-      Vec6& Pi = d.P[d.vAdr[j] + i];
-      const Vec3 ang = RpJ * jk.G.block<3, 1>(0, i);
-      const Vec3 lin = RpJ * jk.G.block<3, 1>(3, i);
-      Pi.head<3>() = ang;
-      Pi.tail<3>() = lin + ang.cross(dk);
-      wrel += ang * vk[i];
-      prel += lin * vk[i];
+    Mat3& R = kin.R[k];
+    Vec3 wrel, prel, cang, clin;
+    if (d.joint[j] == model::JointType::Revolute) {
+      // about the z axis that Jp and Jc share (column 2 of RpJ): one sincos, no offset
+      double s, c;
+      sinCos(qk[0], s, c);
+      R.col(0) = c * RpJ.col(0) + s * RpJ.col(1);
+      R.col(1) = c * RpJ.col(1) - s * RpJ.col(0);
+      R.col(2) = RpJ.col(2);
+      kin.o[k] = opJ;
+      d.P[a] << RpJ.col(2), Vec3::Zero();
+      wrel = RpJ.col(2) * vk[0];
+      prel.setZero();
+      cang.setZero();
+      clin.setZero();
+    } else {
+      model::evaluateJoint(d.joint[j], qk, vk, jk);
+      R.noalias() = RpJ * jk.R;
+      kin.o[k] = opJ + RpJ * jk.p;
+      wrel.setZero();
+      prel.setZero();
+      for (int i = 0; i < nu; ++i) {
+        Vec6& Pi = d.P[a + i];
+        Pi.head<3>().noalias() = RpJ * jk.G.block<3, 1>(0, i);
+        Pi.tail<3>().noalias() = RpJ * jk.G.block<3, 1>(3, i);
+        wrel += Pi.head<3>() * vk[i];
+        prel += Pi.tail<3>() * vk[i];
+      }
+      cang.noalias() = RpJ * jk.c.head<3>();
+      clin.noalias() = RpJ * jk.c.tail<3>();
     }
+    const Vec3 dk = R * m.comInJointFrame(k);  // Jc origin to mass center
+    kin.com[k] = kin.o[k] + dk;
+    const Vec3 r = kin.com[k] - cp;  // parent mass center to mass center, eq. (6)
+    d.S[j] = Shift(r);
+    for (int i = 0; i < nu; ++i) d.P[a + i].tail<3>() += d.P[a + i].head<3>().cross(dk);
 
     // velocities: V = S^T V_parent + P qdot
     const Vec3 w = wp + wrel;
@@ -83,44 +120,50 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
 
     // A_t: the acceleration left when every qdd is zero (eqs. 4-5)
     const Vec3 rpo = kin.o[k] - cp;  // parent mass center to the Jc origin
-    const Vec3 alpha = Atp.head<3>() + wp.cross(wrel) + RpJ * jk.c.head<3>();
+    Vec3 alpha = Atp.head<3>() + wp.cross(wrel) + cang;
     const Vec3 ao = Atp.tail<3>() + Atp.head<3>().cross(rpo) + wp.cross(wp.cross(rpo)) +
-                    2.0 * wp.cross(prel) + RpJ * jk.c.tail<3>();
-    d.At[j].head<3>() = alpha;
-    d.At[j].tail<3>() = ao + alpha.cross(dk) + w.cross(w.cross(dk));
+                    2.0 * wp.cross(prel) + clin;
+    Vec3 acom = ao + alpha.cross(dk) + w.cross(w.cross(dk));
+    if (floating) {
+      d.kappa << alpha, acom;
+      for (int i = 0; i < nu; ++i) d.Pcut.col(i) = d.P[a + i];
+      for (int i = 0; i < 6; ++i) d.P[a + i] = Vec6::Unit(i);
+      alpha.setZero();
+      acom.setZero();
+    }
+    d.At[j] << alpha, acom;
+
+    // the body's own inertia about its mass center and its inertia force
+    // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
+    // loads R of eq. (10) and the outboard bodies are added tip to base
+    const double mass = m.body(k).mass;
+    const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
+    Mat6& I = d.Ihat[j];
+    I.topLeftCorner<3, 3>() = Ic;
+    I.topRightCorner<3, 3>().setZero();
+    I.bottomLeftCorner<3, 3>().setZero();
+    I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
+    d.Fhat[j] << -(Ic * alpha + w.cross(Ic * w)), -mass * acom;
   }
 }
 
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
                             const BodyKinematics& kin, SubchainData& d)
 {
-  // F = R - I A_t - gyroscopic moment (eq. 10); I-hat, F-hat start from the
-  // body's own inertia and force (eqs. 18-19)
-  for (int j = 0; j < d.nbody; ++j) {
-    const int k = d.body[j];
-    const double mass = m.body(k).mass;
-    const Mat3 Ic = kin.R[k] * m.inertiaInJointFrame(k) * kin.R[k].transpose();
-    const Vec3 w = kin.V[k].head<3>();
-    Vec6& F = d.Fhat[j];
-    F.head<3>() = loads.R[k].head<3>() - Ic * d.At[j].head<3>() - w.cross(Ic * w);
-    F.tail<3>() = loads.R[k].tail<3>() - mass * d.At[j].tail<3>();
-    Mat6& I = d.Ihat[j];
-    I.setZero();
-    I.topLeftCorner<3, 3>() = Ic;
-    I.bottomRightCorner<3, 3>().diagonal().setConstant(mass);
-  }
-
   for (int j = d.nbody - 1; j >= 0; --j) {
     const int k = d.body[j];
     const int nu = d.vNum[j], a = d.vAdr[j];
     const int jp = d.parent[j];
     const Mat6& I = d.Ihat[j];
-    const Vec6& F = d.Fhat[j];
-    const double* tau = loads.tau.data() + m.vAdr(k);
+    Vec6& F = d.Fhat[j];
+    F += loads.R[k];  // completes F of eq. (10) (eq. 19)
+    // a floating base has no joint forces of its own: the cut joint's act as loads
+    static const double kNoForces[6] = {0, 0, 0, 0, 0, 0};
+    const double* tau = (j == 0 && d.floatingBase) ? kNoForces : loads.tau.data() + m.vAdr(k);
 
     Mat6 Ia;  // what body j passes to its parent: T^{ik} I-hat (S^{ik})^T before the shift
     Vec6 Fa;
-    if (m.isPrescribed(k)) {
+    if (d.specified[j]) {
       // a specified joint transmits everything; its known qdd loads the parent
       Ia = I;
       Fa = F;
@@ -137,9 +180,13 @@ void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
       d.Dinv[d.dAdr[j]] = Dinv;
       d.u[a] = tau[0] + P.dot(F);
       if (jp < 0) continue;
-      // T = S (U - I-hat P P^T / M_kk) (eq. 22) applied to I-hat and F-hat
-      Ia.noalias() = I - (Dinv * U) * U.transpose();
-      Fa.noalias() = F - (Dinv * d.u[a]) * U;
+      // T = S (U - I-hat P P^T / M_kk) (eq. 22) applied to I-hat and F-hat:
+      // the parent gets S I-hat S^T - (S U)(S U)^T / M_kk and S (F-hat - U u / M_kk)
+      const Shift& S = d.S[j];
+      const Vec6 SU = S.shiftForce(U);
+      S.addShiftedInertia(I, d.Ihat[jp], SU, Dinv);
+      d.Fhat[jp] += S.shiftForce(F) - (Dinv * d.u[a]) * SU;
+      continue;
     } else if (nu > 1) {
       Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
       Eigen::Map<Mat6x> U(d.U[a].data(), 6, nu);
@@ -160,7 +207,7 @@ void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
     }
     if (jp < 0) continue;
     // accumulate into the parent (eqs. 14-15)
-    d.Ihat[jp] += d.S[j].shiftInertia(Ia);
+    d.S[j].addShiftedInertia(Ia, d.Ihat[jp]);
     d.Fhat[jp] += d.S[j].shiftForce(Fa);
   }
 }
@@ -171,28 +218,43 @@ void solveBaseToTip(const Model& m, double t, SubchainData& d)
     const int k = d.body[j];
     const int nu = d.vNum[j], a = d.vAdr[j];
     const int jp = d.parent[j];
-    // S^T eta-bar of the parent: the explicit-qdd acceleration carried in (eq. 25)
-    const Vec6 Ain = jp >= 0 ? d.S[j].shiftMotion(d.Abar[jp]) : Vec6::Zero();
+    // eta-bar of the parent, and S^T of it: the explicit-qdd acceleration carried in (eq. 25)
+    Vec3 alphap = Vec3::Zero(), ap = Vec3::Zero();
+    if (jp >= 0) {
+      alphap = d.Abar[jp].head<3>();
+      ap = d.Abar[jp].tail<3>();
+    }
+    const Vec3& r = d.S[j].r();
+    Vec3 alpha = alphap, acc = ap + alphap.cross(r);
+    if (nu == 1 && !d.specified[j]) {
+      // eta = (P^T / M_kk) [F-hat - I-hat S^T eta-bar] (eq. 24), as (u - (S U)^T eta-bar_parent) / M_kk:
+      // S U does not wait for the parent, whose eta-bar then enters through one dot product
+      const Vec3 Ua = d.U[a].head<3>(), Ul = d.U[a].tail<3>();
+      const Vec3 SUa = Ua + r.cross(Ul);
+      const double eta = d.Dinv[d.dAdr[j]] * (d.u[a] - SUa.dot(alphap) - Ul.dot(ap));
+      d.eta[a] = eta;
+      d.drive[a] = 0.0;
+      alpha += d.P[a].head<3>() * eta;
+      acc += d.P[a].tail<3>() * eta;
+      d.Abar[j] << alpha, acc;
+      continue;
+    }
     Vec6& Abar = d.Abar[j];
-    Abar = Ain;
-    if (m.isPrescribed(k)) {
+    Abar << alpha, acc;
+    if (d.specified[j]) {
       // driving force: P^T (I-hat A-bar - F-hat) - tau = U^T A-bar - u
       for (int i = 0; i < nu; ++i) {
         d.eta[a + i] = m.prescribed()[k].coordinate[i].acceleration(t);
         Abar += d.P[a + i] * d.eta[a + i];
       }
       for (int i = 0; i < nu; ++i) d.drive[a + i] = d.U[a + i].dot(Abar) - d.u[a + i];
-    } else if (nu == 1) {
-      // eta = (P^T / M_kk) [F-hat - I-hat S^T eta-bar] (eq. 24)
-      d.eta[a] = d.Dinv[d.dAdr[j]] * (d.u[a] - d.U[a].dot(Ain));
-      Abar += d.P[a] * d.eta[a];
-      d.drive[a] = 0.0;
     } else if (nu > 1) {
       Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
       Eigen::Map<const Mat6x> U(d.U[a].data(), 6, nu);
       Eigen::Map<const MatX> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
       Eigen::Map<const VecX> u(d.u.data() + a, nu);
       Eigen::Map<VecX> eta(d.eta.data() + a, nu);
+      const Vec6 Ain = Abar;
       eta.noalias() = Dinv * (u - U.transpose() * Ain);
       Abar.noalias() += P * eta;
       for (int i = 0; i < nu; ++i) d.drive[a + i] = 0.0;

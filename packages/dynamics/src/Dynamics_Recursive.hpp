@@ -4,7 +4,8 @@
 /// 3-26) over one subchain, and the evaluator that runs it over a model.
 ///
 /// Three sweeps per evaluation:
-///   computeKinematicsBaseToTip  poses, S (eq. 6), P (eq. 9), velocities, A_t (eq. 4)
+///   computeKinematicsBaseToTip  poses, S (eq. 6), P (eq. 9), velocities, A_t (eq. 4),
+///                               each body's own I-hat and inertia force (eqs. 10, 18-19)
 ///   triangularizeTipToBase      F (eq. 10), I-hat, F-hat, T (eqs. 14-22)
 ///   solveBaseToTip              eta, eta-bar (eqs. 23-26): qdd
 #include <vector>
@@ -15,15 +16,18 @@
 namespace catena::dynamics {
 
 /// Positions, velocities, partial velocities and the qdd-free accelerations
-/// A_t of the subchain's bodies, base to tip.
+/// A_t of the subchain's bodies, base to tip. Also starts I-hat with each
+/// body's own central inertia and F-hat with its inertia force -I A_t - w x I w
+/// (the applied loads come in triangularizeTipToBase).
 /// \param[in,out] kin world kinematics, model-indexed: parents outside the
 ///   subchain are read from it, the subchain's bodies are written to it.
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
                                 SubchainData& d, BodyKinematics& kin);
 
-/// Forms F (eq. 10) from the applied loads, then the composite inertia and
+/// Adds the applied loads to F (eq. 10), then forms the composite inertia and
 /// force of every body and the triangularization of eq. (22), tip to base.
-/// \pre computeKinematicsBaseToTip() for this state.
+/// \pre computeKinematicsBaseToTip() for this state, and no
+///   triangularizeTipToBase() since (it accumulates into I-hat and F-hat).
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
                             const BodyKinematics& kin, SubchainData& d);
 

@@ -6,10 +6,13 @@ SubchainData::SubchainData(const Model& m, const Subchain& sc)
 {
   nbody = static_cast<int>(sc.bodies.size());
   body = sc.bodies;
+  floatingBase = sc.baseCut >= 0;
   parent.assign(nbody, -1);
   vAdr.resize(nbody);
   vNum.resize(nbody);
   dAdr.resize(nbody);
+  joint.resize(nbody);
+  specified.resize(nbody);
   std::vector<int> local(m.nbody(), -1);
   int nd = 0;
   for (int j = 0; j < nbody; ++j) {
@@ -18,7 +21,9 @@ SubchainData::SubchainData(const Model& m, const Subchain& sc)
     const int p = m.parent(k);
     parent[j] = p >= 0 ? local[p] : -1;
     vAdr[j] = nv;
-    vNum[j] = m.vNum(k);
+    vNum[j] = (j == 0 && floatingBase) ? 6 : m.vNum(k);
+    joint[j] = m.joint(k).type;
+    specified[j] = m.isPrescribed(k);
     dAdr[j] = nd;
     nv += vNum[j];
     nd += vNum[j] * vNum[j];
@@ -34,6 +39,9 @@ SubchainData::SubchainData(const Model& m, const Subchain& sc)
   eta.resize(nv);
   drive.resize(nv);
   Dinv.resize(nd);
+  nuCut = floatingBase ? m.vNum(body[0]) : 0;
+  Pcut.setZero();
+  kappa.setZero();
 }
 
 }  // namespace catena::dynamics

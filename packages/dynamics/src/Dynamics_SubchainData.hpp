@@ -24,11 +24,16 @@ struct SubchainData {
   SubchainData(const Model& m, const Subchain& sc);
 
   int nbody = 0;                ///< bodies in the subchain
+  /// The base is the child of a cut joint: it floats, with the 6 speeds of
+  /// its absolute [angular; mass-center] acceleration (P = U, eq. 31)
+  bool floatingBase = false;
   int nv = 0;                   ///< generalized speeds of their inboard joints
   std::vector<int> body;        ///< model index of local body j                    (nbody)
   std::vector<int> parent;      ///< local index of the parent, -1 outside          (nbody)
   std::vector<int> vAdr, vNum;  ///< local speed slice of joint j                    (nbody)
   std::vector<int> dAdr;        ///< first entry of joint j's M_kk^-1 in Dinv       (nbody)
+  std::vector<model::JointType> joint;  ///< type of joint j                         (nbody)
+  std::vector<char> specified;  ///< 1 where joint j has specified motion            (nbody)
 
   std::vector<Shift> S;     ///< S^{ik}: parent mass center to body mass center, eq. (6)   (nbody)
   std::vector<Vec6> P;      ///< P^{ik}: partial velocities at the mass center, eq. (9)     (nv)
@@ -41,6 +46,11 @@ struct SubchainData {
   std::vector<Vec6> Abar;   ///< eta-bar^{ik}: the part of A^{ik} explicit in qdd, eq. (25)  (nbody)
   std::vector<double> eta;  ///< eta^{ik}: qdd without cut-joint loads, eq. (24)           (nv)
   std::vector<double> drive;  ///< driving generalized force of specified joints           (nv)
+
+  // the cut joint above a floating base (eqs. 31-33)
+  int nuCut = 0;  ///< its degrees of freedom
+  Mat6 Pcut;      ///< its partial velocities at the base's mass center, world (6 x nuCut)
+  Vec6 kappa;     ///< the base's acceleration relative to the parent with qdd = 0: A_t of the cut joint
 };
 
 }  // namespace catena::dynamics

@@ -38,10 +38,13 @@ struct Joint {
   Pose inChild;        ///< the child joint frame Jc in the child body frame
 };
 
-/// One subchain: a connected set of bodies swept by one O(n) recursion.
-/// Without cuts the whole tree is one subchain.
+/// One subchain: a connected set of bodies swept by one O(n) recursion
+/// (built by CutSet, Model_CutSet.hpp). Without cuts the whole tree is one
+/// subchain.
 struct Subchain {
-  std::vector<int> bodies;  ///< model body indices, parents before children
+  std::vector<int> bodies;      ///< model body indices, parents first
+  int baseCut = -1;             ///< cut joint whose child is the base (floating base); -1: grounded
+  std::vector<int> distalCuts;  ///< cut joints whose parent body lies in this subchain
 };
 
 class ModelBuilder;

@@ -39,18 +39,38 @@ public:
   /// (or projected composite inertia) about the proximal point, as in eq. (14).
   Mat6 shiftInertia(const Mat6& M) const
   {
-    // with M = [A B; B^T C] and X = skew(r): S M S^T =
-    // [A + X B^T + B X^T + X C X^T,  B + X C;  (B + X C)^T,  C]
-    const Mat3 X = skew(r_);
-    const Mat3 XC = X * M.bottomRightCorner<3, 3>();
-    const Mat3 BB = M.topRightCorner<3, 3>() + XC;
-    Mat6 y;
-    y.topLeftCorner<3, 3>() = M.topLeftCorner<3, 3>() + X * M.bottomLeftCorner<3, 3>() -
-                              BB * X;
-    y.topRightCorner<3, 3>() = BB;
-    y.bottomLeftCorner<3, 3>() = BB.transpose();
-    y.bottomRightCorner<3, 3>() = M.bottomRightCorner<3, 3>();
+    Mat6 y = Mat6::Zero();
+    addShiftedInertia(M, y);
     return y;
+  }
+
+  /// out += S M S^T for a symmetric M: shiftInertia() accumulated in place.
+  void addShiftedInertia(const Mat6& M, Mat6& out) const { addShiftedInertia(M, out, Vec6::Zero(), 0.0); }
+
+  /// out += S M S^T - s u u^T for a symmetric M, u being already about the
+  /// proximal point: a shifted inertia with a rank-one downdate (eq. 22).
+  /// Updates out a whole column at a time (so that reading it back as columns,
+  /// as the next step of a recursion does, need not wait for partial stores)
+  /// and uses r x through its 6 nonzeros.
+  void addShiftedInertia(const Mat6& M, Mat6& out, const Vec6& u, double s) const
+  {
+    // S M S^T = S K with K = M S^T: K's columns 0-2 are M's plus r x-weighted
+    // columns 3-5 (K = M on 3-5); S then adds X times the lower half of each
+    // column to its upper half, X y being y0 X0 + y1 X1 + y2 X2 with X0, X1,
+    // X2 the columns of X (padded with zeros to 6)
+    const double x = r_.x(), y = r_.y(), z = r_.z();
+    Vec6 X0, X1, X2;
+    X0 << 0.0, z, -y, 0.0, 0.0, 0.0;
+    X1 << -z, 0.0, x, 0.0, 0.0, 0.0;
+    X2 << y, -x, 0.0, 0.0, 0.0, 0.0;
+    const Vec6 su = s * u;
+    Vec6 K[6];
+    K[0] = M.col(0) - z * M.col(4) + y * M.col(5);
+    K[1] = M.col(1) + z * M.col(3) - x * M.col(5);
+    K[2] = M.col(2) - y * M.col(3) + x * M.col(4);
+    for (int c = 3; c < 6; ++c) K[c] = M.col(c);
+    for (int c = 0; c < 6; ++c)
+      out.col(c) += K[c] + K[c][3] * X0 + K[c][4] * X1 + K[c][5] * X2 - u[c] * su;
   }
 
   /// S^{ij} = S^{ik} S^{kj}: shifts compose by adding their offsets.

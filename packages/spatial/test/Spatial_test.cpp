@@ -29,6 +29,13 @@ TEST(Shift, MatchesEquationSix)
   Mat6 M = Mat6::Random();
   M = (M * M.transpose()).eval();
   EXPECT_LT((S.shiftInertia(M) - S.matrix() * M * S.matrix().transpose()).norm(), 1e-13);
+  // the in-place form adds the same congruence and keeps the sum symmetric
+  const Mat6 R0 = Mat6::Random();
+  const Mat6 N0 = R0 + R0.transpose();
+  Mat6 N = N0;
+  S.addShiftedInertia(M, N);
+  EXPECT_LT((N - N0 - S.matrix() * M * S.matrix().transpose()).norm(), 1e-13);
+  EXPECT_LT((N - N.transpose()).norm(), 1e-14);
 }
 
 TEST(Shift, PreservesPowerAndComposes)

@@ -1,0 +1,68 @@
+#include "CutJoint_Parallel.hpp"
+
+#include <Teuchos_CommHelpers.hpp>
+#include <Tpetra_Core.hpp>
+
+namespace catena::cutjoint {
+
+struct ParallelSession::Impl {
+  Tpetra::ScopeGuard guard;
+  Teuchos::RCP<const Teuchos::Comm<int>> comm;
+  Impl(int* argc, char*** argv) : guard(argc, argv), comm(Tpetra::getDefaultComm()) {}
+};
+
+ParallelSession::ParallelSession(int* argc, char*** argv) : impl_(std::make_unique<Impl>(argc, argv)) {}
+ParallelSession::~ParallelSession() = default;
+int ParallelSession::rank() const { return impl_->comm->getRank(); }
+int ParallelSession::size() const { return impl_->comm->getSize(); }
+
+void ParallelSession::sum(std::vector<double>& x) const
+{
+  if (size() == 1) return;
+  const std::vector<double> in = x;
+  Teuchos::reduceAll(*impl_->comm, Teuchos::REDUCE_SUM, static_cast<int>(x.size()), in.data(), x.data());
+}
+
+std::string ParallelSession::broadcast(const std::string& s) const
+{
+  int n = static_cast<int>(s.size());
+  Teuchos::broadcast(*impl_->comm, 0, &n);
+  std::string out = s;
+  out.resize(n);
+  if (n > 0) Teuchos::broadcast(*impl_->comm, 0, n, &out[0]);
+  return out;
+}
+
+int ParallelSession::max(int value) const
+{
+  int out = value;
+  Teuchos::reduceAll(*impl_->comm, Teuchos::REDUCE_MAX, value, Teuchos::outArg(out));
+  return out;
+}
+
+dynamics::HybridDynamics::ProcessSum ParallelSession::summer() const
+{
+  if (size() == 1) return {};
+  return [this](std::vector<double>& x) { sum(x); };
+}
+
+Distribution distribute(const model::CutSet& cuts, int ranks, int rank)
+{
+  const int ns = static_cast<int>(cuts.subchains().size());
+  Distribution d;
+  d.ownerOfSubchain.resize(ns);
+  // contiguous runs of subchains, cut where the running body count passes r/P of the total
+  long total = 0;
+  for (const auto& s : cuts.subchains()) total += static_cast<long>(s.bodies.size());
+  long running = 0;
+  for (int s = 0; s < ns; ++s) {
+    const long mid = running + static_cast<long>(cuts.subchains()[s].bodies.size()) / 2;
+    d.ownerOfSubchain[s] = ns <= ranks ? s : std::min(ranks - 1, static_cast<int>(mid * ranks / std::max(1L, total)));
+    running += static_cast<long>(cuts.subchains()[s].bodies.size());
+    if (d.ownerOfSubchain[s] == rank) d.owned.push_back(s);
+  }
+  for (const auto& c : cuts.cuts()) d.ownerOfCut.push_back(d.ownerOfSubchain[c.distal]);
+  return d;
+}
+
+}  // namespace catena::cutjoint

@@ -1,0 +1,68 @@
+#pragma once
+/// \file CutJoint_Solver.hpp
+/// Gamma F_c = Psi (eq. 35) on Trilinos: Gamma and Psi in a Tpetra CrsMatrix
+/// and Vector whose rows are distributed with the cut joints' owners, each
+/// process summing in what its subchains contribute; solved by a Belos
+/// iterative solver with an Ifpack2 preconditioner (warm-started by a hold
+/// of earlier solutions), or directly by Amesos2.
+///
+/// Lifecycle (Ifpack2's): the constructor takes the parameters; the first
+/// solve() builds the row maps, graphs and solver objects from the pattern of
+/// the contributions (initialize); every solve refills the values (compute)
+/// and solves. Trilinos types stay behind this header.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "Dynamics_Hybrid.hpp"
+
+namespace Teuchos {
+class ParameterList;
+}
+
+namespace catena::cutjoint {
+
+/// How the last solve went, and totals since construction.
+struct SolveStats {
+  int iterations = 0;         ///< of the last solve (0 for direct solves)
+  double residual = 0.0;      ///< relative residual |Psi - Gamma F_c| / |Psi| of the last solve
+  double condition = -1.0;    ///< Belos' condition estimate of the last solve (CG with "Estimate Condition Number"), -1 if none
+  long long solves = 0;
+  long long totalIterations = 0;
+  double maxResidual = 0.0;
+};
+
+class TrilinosCutSolver : public dynamics::CutSystemSolver {
+public:
+  /// \param cutOwner   rank that owns each cut's rows (the owner of its distal subchain)
+  /// \param linearSolver the deck's "Linear Solver" list: "Solver Type" ("Direct",
+  ///   "Dense", or a Belos solver name such as "Pseudo Block CG", "GMRES",
+  ///   "MINRES", "TFQMR", "BiCGStab"), "Hold Order", "Direct Solver" ("Sparse
+  ///   LDLT": Gamma summed on every rank and factored there, exact on any
+  ///   number of ranks; or an Amesos2 name such as "KLU2", one rank only);
+  ///   everything else goes to Belos unchanged.
+  /// \param preconditioner the deck's "Preconditioner" list: "Type" (an Ifpack2
+  ///   name: "RELAXATION", "BLOCK_RELAXATION", "ILUT", "RILUK", "CHEBYSHEV",
+  ///   "SCHWARZ", or "NONE"); everything else goes to Ifpack2 unchanged.
+  ///   BLOCK_RELAXATION gets one block per cut joint unless a partition is given.
+  TrilinosCutSolver(const model::CutSet& cuts, std::vector<int> cutOwner,
+                    const Teuchos::ParameterList& linearSolver,
+                    const Teuchos::ParameterList& preconditioner);
+  ~TrilinosCutSolver() override;
+
+  void solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
+             bool discontinuity, std::vector<double>& lambda) override;
+
+  const SolveStats& stats() const;
+  /// "Pseudo Block CG + RELAXATION", "Direct (KLU2)", ...
+  std::string description() const;
+
+  /// The defaults of Catena's own keys in "Linear Solver" (for decks and docs).
+  static void setDefaults(Teuchos::ParameterList& linearSolver, Teuchos::ParameterList& preconditioner);
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace catena::cutjoint

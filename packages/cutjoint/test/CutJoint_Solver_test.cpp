@@ -1,0 +1,156 @@
+// The hybrid method with Gamma F_c = Psi solved on Tpetra by Belos/Ifpack2
+// and Amesos2, on however many ranks the test runs: qdd equals the uncut O(n)
+// recursion to the solver tolerance.
+#include <gtest/gtest.h>
+
+#include <Teuchos_ParameterList.hpp>
+#include <Tpetra_Core.hpp>
+
+#include "CutJoint_Solver.hpp"
+#include "Dynamics_Integrator.hpp"
+#include "Dynamics_Recursive.hpp"
+#include "Support_RandomModel.hpp"
+
+using namespace catena;
+using model::CutSet;
+using model::Model;
+
+namespace {
+
+struct Distributed {
+  std::vector<int> owned;     // subchains of this rank
+  std::vector<int> cutOwner;  // rank of each cut
+  dynamics::HybridDynamics::ProcessSum sum;
+};
+
+Distributed distribute(const CutSet& cuts)
+{
+  auto comm = Tpetra::getDefaultComm();
+  const int P = comm->getSize(), rank = comm->getRank();
+  const int ns = static_cast<int>(cuts.subchains().size());
+  Distributed d;
+  std::vector<int> ownerOf(ns);
+  for (int s = 0; s < ns; ++s) {
+    ownerOf[s] = static_cast<int>(static_cast<long>(s) * P / ns);
+    if (ownerOf[s] == rank) d.owned.push_back(s);
+  }
+  for (const auto& c : cuts.cuts()) d.cutOwner.push_back(ownerOf[c.distal]);
+  d.sum = [comm](std::vector<double>& x) {
+    std::vector<double> in = x;
+    Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, static_cast<int>(x.size()), in.data(), x.data());
+  };
+  return d;
+}
+
+struct SolverCase {
+  std::string solver, preconditioner, direct = "";
+};
+
+}  // namespace
+
+TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
+{
+  std::vector<SolverCase> cases = {
+      {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "BLOCK_RELAXATION"},
+      {"Block CG", "CHEBYSHEV"},         {"GMRES", "ILUT"},
+      {"MINRES", "NONE"},                {"TFQMR", "RILUK"},
+      {"BiCGStab", "RELAXATION"},        {"Pseudo Block CG", "SCHWARZ"},
+      {"Direct", "NONE"}};
+  if (Tpetra::getDefaultComm()->getSize() == 1) cases.push_back({"Direct", "NONE", "KLU2"});
+  for (int nbody : {12, 40}) {
+    test::RandomTreeOptions o;
+    o.nbody = nbody;
+    o.seed = 42 + nbody;
+    const Model m = test::randomTree(o);
+    std::vector<double> q, v;
+    test::randomState(m, 3, q, v);
+    dynamics::RecursiveDynamics rec(m);
+    std::vector<double> ref(m.nv()), qdd(m.nv());
+    rec.accelerations(0.1, q.data(), v.data(), ref.data());
+    for (const CutSet& cuts : std::vector<CutSet>{CutSet::balanced(m, 4), CutSet::all(m)}) {
+      const Distributed dist = distribute(cuts);
+      for (const SolverCase& sc : cases) {
+        Teuchos::ParameterList ls, pc;
+        ls.set("Solver Type", sc.solver);
+        ls.set("Convergence Tolerance", 1e-13);
+        ls.set("Maximum Iterations", 2000);
+        pc.set("Type", sc.preconditioner);
+        if (!sc.direct.empty()) ls.set("Direct Solver", sc.direct);
+        if (sc.preconditioner == "RELAXATION") pc.set("relaxation: type", std::string("Jacobi"));
+        cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.sum);
+        hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
+        // Gamma's condition number scales the error in F_c, and qdd's with it
+        EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8)
+            << solver.description() << ", " << cuts.cuts().size() << " cuts, " << nbody << " bodies";
+        // TFQMR stops on a quasi-residual bound, so its true residual sits a little above the tolerance
+        EXPECT_LT(solver.stats().residual, 1e-9) << solver.description();
+      }
+    }
+  }
+}
+
+// The hold of earlier solutions along a trajectory: a second-order hold needs
+// fewer CG iterations than a zero-order one on a smooth motion.
+TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
+{
+  test::RandomTreeOptions o;
+  o.nbody = 48;
+  o.types = {model::JointType::Revolute};
+  o.branching = 0.0;
+  o.loads = false;
+  o.seed = 3;
+  const Model m = test::randomTree(o);
+  const CutSet cuts = CutSet::all(m);
+  const Distributed dist = distribute(cuts);
+  std::vector<double> iterations;
+  for (int hold : {0, 1, 2}) {
+    Teuchos::ParameterList ls, pc;
+    ls.set("Solver Type", std::string("Pseudo Block CG"));
+    ls.set("Hold Order", hold);
+    ls.set("Convergence Tolerance", 1e-10);
+    pc.set("Type", std::string("RELAXATION"));
+    pc.set("relaxation: type", std::string("Jacobi"));
+    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.sum);
+    dynamics::IntegratorOptions io;
+    io.method = dynamics::IntegratorOptions::Method::RungeKutta4;
+    io.timeStep = 1e-3;
+    dynamics::Integrator integ(m, hyb, io);
+    std::vector<double> x(m.nq(), 0.3);
+    x.resize(m.nq() + m.nv(), 0.0);
+    double t = 0.0;
+    integ.advance(t, x, 0.01);  // fills the history
+    const long long before = solver.stats().totalIterations, solves = solver.stats().solves;
+    integ.advance(t, x, 0.05);
+    iterations.push_back(double(solver.stats().totalIterations - before) / (solver.stats().solves - solves));
+  }
+  EXPECT_LT(iterations[2], iterations[0]) << iterations[0] << " " << iterations[1] << " " << iterations[2];
+  EXPECT_LT(iterations[1], iterations[0]);
+}
+
+TEST(TrilinosCutSolver, UnknownSolverOrPreconditionerIsNamed)
+{
+  test::RandomTreeOptions o;
+  o.nbody = 5;
+  const Model m = test::randomTree(o);
+  const CutSet cuts = CutSet::all(m);
+  const Distributed dist = distribute(cuts);
+  std::vector<double> q, v, qdd(m.nv());
+  test::randomState(m, 1, q, v);
+  for (const auto& [solverName, precName, expected] :
+       {std::tuple<std::string, std::string, std::string>{"Conjugate Thing", "RELAXATION", "'Conjugate Thing'"},
+        {"GMRES", "MAGIC", "'MAGIC'"}}) {
+    Teuchos::ParameterList ls, pc;
+    ls.set("Solver Type", solverName);
+    pc.set("Type", precName);
+    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.sum);
+    try {
+      hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
+      ADD_FAILURE() << "no error for " << expected;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}

@@ -1,0 +1,334 @@
+#include "Dynamics_Hybrid.hpp"
+
+#include <numeric>
+
+#include <Eigen/Cholesky>
+
+#include "Dynamics_Recursive.hpp"
+#include "Spatial_Rotation.hpp"
+
+namespace catena::dynamics {
+
+using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+using MatX6 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+
+/// What one subchain forms at its handles.
+struct HybridDynamics::Handles {
+  std::vector<int> body;  ///< local body index of each handle                           (nh)
+  struct Touch {
+    int cut = -1;
+    int handle = -1;
+    bool base = false;  ///< the cut's child is this subchain's base (else its parent is in here)
+    Mat6 G;             ///< 6 x rows: load on the handle per unit load measure number
+  };
+  std::vector<Touch> touch;                ///< the cuts whose loads act on this subchain
+  std::vector<std::vector<int>> through;   ///< per local body: handles whose base path passes it
+  std::vector<Vec6> V;       ///< V^h_k = P_k^T W^h_k as one 6-vector per speed, [h * nv + speed]
+  std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
+  std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
+  std::vector<Vec6> f;       ///< handle loads of the solved F_c                           (nh)
+  int nh() const { return static_cast<int>(body.size()); }
+};
+
+HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
+                               std::vector<int> owned, ProcessSum sum)
+    : model_(m), cuts_(cuts), solver_(solver), owned_(std::move(owned)), sum_(std::move(sum)),
+      kin_(m.nbody()),
+      loads_(m.nbody(), m.nv()), cutKin_(cuts.cuts().size()), lambda_(cuts.rowCount(), 0.0),
+      drive_(m.nv(), 0.0)
+{
+  const int ns = static_cast<int>(cuts_.subchains().size());
+  if (owned_.empty()) {
+    owned_.resize(ns);
+    std::iota(owned_.begin(), owned_.end(), 0);
+  }
+  isOwned_.assign(ns, false);
+  for (int s : owned_) isOwned_.at(s) = true;
+  gather_.assign(2 * m.nv() + 12 * cuts_.cuts().size() + cuts_.rowCount(), 0.0);
+  for (int s = 0; s < ns; ++s) data_.emplace_back(m, cuts_.subchains()[s]);
+  handles_.resize(ns);
+  for (int s = 0; s < ns; ++s) {
+    const model::Subchain& sc = cuts_.subchains()[s];
+    const SubchainData& d = data_[s];
+    Handles& h = handles_[s];
+    std::vector<int> local(m.nbody(), -1);
+    for (int j = 0; j < d.nbody; ++j) local[d.body[j]] = j;
+    auto handleOf = [&](int j) {
+      for (int i = 0; i < h.nh(); ++i)
+        if (h.body[i] == j) return i;
+      h.body.push_back(j);
+      return h.nh() - 1;
+    };
+    if (sc.baseCut >= 0) h.touch.push_back({sc.baseCut, handleOf(0), true, Mat6::Zero()});
+    for (int c : sc.distalCuts)
+      h.touch.push_back({c, handleOf(local[cuts_.cuts()[c].parentBody]), false, Mat6::Zero()});
+    h.through.assign(d.nbody, {});
+    for (int i = 0; i < h.nh(); ++i)
+      for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
+    h.V.assign(h.nh() * d.nv, Vec6::Zero());
+    h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
+    h.A0.assign(h.nh(), Vec6::Zero());
+    h.f.assign(h.nh(), Vec6::Zero());
+  }
+}
+
+HybridDynamics::~HybridDynamics() = default;
+
+Vec6 HybridDynamics::cutLoad(int c) const
+{
+  const CutKinematics& ck = cutKin_[c];
+  const int adr = cuts_.cuts()[c].rowAdr;
+  Vec6 F = Vec6::Zero();
+  for (int r = 0; r < ck.rows; ++r) F += ck.chi.row(r).transpose() * lambda_[adr + r];
+  return F;
+}
+
+void HybridDynamics::formCutKinematics()
+{
+  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    const SubchainData& d = data_[cut.distal];
+    CutKinematics& ck = cutKin_[c];
+    ck.nu = d.nuCut;
+    ck.rows = cut.rows;
+    ck.P = d.Pcut;
+    ck.kappa = d.kappa;
+    // chi: orthonormal rows spanning the complement of P in world, mass-center terms (eq. 32)
+    ck.chi.setZero();
+    ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(Mat6x(d.Pcut.leftCols(ck.nu)));
+    const Vec3 cp = cut.parentBody >= 0 ? kin_.com[cut.parentBody] : Vec3::Zero();
+    ck.S = Shift(kin_.com[cut.joint] - cp);
+  }
+}
+
+void HybridDynamics::applyCutJointLoads()
+{
+  // a cut joint's own spring, damper and forces act as an equal and opposite
+  // pair of loads along its free directions: F = P (P^T P)^-1 tau on the child
+  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    const CutKinematics& ck = cutKin_[c];
+    if (ck.nu == 0 || !model_.jointLoads()[cut.joint].active()) continue;
+    const Mat6x P = ck.P.leftCols(ck.nu);
+    const Eigen::Map<const Eigen::VectorXd> tau(loads_.tau.data() + model_.vAdr(cut.joint), ck.nu);
+    const Vec6 F = P * (P.transpose() * P).ldlt().solve(tau);
+    loads_.R[cut.joint] += F;
+    if (cut.parentBody >= 0) loads_.R[cut.parentBody] -= ck.S.shiftForce(F);
+  }
+}
+
+void HybridDynamics::formHandles(double t, int s)
+{
+  const SubchainData& d = data_[s];
+  Handles& h = handles_[s];
+  const int nh = h.nh();
+  // V^h_k along each handle's path, and W^h carried from body to parent
+  for (int i = 0; i < nh; ++i) {
+    Mat6 W = Mat6::Identity();
+    for (int j = h.body[i]; j >= 0; j = d.parent[j]) {
+      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
+      for (int r = 0; r < nu; ++r) h.V[i * d.nv + a + r].noalias() = W.transpose() * d.P[a + r];
+      if (d.parent[j] < 0) break;
+      if (nu > 0 && !model_.isPrescribed(k)) {
+        // T = S (U - I-hat P M_kk^-1 P^T) (eq. 22) applied to W: W - U M_kk^-1 V, then shift
+        const Eigen::Map<const MatX6> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
+        for (int r = 0; r < nu; ++r) {
+          Vec6 DV = Vec6::Zero();
+          for (int r2 = 0; r2 < nu; ++r2) DV += Dinv(r, r2) * h.V[i * d.nv + a + r2];
+          W.noalias() -= d.U[a + r] * DV.transpose();
+        }
+      }
+      for (int col = 0; col < 6; ++col) W.col(col) = d.S[j].shiftForce(W.col(col));
+    }
+  }
+  // compliance and load-free accelerations at the handles
+  for (Mat6& L : h.Lambda) L.setZero();
+  for (int i = 0; i < nh; ++i) h.A0[i] = d.At[h.body[i]];
+  for (int j = 0; j < d.nbody; ++j) {
+    const auto& hs = h.through[j];
+    if (hs.empty()) continue;
+    const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
+    if (nu == 0) continue;
+    if (model_.isPrescribed(k)) {
+      for (int i : hs)
+        for (int r = 0; r < nu; ++r)
+          h.A0[i] += h.V[i * d.nv + a + r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+      continue;
+    }
+    const Eigen::Map<const MatX6> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
+    for (int i : hs) {
+      Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> Vi(6, nu);
+      for (int r = 0; r < nu; ++r) Vi.col(r) = h.V[i * d.nv + a + r];
+      const Mat6x ViD = Vi * Dinv;
+      h.A0[i].noalias() += ViD * Eigen::Map<const Eigen::VectorXd>(d.u.data() + a, nu);
+      for (int i2 : hs) {
+        if (i2 < i) continue;
+        Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> V2(6, nu);
+        for (int r = 0; r < nu; ++r) V2.col(r) = h.V[i2 * d.nv + a + r];
+        h.Lambda[i * nh + i2].noalias() += ViD * V2.transpose();
+      }
+    }
+  }
+  for (int i = 0; i < nh; ++i)
+    for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
+}
+
+void HybridDynamics::contribute(int s)
+{
+  Handles& h = handles_[s];
+  // G: load on the handle per unit lambda_c: chi^T on the child, -S chi^T on the parent
+  for (Handles::Touch& tc : h.touch) {
+    const CutKinematics& ck = cutKin_[tc.cut];
+    tc.G.setZero();
+    for (int r = 0; r < ck.rows; ++r) {
+      const Vec6 col = ck.chi.row(r).transpose();
+      tc.G.col(r) = tc.base ? col : Vec6(-ck.S.shiftForce(col));
+    }
+  }
+  const int nh = h.nh();
+  for (const Handles::Touch& a : h.touch) {
+    const int ra = cutKin_[a.cut].rows;
+    for (const Handles::Touch& b : h.touch) {
+      const int rb = cutKin_[b.cut].rows;
+      CutSystemValues::Block blk;
+      blk.rowCut = a.cut;
+      blk.colCut = b.cut;
+      blk.value.setZero();
+      blk.value.topLeftCorner(ra, rb) =
+          a.G.leftCols(ra).transpose() * h.Lambda[a.handle * nh + b.handle] * b.G.leftCols(rb);
+      values_.gamma.push_back(blk);
+    }
+    // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33)
+    CutSystemValues::Rhs rhs;
+    rhs.cut = a.cut;
+    rhs.value.setZero();
+    rhs.value.head(ra) = -a.G.leftCols(ra).transpose() * h.A0[a.handle];
+    if (a.base) rhs.value.head(ra) += cutKin_[a.cut].chi.topRows(ra) * cutKin_[a.cut].kappa;
+    values_.psi.push_back(rhs);
+  }
+}
+
+void HybridDynamics::backSubstitute(double t, int s)
+{
+  SubchainData& d = data_[s];
+  Handles& h = handles_[s];
+  for (Vec6& f : h.f) f.setZero();
+  for (const Handles::Touch& tc : h.touch) {
+    const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
+    h.f[tc.handle] += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
+  }
+  // zeta: the cut loads carried into each joint's equation (eqs. 27-30)
+  for (int j = 0; j < d.nbody; ++j)
+    for (int i : h.through[j])
+      for (int r = 0; r < d.vNum[j]; ++r) d.u[d.vAdr[j] + r] += h.V[i * d.nv + d.vAdr[j] + r].dot(h.f[i]);
+  solveBaseToTip(model_, t, d);
+}
+
+void HybridDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
+{
+  // kinematics of every subchain (their bases' motion comes from the proximal ones)
+  for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
+  formCutKinematics();
+  applyCutJointLoads();
+  values_.gamma.clear();
+  values_.psi.clear();
+  for (int s : owned_) {
+    triangularizeTipToBase(model_, t, loads_, kin_, data_[s]);
+    formHandles(t, s);
+    contribute(s);
+  }
+  if (!cuts_.cuts().empty()) {
+    // a tabulated joint force with a kink since the last solve breaks the warm start
+    bool jump = false;
+    for (const model::JointLoad& l : model_.jointLoads())
+      jump = jump || (solvedOnce_ && l.table.crossesBreakpoint(lastTime_, t));
+    solver_.solve(cuts_, values_, t, jump, lambda_);
+    lastTime_ = t;
+    solvedOnce_ = true;
+  }
+  for (int s : owned_) backSubstitute(t, s);
+
+  // qdd of every original joint: the subchains' own speeds, then the cut
+  // joints' from the accelerations on either side (eq. 31); what other
+  // processes computed arrives through the process sum
+  std::fill(gather_.begin(), gather_.end(), 0.0);
+  const int nv = model_.nv();
+  for (int s : owned_) {
+    const SubchainData& d = data_[s];
+    for (int j = 0; j < d.nbody; ++j) {
+      const int k = d.body[j];
+      if (j == 0 && d.floatingBase) continue;
+      for (int i = 0; i < d.vNum[j]; ++i) {
+        gather_[model_.vAdr(k) + i] = d.eta[d.vAdr[j] + i];
+        gather_[nv + model_.vAdr(k) + i] = d.drive[d.vAdr[j] + i];
+      }
+    }
+  }
+  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+    // A_child - kappa = S^T A_parent + P qdd
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    const CutKinematics& ck = cutKin_[c];
+    double* sides = gather_.data() + 2 * nv + 12 * c;
+    Eigen::Map<Vec6> childSide(sides), parentSide(sides + 6);
+    if (isOwned_[cut.distal]) childSide = data_[cut.distal].Abar[0] - ck.kappa;
+    if (cut.parentBody >= 0 && isOwned_[cut.proximal]) {
+      const SubchainData& dp = data_[cut.proximal];
+      int jp = 0;
+      while (dp.body[jp] != cut.parentBody) ++jp;
+      parentSide = ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]);
+    }
+  }
+  // F_c rows of the cuts whose rows this process's distal subchains hold
+  double* loads = gather_.data() + 2 * nv + 12 * cuts_.cuts().size();
+  for (const model::CutJoint& cut : cuts_.cuts())
+    if (isOwned_[cut.distal])
+      std::copy(lambda_.begin() + cut.rowAdr, lambda_.begin() + cut.rowAdr + cut.rows, loads + cut.rowAdr);
+  if (sum_) {
+    sum_(gather_);
+    std::copy(loads, loads + cuts_.rowCount(), lambda_.begin());
+  }
+  std::copy(gather_.begin(), gather_.begin() + nv, qdd);
+  std::copy(gather_.begin() + nv, gather_.begin() + 2 * nv, drive_.begin());
+  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    const CutKinematics& ck = cutKin_[c];
+    if (ck.nu == 0) continue;
+    const double* sides = gather_.data() + 2 * nv + 12 * c;
+    const Vec6 rel = Eigen::Map<const Vec6>(sides) - Eigen::Map<const Vec6>(sides + 6);
+    const Mat6x P = ck.P.leftCols(ck.nu);
+    const Eigen::VectorXd qc = (P.transpose() * P).ldlt().solve(P.transpose() * rel);
+    for (int i = 0; i < ck.nu; ++i) {
+      qdd[model_.vAdr(cut.joint) + i] = qc[i];
+      drive_[model_.vAdr(cut.joint) + i] = 0.0;
+    }
+  }
+}
+
+void assembleDense(const CutSet& cuts, const CutSystemValues& values, Eigen::MatrixXd& gamma,
+                   Eigen::VectorXd& psi)
+{
+  const int n = cuts.rowCount();
+  gamma.setZero(n, n);
+  psi.setZero(n);
+  for (const auto& b : values.gamma) {
+    const model::CutJoint& r = cuts.cuts()[b.rowCut];
+    const model::CutJoint& c = cuts.cuts()[b.colCut];
+    gamma.block(r.rowAdr, c.rowAdr, r.rows, c.rows) += b.value.topLeftCorner(r.rows, c.rows);
+  }
+  for (const auto& p : values.psi) {
+    const model::CutJoint& r = cuts.cuts()[p.cut];
+    psi.segment(r.rowAdr, r.rows) += p.value.head(r.rows);
+  }
+}
+
+void DenseCutSolver::solve(const CutSet& cuts, const CutSystemValues& values, double, bool,
+                           std::vector<double>& lambda)
+{
+  Eigen::MatrixXd gamma;
+  Eigen::VectorXd psi;
+  assembleDense(cuts, values, gamma, psi);
+  Eigen::Map<Eigen::VectorXd>(lambda.data(), lambda.size()) = gamma.ldlt().solve(psi);
+}
+
+}  // namespace catena::dynamics

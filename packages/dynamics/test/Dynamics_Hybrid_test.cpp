@@ -1,0 +1,266 @@
+// The hybrid method against independent computations: the uncut O(n)
+// recursion, Gamma = C M^-1 C^T from the O(n^3) mass matrix of the cut
+// system, and the joint reaction loads of the uncut system from inverse
+// dynamics (Newton-Euler over each cut's distal subtree).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+#include "Dynamics_Hybrid.hpp"
+#include "Dynamics_MassMatrix.hpp"
+#include "Dynamics_Recursive.hpp"
+#include "Spatial_Rotation.hpp"
+#include "Support_RandomModel.hpp"
+
+using namespace catena;
+using namespace catena::dynamics;
+using model::CutSet;
+using model::JointType;
+
+namespace {
+
+Model randomModel(int nbody, unsigned seed, std::vector<JointType> types = {})
+{
+  test::RandomTreeOptions o;
+  o.nbody = nbody;
+  o.seed = seed;
+  o.types = std::move(types);
+  return test::randomTree(o);
+}
+
+std::vector<int> randomCuts(const Model& m, unsigned seed, double fraction)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<int> cuts;
+  for (int k = 0; k < m.nbody(); ++k)
+    if (u(rng) < fraction) cuts.push_back(k);
+  return cuts;
+}
+
+std::vector<double> qddOf(DynamicsEvaluator& e, const Model& m, const std::vector<double>& q,
+                          const std::vector<double>& v, double t = 0.2)
+{
+  std::vector<double> qdd(m.nv());
+  e.accelerations(t, q.data(), v.data(), qdd.data());
+  return qdd;
+}
+
+// Constraint load on the child of joint k (world, about the child's mass
+// center) in the uncut system: the Newton-Euler balance of k's subtree.
+Vec6 reactionLoad(const Model& m, const RecursiveDynamics& rec, const AppliedLoads& loads, int k,
+                  const Vec6& jointLoad)
+{
+  const SubchainData& d = rec.subchainData()[0];
+  const BodyKinematics& kin = rec.kinematics();
+  Vec6 F = Vec6::Zero();
+  for (int j = 0; j < m.nbody(); ++j) {
+    int a = j;
+    while (a >= 0 && a != k) a = m.parent(a);
+    if (a != k) continue;  // not in k's subtree
+    const Mat3 Ic = kin.R[j] * m.inertiaInJointFrame(j) * kin.R[j].transpose();
+    const Vec6 A = d.At[j] + d.Abar[j];
+    const Vec3 w = kin.V[j].head<3>();
+    Vec6 inertia;
+    inertia << Ic * A.head<3>() + w.cross(Ic * w), m.body(j).mass * A.tail<3>();
+    F += Shift(kin.com[j] - kin.com[k]).shiftForce(inertia - loads.R[j]);
+  }
+  return F - jointLoad;
+}
+
+}  // namespace
+
+// Cutting nothing, some joints, or every joint gives the uncut qdd.
+TEST(HybridDynamics, MatchesUncutRecursionOnRandomTreesAndCuts)
+{
+  DenseCutSolver solver;
+  for (int nbody : {2, 6, 15, 40}) {
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      const Model m = randomModel(nbody, 1000 + seed * 7 + nbody);
+      std::vector<double> q, v;
+      test::randomState(m, seed, q, v);
+      RecursiveDynamics rec(m);
+      const auto ref = qddOf(rec, m, q, v);
+      for (double fraction : {0.0, 0.2, 0.5, 1.0}) {
+        const CutSet cuts = fraction == 1.0 ? CutSet::all(m) : CutSet::joints(m, randomCuts(m, seed, fraction));
+        HybridDynamics hyb(m, cuts, solver);
+        EXPECT_LT(test::relativeDifference(qddOf(hyb, m, q, v), ref), 1e-10)
+            << "nbody " << nbody << " seed " << seed << " cuts " << cuts.cuts().size();
+      }
+    }
+  }
+}
+
+TEST(HybridDynamics, BalancedCutsOfAChainAndATree)
+{
+  DenseCutSolver solver;
+  for (double branching : {0.0, 0.4}) {
+    test::RandomTreeOptions o;
+    o.nbody = 64;
+    o.seed = 5;
+    o.branching = branching;
+    o.newRoot = 0.0;
+    const Model m = test::randomTree(o);
+    std::vector<double> q, v;
+    test::randomState(m, 9, q, v);
+    RecursiveDynamics rec(m);
+    const auto ref = qddOf(rec, m, q, v);
+    for (int ns : {2, 3, 8}) {
+      CutSet cuts = CutSet::balanced(m, ns);
+      cuts.orderReverseCuthillMcKee();
+      EXPECT_EQ(cuts.subchains().size(), static_cast<std::size_t>(ns)) << "branching " << branching;
+      HybridDynamics hyb(m, cuts, solver);
+      EXPECT_LT(test::relativeDifference(qddOf(hyb, m, q, v), ref), 1e-10) << ns;
+    }
+  }
+}
+
+// Gamma = C M^-1 C^T, brute force: the cut system's joint-space mass matrix
+// from the O(n^3) code (each cut joint replaced by a free joint), and C from
+// the Jacobians of the handles (unit-speed kinematics).
+TEST(HybridDynamics, GammaEqualsCMinvCt)
+{
+  DenseCutSolver solver;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const Model m = randomModel(9, 300 + seed);
+    const CutSet cuts = CutSet::joints(m, randomCuts(m, seed + 50, 0.4));
+    if (cuts.cuts().empty()) continue;
+    std::vector<double> q, v;
+    test::randomState(m, seed, q, v);
+    HybridDynamics hyb(m, cuts, solver);
+    qddOf(hyb, m, q, v);
+    Eigen::MatrixXd gamma;
+    Eigen::VectorXd psi;
+    assembleDense(cuts, hyb.systemValues(), gamma, psi);
+
+    // the cut system: cut joints become free joints from ground, posed like the original
+    RecursiveDynamics rec(m);
+    qddOf(rec, m, q, v);
+    model::ModelBuilder b;
+    for (int k = 0; k < m.nbody(); ++k) b.addBody(m.body(k));
+    for (int k = 0; k < m.nbody(); ++k) {
+      model::Joint j = m.joint(k);
+      if (cuts.cutAt(k) >= 0) {
+        j.type = JointType::Free;
+        j.parent = -1;
+        j.inParent = model::Pose();
+      }
+      b.addJoint(j);
+    }
+    const Model cm = b.build();
+    std::vector<double> cq = cm.neutralConfiguration();
+    for (int k = 0; k < m.nbody(); ++k) {
+      const int ck = cm.bodyIndex(m.body(k).name);
+      if (cuts.cutAt(k) >= 0) {
+        const spatial::Quat quat(rec.kinematics().R[k]);
+        const Vec3 o = rec.kinematics().o[k];
+        double* x = cq.data() + cm.qAdr(ck);
+        x[0] = o.x(), x[1] = o.y(), x[2] = o.z(), x[3] = quat.w(), x[4] = quat.x(), x[5] = quat.y(), x[6] = quat.z();
+      } else {
+        std::copy(q.begin() + m.qAdr(k), q.begin() + m.qAdr(k) + m.qNum(k), cq.begin() + cm.qAdr(ck));
+      }
+    }
+    MassMatrixDynamics dense(cm);
+    std::vector<double> unit(cm.nv(), 0.0), out(cm.nv());
+    dense.accelerations(0.0, cq.data(), unit.data(), out.data());
+    const Eigen::MatrixXd M = dense.massMatrix();
+    // columns of C: chi_c (J_child - S_c^T J_parent) per unit speed
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(cuts.rowCount(), cm.nv());
+    for (int i = 0; i < cm.nv(); ++i) {
+      std::fill(unit.begin(), unit.end(), 0.0);
+      unit[i] = 1.0;
+      dense.accelerations(0.0, cq.data(), unit.data(), out.data());
+      const BodyKinematics& kin = dense.kinematics();
+      for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+        const model::CutJoint& cut = cuts.cuts()[c];
+        const CutKinematics& ck = hyb.cutKinematics(static_cast<int>(c));
+        Vec6 rel = kin.V[cm.bodyIndex(m.body(cut.joint).name)];
+        if (cut.parentBody >= 0) rel -= ck.S.shiftMotion(kin.V[cm.bodyIndex(m.body(cut.parentBody).name)]);
+        C.block(cut.rowAdr, i, cut.rows, 1) = ck.chi.topRows(cut.rows) * rel;
+      }
+    }
+    const Eigen::MatrixXd brute = C * M.ldlt().solve(C.transpose());
+    EXPECT_LT((gamma - brute).norm(), 1e-10 * brute.norm()) << "seed " << seed;
+    EXPECT_LT((gamma - gamma.transpose()).norm(), 1e-12 * gamma.norm());
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gamma).eigenvalues().minCoeff(), 0.0);
+  }
+}
+
+// The cut loads are the uncut system's joint reaction loads, and Psi = Gamma
+// times them.
+TEST(HybridDynamics, CutLoadsEqualInverseDynamicsReactions)
+{
+  DenseCutSolver solver;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Model m = randomModel(12, 500 + seed);
+    const CutSet cuts = CutSet::joints(m, randomCuts(m, seed + 80, 0.5));
+    std::vector<double> q, v;
+    test::randomState(m, seed, q, v);
+    RecursiveDynamics rec(m);
+    qddOf(rec, m, q, v, 0.2);
+    AppliedLoads loads(m.nbody(), m.nv());
+    evaluateAppliedLoads(m, 0.2, q.data(), v.data(), rec.kinematics(), loads);
+    HybridDynamics hyb(m, cuts, solver);
+    qddOf(hyb, m, q, v, 0.2);
+    Eigen::VectorXd lambdaId(cuts.rowCount());
+    for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+      const model::CutJoint& cut = cuts.cuts()[c];
+      const CutKinematics& ck = hyb.cutKinematics(static_cast<int>(c));
+      // the cut joint's own generalized forces, as the equal and opposite load pair
+      Vec6 jointLoad = Vec6::Zero();
+      if (ck.nu > 0) {
+        const Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> P = ck.P.leftCols(ck.nu);
+        const Eigen::Map<const Eigen::VectorXd> tau(loads.tau.data() + m.vAdr(cut.joint), ck.nu);
+        jointLoad = P * (P.transpose() * P).ldlt().solve(tau);
+      }
+      const Vec6 F = reactionLoad(m, rec, loads, cut.joint, jointLoad);
+      // an ideal joint's load does no work along its free directions
+      if (ck.nu > 0) {
+        EXPECT_LT((ck.P.leftCols(ck.nu).transpose() * F).norm(), 1e-9 * (1.0 + F.norm()));
+      }
+      EXPECT_LT((hyb.cutLoad(static_cast<int>(c)) - F).norm(), 1e-9 * (1.0 + F.norm())) << "seed " << seed;
+      lambdaId.segment(cut.rowAdr, cut.rows) = ck.chi.topRows(cut.rows) * F;
+    }
+    Eigen::MatrixXd gamma;
+    Eigen::VectorXd psi;
+    assembleDense(cuts, hyb.systemValues(), gamma, psi);
+    EXPECT_LT((gamma * lambdaId - psi).norm(), 1e-9 * (1.0 + psi.norm()));
+  }
+}
+
+TEST(CutSet, NumbersRowsAndReducesBandwidthOnATree)
+{
+  const Model m = randomModel(60, 77);
+  CutSet cuts = CutSet::all(m);
+  int rows = 0;
+  for (const auto& c : cuts.cuts()) rows += c.rows;
+  EXPECT_EQ(cuts.rowCount(), rows);
+  EXPECT_EQ(cuts.subchains().size(), static_cast<std::size_t>(m.nbody()));
+  const int before = cuts.bandwidth();
+  cuts.orderReverseCuthillMcKee();
+  EXPECT_LE(cuts.bandwidth(), before);
+  // subchain bookkeeping survives the renumbering
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+    EXPECT_EQ(cuts.cutAt(cuts.cuts()[c].joint), static_cast<int>(c));
+    EXPECT_EQ(cuts.subchains()[cuts.cuts()[c].distal].baseCut, static_cast<int>(c));
+  }
+}
+
+TEST(CutSet, RefusesToCutASpecifiedJoint)
+{
+  model::ModelBuilder b;
+  model::Body body;
+  body.name = "a";
+  b.addBody(body);
+  model::Joint j;
+  j.name = "drive";
+  j.child = 0;
+  b.addJoint(j);
+  model::PrescribedMotion pm;
+  pm.coordinate.resize(1);
+  b.setPrescribedMotion(0, pm);
+  const Model m = b.build();
+  EXPECT_THROW(CutSet::joints(m, {0}), std::invalid_argument);
+}

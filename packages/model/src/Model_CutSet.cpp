@@ -1,0 +1,194 @@
+#include "Model_CutSet.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/cuthill_mckee_ordering.hpp>
+
+namespace catena::model {
+
+CutSet CutSet::none(const Model& m)
+{
+  CutSet s;
+  s.build(m, std::vector<bool>(m.nbody(), false));
+  return s;
+}
+
+CutSet CutSet::all(const Model& m)
+{
+  CutSet s;
+  std::vector<bool> cut(m.nbody(), true);
+  for (int k = 0; k < m.nbody(); ++k) cut[k] = !m.isPrescribed(k);
+  s.build(m, cut);
+  return s;
+}
+
+CutSet CutSet::joints(const Model& m, std::vector<int> list)
+{
+  std::vector<bool> cut(m.nbody(), false);
+  for (int k : list) {
+    if (k < 0 || k >= m.nbody()) throw std::invalid_argument("cut joint index " + std::to_string(k) + " is out of range");
+    if (m.isPrescribed(k))
+      throw std::invalid_argument("joint '" + m.joint(k).name +
+                                  "' has specified motion and cannot be a cut joint");
+    cut[k] = true;
+  }
+  CutSet s;
+  s.build(m, cut);
+  return s;
+}
+
+CutSet CutSet::balanced(const Model& m, int subchains, double handleCost)
+{
+  const int n = m.nbody();
+  if (subchains < 1) throw std::invalid_argument("the number of subchains must be at least 1");
+  subchains = std::min(subchains, n);
+  // work of a body: its own sweep plus its joint's speeds
+  std::vector<double> w(n);
+  double total = 0.0;
+  for (int k = 0; k < n; ++k) total += (w[k] = 1.0 + m.vNum(k) / 6.0);
+  // A chain of P subchains: the tip one carries no handle and gets (1 + h)
+  // shares, the others one share each (they pay h per body for their handle),
+  // with P + h shares in all. Trees are cut greedily, tips first, with the
+  // same targets; each tree on ground that is not cut is a subchain of its own.
+  int roots = 0;
+  for (int k = 0; k < n; ++k) roots += m.parent(k) < 0 ? 1 : 0;
+  const int wanted = std::max(0, subchains - roots);
+  const double share = total / (subchains + handleCost);
+  std::vector<bool> cut;
+  // on a branched tree a subtree can overshoot its share at a branch point and
+  // leave too little for the last cuts: shrink the shares until all fit
+  for (double scale = 1.0; scale > 0.3; scale -= 0.05) {
+    cut.assign(n, false);
+    std::vector<double> acc(w);
+    int made = 0;
+    for (int k = n - 1; k >= 0 && made < wanted; --k) {
+      // acc[k] holds the work of k's uncut subtree (its children were folded in)
+      const double goal = scale * (made == 0 ? (1.0 + handleCost) * share : share);
+      if (m.parent(k) < 0) continue;
+      if (acc[k] >= goal && !m.isPrescribed(k)) {
+        cut[k] = true;
+        ++made;
+      } else {
+        acc[m.parent(k)] += acc[k];
+      }
+    }
+    if (made == wanted) break;
+  }
+  CutSet s;
+  s.build(m, cut);
+  return s;
+}
+
+void CutSet::build(const Model& m, const std::vector<bool>& isCut)
+{
+  const int n = m.nbody();
+  subchain_of_.assign(n, -1);
+  cut_at_.assign(n, -1);
+  subchains_.clear();
+  cuts_.clear();
+  for (int k = 0; k < n; ++k) {
+    const int p = m.parent(k);
+    if (isCut[k]) {
+      CutJoint c;
+      c.joint = k;
+      c.parentBody = p;
+      c.proximal = p >= 0 ? subchain_of_[p] : -1;
+      c.distal = static_cast<int>(subchains_.size());
+      c.rows = 6 - m.vNum(k);
+      cut_at_[k] = static_cast<int>(cuts_.size());
+      subchains_.emplace_back();
+      subchains_.back().baseCut = cut_at_[k];
+      if (c.proximal >= 0) subchains_[c.proximal].distalCuts.push_back(cut_at_[k]);
+      cuts_.push_back(c);
+      subchain_of_[k] = c.distal;
+    } else if (p >= 0) {
+      subchain_of_[k] = subchain_of_[p];
+    } else {
+      // each tree on ground is a grounded subchain of its own
+      subchain_of_[k] = static_cast<int>(subchains_.size());
+      subchains_.emplace_back();
+    }
+    subchains_[subchain_of_[k]].bodies.push_back(k);
+  }
+  numberRows();
+}
+
+void CutSet::numberRows()
+{
+  rows_ = 0;
+  for (CutJoint& c : cuts_) {
+    c.rowAdr = rows_;
+    rows_ += c.rows;
+  }
+}
+
+std::vector<std::vector<int>> CutSet::couplings() const
+{
+  // cuts touching a subchain couple with each other through its handles (eq. 34)
+  std::vector<std::vector<int>> adj(cuts_.size());
+  for (const Subchain& s : subchains_) {
+    std::vector<int> touching = s.distalCuts;
+    if (s.baseCut >= 0) touching.push_back(s.baseCut);
+    for (int a : touching)
+      for (int b : touching) adj[a].push_back(b);
+  }
+  for (auto& a : adj) {
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+  }
+  return adj;
+}
+
+void CutSet::orderReverseCuthillMcKee()
+{
+  const int nc = static_cast<int>(cuts_.size());
+  if (nc < 3) return;
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
+  Graph g(nc);
+  const auto adj = couplings();
+  for (int a = 0; a < nc; ++a)
+    for (int b : adj[a])
+      if (b > a) boost::add_edge(a, b, g);
+  std::vector<Graph::vertex_descriptor> order(nc);
+  boost::cuthill_mckee_ordering(g, order.rbegin());  // reversed: RCM
+  std::vector<int> newIndex(nc);
+  std::vector<CutJoint> renumbered(nc);
+  for (int i = 0; i < nc; ++i) {
+    renumbered[i] = cuts_[order[i]];
+    newIndex[order[i]] = i;
+  }
+  cuts_ = renumbered;
+  for (Subchain& s : subchains_) {
+    if (s.baseCut >= 0) s.baseCut = newIndex[s.baseCut];
+    for (int& c : s.distalCuts) c = newIndex[c];
+  }
+  for (int& c : cut_at_)
+    if (c >= 0) c = newIndex[c];
+  numberRows();
+}
+
+int CutSet::bandwidth() const
+{
+  const auto adj = couplings();
+  int bw = 0;
+  for (int a = 0; a < static_cast<int>(cuts_.size()); ++a)
+    for (int b : adj[a]) {
+      // farthest entry of the block pair from the diagonal
+      const int lo = std::min(cuts_[a].rowAdr, cuts_[b].rowAdr);
+      const int hi = std::max(cuts_[a].rowAdr + cuts_[a].rows, cuts_[b].rowAdr + cuts_[b].rows) - 1;
+      bw = std::max(bw, hi - lo);
+    }
+  return bw;
+}
+
+int CutSet::blockCount() const
+{
+  int n = 0;
+  for (const auto& a : couplings()) n += static_cast<int>(a.size());
+  return n;
+}
+
+}  // namespace catena::model

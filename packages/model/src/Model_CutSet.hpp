@@ -1,0 +1,72 @@
+#pragma once
+/// \file Model_CutSet.hpp
+/// Cutting a tree into subchains (paper section II, Fig. 1): which joints are
+/// cut, which bodies each subchain sweeps, and how the cut joints' constraint
+/// rows are numbered in Gamma F_c = Psi (eq. 35).
+///
+/// Cutting joint c turns its child body into the floating base of a new
+/// subchain (6-DOF P, eq. 31); the joint's own speeds become redundant and are
+/// eliminated with chi (eqs. 32-33), leaving 6 - nu constraint load measure
+/// numbers. A cut may sit below any body of a subchain, not only a terminal
+/// one, so branched trees can be cut anywhere. Cutting nothing is the
+/// sequential O(n) method; cutting every joint is the full descriptor method.
+#include <string>
+#include <vector>
+
+#include "Model_Model.hpp"
+
+namespace catena::model {
+
+struct CutJoint {
+  int joint = -1;       ///< model joint index (= its child body, the distal subchain's base)
+  int parentBody = -1;  ///< the joint's parent body, -1 for ground
+  int distal = -1;      ///< subchain whose floating base is the child
+  int proximal = -1;    ///< subchain holding the parent body, -1 for ground
+  int rows = 0;         ///< 6 - nu constraint load measure numbers (eq. 32)
+  int rowAdr = 0;       ///< first row of this cut in Gamma
+};
+
+class CutSet {
+public:
+  /// No cuts: each tree on ground is one subchain (the sequential O(n) method).
+  static CutSet none(const Model& m);
+  /// Every joint cut: one body per subchain (the full descriptor method).
+  static CutSet all(const Model& m);
+  /// The named joints (model indices) cut. Throws std::invalid_argument for a
+  /// joint with specified motion, or an index out of range.
+  static CutSet joints(const Model& m, std::vector<int> cut);
+  /// About `subchains` subchains of balanced work, chosen by a greedy
+  /// tip-to-base sweep of subtree work. A subchain with distal cuts pays
+  /// `handleCost` extra per body for its handle coefficients (bench/README.md),
+  /// so it is given fewer bodies.
+  static CutSet balanced(const Model& m, int subchains, double handleCost = 0.4);
+
+  const std::vector<Subchain>& subchains() const { return subchains_; }
+  const std::vector<CutJoint>& cuts() const { return cuts_; }
+  int subchainOf(int body) const { return subchain_of_[body]; }
+  /// Index in cuts() of the cut at joint k, -1 if joint k is not cut.
+  int cutAt(int joint) const { return cut_at_[joint]; }
+  int rowCount() const { return rows_; }  ///< rows of Gamma
+
+  /// Renumbers the cut joints by reverse Cuthill-McKee on the graph of
+  /// Gamma's blocks (cuts that share a subchain couple), to keep Gamma's
+  /// bandwidth small (paper section III.C).
+  void orderReverseCuthillMcKee();
+  /// Half-bandwidth of Gamma in rows, for the current numbering.
+  int bandwidth() const;
+  /// Nonzero 6x6-or-smaller blocks of Gamma (couplings counted both ways).
+  int blockCount() const;
+  /// For each cut, the cuts its row block couples with (itself included),
+  /// sorted: those sharing a subchain with it (eq. 34).
+  std::vector<std::vector<int>> couplings() const;
+
+private:
+  void build(const Model& m, const std::vector<bool>& isCut);
+  void numberRows();
+  std::vector<Subchain> subchains_;
+  std::vector<CutJoint> cuts_;
+  std::vector<int> subchain_of_, cut_at_;
+  int rows_ = 0;
+};
+
+}  // namespace catena::model
