@@ -13,3 +13,10 @@ gtest_discover_tests(regression_decks_test PROPERTIES LABELS regression)
 add_test(NAME driver_cli
   COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/driver_cli_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
 set_tests_properties(driver_cli PROPERTIES LABELS regression TIMEOUT 600)
+
+# The driver under MPI: accel and run at 1, 2 and 3 ranks agree with one rank
+# and with the uncut recursion (see mpi_driver_test.py).
+add_test(NAME driver_mpi
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_driver_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
+          ${MPIEXEC_EXECUTABLE})
+set_tests_properties(driver_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)

@@ -173,19 +173,21 @@ void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
         Fa -= d.U[a + i] * m.prescribed()[k].coordinate[i].acceleration(t);
       }
     } else if (nu == 1) {
+      // I-hat P with the columns summed in pairs: a shorter dependency chain
       const Vec6& P = d.P[a];
-      Vec6& U = d.U[a];
-      U.noalias() = I * P;
+      const Vec6 U = (I.col(0) * P[0] + I.col(1) * P[1]) + (I.col(2) * P[2] + I.col(3) * P[3]) +
+                     (I.col(4) * P[4] + I.col(5) * P[5]);
       const double Dinv = 1.0 / P.dot(U);  // 1 / M_kk
+      const double u = tau[0] + P.dot(F);
+      d.U[a] = U;
       d.Dinv[d.dAdr[j]] = Dinv;
-      d.u[a] = tau[0] + P.dot(F);
+      d.u[a] = u;
       if (jp < 0) continue;
       // T = S (U - I-hat P P^T / M_kk) (eq. 22) applied to I-hat and F-hat:
       // the parent gets S I-hat S^T - (S U)(S U)^T / M_kk and S (F-hat - U u / M_kk)
       const Shift& S = d.S[j];
-      const Vec6 SU = S.shiftForce(U);
-      S.addShiftedInertia(I, d.Ihat[jp], SU, Dinv);
-      d.Fhat[jp] += S.shiftForce(F) - (Dinv * d.u[a]) * SU;
+      S.addShiftedInertia(I, d.Ihat[jp], S.shiftForce(U), Dinv);
+      d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
       continue;
     } else if (nu > 1) {
       Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
