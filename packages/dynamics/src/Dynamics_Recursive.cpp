@@ -106,6 +106,7 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
       }
       cang.noalias() = RpJ * jk.c.head<3>();
       clin.noalias() = RpJ * jk.c.tail<3>();
+      clin += 2.0 * wp.cross(prel);  // Coriolis: Jc slides along the parent as it turns
     }
     const Vec3 dk = R * m.comInJointFrame(k);  // Jc origin to mass center
     kin.com[k] = kin.o[k] + dk;
@@ -113,17 +114,19 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
     d.S[j] = Shift(r);
     for (int i = 0; i < nu; ++i) d.P[a + i].tail<3>() += d.P[a + i].head<3>().cross(dk);
 
-    // velocities: V = S^T V_parent + P qdot
-    const Vec3 w = wp + wrel;
-    kin.V[k].head<3>() = w;
-    kin.V[k].tail<3>() = vp + wp.cross(r) + prel + wrel.cross(dk);
-
-    // A_t: the acceleration left when every qdd is zero (eqs. 4-5)
+    // velocities: V = S^T V_parent + P qdot, by way of the Jc origin o, first
+    // as a point of the parent, then of the body
     const Vec3 rpo = kin.o[k] - cp;  // parent mass center to the Jc origin
+    const Vec3 vop = vp + wp.cross(rpo), vo = vop + prel;
+    const Vec3 w = wp + wrel;
+    const Vec3 vc = vo + w.cross(dk);
+    kin.V[k] << w, vc;
+
+    // A_t: the acceleration left when every qdd is zero (eqs. 4-5), the same
+    // way (wp x (vop - vp) = wp x (wp x rpo), w x (vc - vo) = w x (w x dk))
     Vec3 alpha = Atp.head<3>() + wp.cross(wrel) + cang;
-    const Vec3 ao = Atp.tail<3>() + Atp.head<3>().cross(rpo) + wp.cross(wp.cross(rpo)) +
-                    2.0 * wp.cross(prel) + clin;
-    Vec3 acom = ao + alpha.cross(dk) + w.cross(w.cross(dk));
+    const Vec3 ao = Atp.tail<3>() + Atp.head<3>().cross(rpo) + wp.cross(vop - vp) + clin;
+    Vec3 acom = ao + alpha.cross(dk) + w.cross(vc - vo);
     if (floating) {
       d.kappa << alpha, acom;
       for (int i = 0; i < nu; ++i) d.Pcut.col(i) = d.P[a + i];
@@ -137,12 +140,14 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
     // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
     // loads R of eq. (10) and the outboard bodies are added tip to base
     const double mass = m.body(k).mass;
-    const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
+    const Mat3 RJ = R * m.inertiaInJointFrame(k);
+    Mat3 Ic;  // R J R^T, symmetric
+    for (int i = 0; i < 3; ++i)
+      for (int l = i; l < 3; ++l) Ic(i, l) = Ic(l, i) = RJ.row(i).dot(R.row(l));
     Mat6& I = d.Ihat[j];
+    I.setZero();
     I.topLeftCorner<3, 3>() = Ic;
-    I.topRightCorner<3, 3>().setZero();
-    I.bottomLeftCorner<3, 3>().setZero();
-    I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
+    I.diagonal().tail<3>().setConstant(mass);
     d.Fhat[j] << -(Ic * alpha + w.cross(Ic * w)), -mass * acom;
   }
 }
