@@ -52,7 +52,10 @@ void evaluateAppliedLoads(const Model& m, double t, const double* q, const doubl
   const int nb = m.nbody();
   // gravity acts through each mass center (eq. 11)
   const Vec3 g = m.gravity();
-  for (int k = 0; k < nb; ++k) out.R[k] << Vec3::Zero(), m.body(k).mass * g;
+  for (int k = 0; k < nb; ++k) {
+    out.R[k].setZero();
+    out.R[k].tail<3>() = m.body(k).mass * g;
+  }
   for (const model::BodyLoad& l : m.bodyLoads()) {
     const Mat3 Rb = l.inWorldFrame ? Mat3::Identity() : kin.bodyRotation(m, l.body);
     const Vec3 x = kin.pointPosition(m, l.body, l.point);

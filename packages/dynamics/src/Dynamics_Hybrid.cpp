@@ -127,18 +127,25 @@ void HybridDynamics::formHandles(double t, int s)
     Mat6 W = Mat6::Identity();
     for (int j = h.body[i]; j >= 0; j = d.parent[j]) {
       const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
-      for (int r = 0; r < nu; ++r) h.V[i * d.nv + a + r].noalias() = W.transpose() * d.P[a + r];
+      Vec6* V = h.V.data() + i * d.nv + a;
+      for (int r = 0; r < nu; ++r) V[r].noalias() = W.transpose() * d.P[a + r];
       if (d.parent[j] < 0) break;
       if (nu > 0 && !model_.isPrescribed(k)) {
         // T = S (U - I-hat P M_kk^-1 P^T) (eq. 22) applied to W: W - U M_kk^-1 V, then shift
-        const Eigen::Map<const MatX6> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
-        for (int r = 0; r < nu; ++r) {
-          Vec6 DV = Vec6::Zero();
-          for (int r2 = 0; r2 < nu; ++r2) DV += Dinv(r, r2) * h.V[i * d.nv + a + r2];
-          W.noalias() -= d.U[a + r] * DV.transpose();
+        const double* Dinv = d.Dinv.data() + d.dAdr[j];
+        if (nu == 1) {
+          W.noalias() -= (Dinv[0] * d.U[a]) * V[0].transpose();
+        } else {
+          for (int r = 0; r < nu; ++r) {
+            Vec6 DV = Vec6::Zero();
+            for (int r2 = 0; r2 < nu; ++r2) DV += Dinv[r + r2 * nu] * V[r2];
+            W.noalias() -= d.U[a + r] * DV.transpose();
+          }
         }
       }
-      for (int col = 0; col < 6; ++col) W.col(col) = d.S[j].shiftForce(W.col(col));
+      // S moves the forces to the parent's mass center: moment += r x force (eq. 7)
+      const Vec3& rr = d.S[j].r();
+      for (int col = 0; col < 6; ++col) W.block<3, 1>(0, col) += rr.cross(Vec3(W.block<3, 1>(3, col)));
     }
   }
   // compliance and load-free accelerations at the handles
@@ -155,17 +162,21 @@ void HybridDynamics::formHandles(double t, int s)
           h.A0[i] += h.V[i * d.nv + a + r] * model_.prescribed()[k].coordinate[r].acceleration(t);
       continue;
     }
-    const Eigen::Map<const MatX6> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
+    const double* Dinv = d.Dinv.data() + d.dAdr[j];
     for (int i : hs) {
-      Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> Vi(6, nu);
-      for (int r = 0; r < nu; ++r) Vi.col(r) = h.V[i * d.nv + a + r];
-      const Mat6x ViD = Vi * Dinv;
-      h.A0[i].noalias() += ViD * Eigen::Map<const Eigen::VectorXd>(d.u.data() + a, nu);
+      const Vec6* Vi = h.V.data() + i * d.nv + a;
+      // (V^h)^T M_kk^-1: one 6-vector per speed
+      Vec6 VD[6];
+      for (int r = 0; r < nu; ++r) {
+        VD[r].setZero();
+        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv[r2 + r * nu];
+        h.A0[i] += VD[r] * d.u[a + r];
+      }
       for (int i2 : hs) {
         if (i2 < i) continue;
-        Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> V2(6, nu);
-        for (int r = 0; r < nu; ++r) V2.col(r) = h.V[i2 * d.nv + a + r];
-        h.Lambda[i * nh + i2].noalias() += ViD * V2.transpose();
+        const Vec6* V2 = h.V.data() + i2 * d.nv + a;
+        Mat6& L = h.Lambda[i * nh + i2];
+        for (int r = 0; r < nu; ++r) L.noalias() += VD[r] * V2[r].transpose();
       }
     }
   }

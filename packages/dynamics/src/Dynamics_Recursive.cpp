@@ -46,6 +46,10 @@ inline void sinCos(double x, double& s, double& c)
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
                                 SubchainData& d, BodyKinematics& kin)
 {
+  // ground: at rest at the origin
+  static const Mat3 kGroundR = Mat3::Identity();
+  static const Vec3 kZero3 = Vec3::Zero();
+  static const Vec6 kZero6 = Vec6::Zero();
   model::JointKinematics jk;
   for (int j = 0; j < d.nbody; ++j) {
     const int k = d.body[j];
@@ -57,26 +61,24 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
     const double* qk = q + m.qAdr(k);
     const double* vk = v + m.vAdr(k);
 
-    // parent state: ground is at rest at the origin
-    Mat3 Rp = Mat3::Identity();
-    Vec3 op = Vec3::Zero(), cp = Vec3::Zero(), wp = Vec3::Zero(), vp = Vec3::Zero();
-    Vec6 Atp = Vec6::Zero();
-    if (p >= 0) {
-      Rp = kin.R[p];
-      op = kin.o[p];
-      cp = kin.com[p];
-      wp = kin.V[p].head<3>();
-      vp = kin.V[p].tail<3>();
-      if (d.parent[j] >= 0) Atp = d.At[d.parent[j]];
-    }
+    // the parent's pose and motion; A_t of a parent outside the subchain is left out
+    const Mat3& Rp = p >= 0 ? kin.R[p] : kGroundR;
+    const Vec3& op = p >= 0 ? kin.o[p] : kZero3;
+    const Vec3& cp = p >= 0 ? kin.com[p] : kZero3;
+    const Vec6& Vp = p >= 0 ? kin.V[p] : kZero6;
+    const Vec6& Atp = d.parent[j] >= 0 ? d.At[d.parent[j]] : kZero6;
+    const Vec3 wp = Vp.head<3>(), vp = Vp.tail<3>();
 
-    // pose of the parent joint frame Jp, then of the child joint frame Jc, and
-    // the joint's relative twist at the Jc origin: P's columns (eq. 9) before
-    // the shift to the mass center, their sum times qdot, and the qdd-free rate
+    // pose of the parent joint frame Jp, then of the child joint frame Jc and
+    // the mass center; the joint's partial velocities at the mass center
+    // (eq. 9), its relative twist [wrel; prel] at the Jc origin and the qdd-free
+    // rate of that twist [cang; clin], all in world components
     const model::Pose& tree = m.treePose(k);
     const Mat3 RpJ = Rp * tree.R;
     const Vec3 opJ = op + Rp * tree.p;
     Mat3& R = kin.R[k];
+    Vec3& o = kin.o[k];
+    Vec3 dk;  // Jc origin to mass center
     Vec3 wrel, prel, cang, clin;
     if (d.joint[j] == model::JointType::Revolute) {
       // about the z axis that Jp and Jc share (column 2 of RpJ): one sincos, no offset
@@ -85,47 +87,52 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
       R.col(0) = c * RpJ.col(0) + s * RpJ.col(1);
       R.col(1) = c * RpJ.col(1) - s * RpJ.col(0);
       R.col(2) = RpJ.col(2);
-      kin.o[k] = opJ;
-      d.P[a] << RpJ.col(2), Vec3::Zero();
-      wrel = RpJ.col(2) * vk[0];
+      o = opJ;
+      dk.noalias() = R * m.comInJointFrame(k);
+      const Vec3 axis = RpJ.col(2);
+      d.P[a].head<3>() = axis;
+      d.P[a].tail<3>() = axis.cross(dk);
+      wrel = axis * vk[0];
       prel.setZero();
       cang.setZero();
       clin.setZero();
     } else {
       model::evaluateJoint(d.joint[j], qk, vk, jk);
       R.noalias() = RpJ * jk.R;
-      kin.o[k] = opJ + RpJ * jk.p;
+      o = opJ + RpJ * jk.p;
+      dk.noalias() = R * m.comInJointFrame(k);
       wrel.setZero();
       prel.setZero();
       for (int i = 0; i < nu; ++i) {
-        Vec6& Pi = d.P[a + i];
-        Pi.head<3>().noalias() = RpJ * jk.G.block<3, 1>(0, i);
-        Pi.tail<3>().noalias() = RpJ * jk.G.block<3, 1>(3, i);
-        wrel += Pi.head<3>() * vk[i];
-        prel += Pi.tail<3>() * vk[i];
+        const Vec3 ang = RpJ * jk.G.block<3, 1>(0, i), lin = RpJ * jk.G.block<3, 1>(3, i);
+        d.P[a + i].head<3>() = ang;
+        d.P[a + i].tail<3>() = lin + ang.cross(dk);
+        wrel += ang * vk[i];
+        prel += lin * vk[i];
       }
       cang.noalias() = RpJ * jk.c.head<3>();
       clin.noalias() = RpJ * jk.c.tail<3>();
-      clin += 2.0 * wp.cross(prel);  // Coriolis: Jc slides along the parent as it turns
+      clin += 2.0 * wp.cross(prel);  // Coriolis: Jc slides along the turning parent
     }
-    const Vec3 dk = R * m.comInJointFrame(k);  // Jc origin to mass center
-    kin.com[k] = kin.o[k] + dk;
-    const Vec3 r = kin.com[k] - cp;  // parent mass center to mass center, eq. (6)
+    const Vec3 com = o + dk;
+    kin.com[k] = com;
+    const Vec3 r = com - cp;  // parent mass center to mass center, eq. (6)
     d.S[j] = Shift(r);
-    for (int i = 0; i < nu; ++i) d.P[a + i].tail<3>() += d.P[a + i].head<3>().cross(dk);
 
-    // velocities: V = S^T V_parent + P qdot, by way of the Jc origin o, first
+    // velocities: V = S^T V_parent + P qdot, by way of the Jc origin, first
     // as a point of the parent, then of the body
-    const Vec3 rpo = kin.o[k] - cp;  // parent mass center to the Jc origin
+    const Vec3 rpo = o - cp;  // parent mass center to the Jc origin
     const Vec3 vop = vp + wp.cross(rpo), vo = vop + prel;
     const Vec3 w = wp + wrel;
     const Vec3 vc = vo + w.cross(dk);
-    kin.V[k] << w, vc;
+    kin.V[k].head<3>() = w;
+    kin.V[k].tail<3>() = vc;
 
     // A_t: the acceleration left when every qdd is zero (eqs. 4-5), the same
-    // way (wp x (vop - vp) = wp x (wp x rpo), w x (vc - vo) = w x (w x dk))
-    Vec3 alpha = Atp.head<3>() + wp.cross(wrel) + cang;
-    const Vec3 ao = Atp.tail<3>() + Atp.head<3>().cross(rpo) + wp.cross(vop - vp) + clin;
+    // way (wp x (vop - vp) = wp x (wp x rpo) and w x (vc - vo) = w x (w x dk))
+    const Vec3 alphap = Atp.head<3>(), ap = Atp.tail<3>();
+    Vec3 alpha = alphap + wp.cross(wrel) + cang;
+    const Vec3 ao = ap + alphap.cross(rpo) + wp.cross(vop - vp) + clin;
     Vec3 acom = ao + alpha.cross(dk) + w.cross(vc - vo);
     if (floating) {
       d.kappa << alpha, acom;
@@ -134,21 +141,21 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
       alpha.setZero();
       acom.setZero();
     }
-    d.At[j] << alpha, acom;
+    d.At[j].head<3>() = alpha;
+    d.At[j].tail<3>() = acom;
 
     // the body's own inertia about its mass center and its inertia force
     // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
     // loads R of eq. (10) and the outboard bodies are added tip to base
     const double mass = m.body(k).mass;
-    const Mat3 RJ = R * m.inertiaInJointFrame(k);
-    Mat3 Ic;  // R J R^T, symmetric
-    for (int i = 0; i < 3; ++i)
-      for (int l = i; l < 3; ++l) Ic(i, l) = Ic(l, i) = RJ.row(i).dot(R.row(l));
+    const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
     Mat6& I = d.Ihat[j];
-    I.setZero();
     I.topLeftCorner<3, 3>() = Ic;
-    I.diagonal().tail<3>().setConstant(mass);
-    d.Fhat[j] << -(Ic * alpha + w.cross(Ic * w)), -mass * acom;
+    I.topRightCorner<3, 3>().setZero();
+    I.bottomLeftCorner<3, 3>().setZero();
+    I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
+    d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
+    d.Fhat[j].tail<3>() = -mass * acom;
   }
 }
 
@@ -221,18 +228,16 @@ void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
 
 void solveBaseToTip(const Model& m, double t, SubchainData& d)
 {
+  static const Vec6 kZero6 = Vec6::Zero();
   for (int j = 0; j < d.nbody; ++j) {
     const int k = d.body[j];
     const int nu = d.vNum[j], a = d.vAdr[j];
     const int jp = d.parent[j];
     // eta-bar of the parent, and S^T of it: the explicit-qdd acceleration carried in (eq. 25)
-    Vec3 alphap = Vec3::Zero(), ap = Vec3::Zero();
-    if (jp >= 0) {
-      alphap = d.Abar[jp].head<3>();
-      ap = d.Abar[jp].tail<3>();
-    }
+    const Vec6& Ap = jp >= 0 ? d.Abar[jp] : kZero6;
+    const Vec3 alphap = Ap.head<3>(), ap = Ap.tail<3>();
     const Vec3& r = d.S[j].r();
-    Vec3 alpha = alphap, acc = ap + alphap.cross(r);
+    const Vec3 alpha = alphap, acc = ap + alphap.cross(r);
     if (nu == 1 && !d.specified[j]) {
       // eta = (P^T / M_kk) [F-hat - I-hat S^T eta-bar] (eq. 24), as (u - (S U)^T eta-bar_parent) / M_kk:
       // S U does not wait for the parent, whose eta-bar then enters through one dot product
@@ -241,13 +246,13 @@ void solveBaseToTip(const Model& m, double t, SubchainData& d)
       const double eta = d.Dinv[d.dAdr[j]] * (d.u[a] - SUa.dot(alphap) - Ul.dot(ap));
       d.eta[a] = eta;
       d.drive[a] = 0.0;
-      alpha += d.P[a].head<3>() * eta;
-      acc += d.P[a].tail<3>() * eta;
-      d.Abar[j] << alpha, acc;
+      d.Abar[j].head<3>() = alpha + d.P[a].head<3>() * eta;
+      d.Abar[j].tail<3>() = acc + d.P[a].tail<3>() * eta;
       continue;
     }
     Vec6& Abar = d.Abar[j];
-    Abar << alpha, acc;
+    Abar.head<3>() = alpha;
+    Abar.tail<3>() = acc;
     if (d.specified[j]) {
       // driving force: P^T (I-hat A-bar - F-hat) - tau = U^T A-bar - u
       for (int i = 0; i < nu; ++i) {
@@ -272,22 +277,26 @@ void solveBaseToTip(const Model& m, double t, SubchainData& d)
 RecursiveDynamics::RecursiveDynamics(const Model& m)
     : model_(m), kin_(m.nbody()), loads_(m.nbody(), m.nv()), drive_(m.nv(), 0.0)
 {
-  for (const Subchain& sc : m.subchains()) data_.emplace_back(m, sc);
+  for (const Subchain& sc : m.subchains()) {
+    const SubchainData& d = data_.emplace_back(m, sc);
+    std::vector<int>& speed = speed_.emplace_back();
+    for (int j = 0; j < d.nbody; ++j)
+      for (int i = 0; i < d.vNum[j]; ++i) speed.push_back(m.vAdr(d.body[j]) + i);
+  }
 }
 
 void RecursiveDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
   for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
   evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
-  for (SubchainData& d : data_) {
+  for (std::size_t s = 0; s < data_.size(); ++s) {
+    SubchainData& d = data_[s];
     triangularizeTipToBase(model_, t, loads_, kin_, d);
     solveBaseToTip(model_, t, d);
-    for (int j = 0; j < d.nbody; ++j) {
-      const int k = d.body[j];
-      for (int i = 0; i < d.vNum[j]; ++i) {
-        qdd[model_.vAdr(k) + i] = d.eta[d.vAdr[j] + i];
-        drive_[model_.vAdr(k) + i] = d.drive[d.vAdr[j] + i];
-      }
+    const std::vector<int>& speed = speed_[s];
+    for (int i = 0; i < d.nv; ++i) {
+      qdd[speed[i]] = d.eta[i];
+      drive_[speed[i]] = d.drive[i];
     }
   }
 }

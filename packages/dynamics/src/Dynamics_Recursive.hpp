@@ -53,6 +53,7 @@ private:
   BodyKinematics kin_;
   AppliedLoads loads_;
   std::vector<SubchainData> data_;
+  std::vector<std::vector<int>> speed_;  ///< per subchain: model index of each local speed (nv)
   std::vector<double> drive_;
 };
 

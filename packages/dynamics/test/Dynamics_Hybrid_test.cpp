@@ -96,12 +96,14 @@ TEST(HybridDynamics, MatchesUncutRecursionOnRandomTreesAndCuts)
 TEST(HybridDynamics, BalancedCutsOfAChainAndATree)
 {
   DenseCutSolver solver;
+  // the paper's chain (revolute joints) and a branched tree of every joint type
   for (double branching : {0.0, 0.4}) {
     test::RandomTreeOptions o;
     o.nbody = 64;
     o.seed = 5;
     o.branching = branching;
     o.newRoot = 0.0;
+    if (branching == 0.0) o.types = {JointType::Revolute};
     const Model m = test::randomTree(o);
     std::vector<double> q, v;
     test::randomState(m, 9, q, v);

@@ -65,13 +65,13 @@ public:
     X1 << -z, 0.0, x, 0.0, 0.0, 0.0;
     X2 << y, -x, 0.0, 0.0, 0.0, 0.0;
     const Vec6 su = s * u;
-    Vec6 K[6];
-    K[0] = M.col(0) - z * M.col(4) + y * M.col(5);
-    K[1] = M.col(1) + z * M.col(3) - x * M.col(5);
-    K[2] = M.col(2) - y * M.col(3) + x * M.col(4);
-    for (int c = 3; c < 6; ++c) K[c] = M.col(c);
-    for (int c = 0; c < 6; ++c)
-      out.col(c) += K[c] + K[c][3] * X0 + K[c][4] * X1 + K[c][5] * X2 - u[c] * su;
+    const auto add = [&](int c, const Vec6& K) {
+      out.col(c) += K + K[3] * X0 + K[4] * X1 + K[5] * X2 - u[c] * su;
+    };
+    add(0, M.col(0) - z * M.col(4) + y * M.col(5));
+    add(1, M.col(1) + z * M.col(3) - x * M.col(5));
+    add(2, M.col(2) - y * M.col(3) + x * M.col(4));
+    for (int c = 3; c < 6; ++c) add(c, M.col(c));
   }
 
   /// S^{ij} = S^{ik} S^{kj}: shifts compose by adding their offsets.
