@@ -4,7 +4,7 @@
 # the machine is shared, so every comparison here is measured in one go.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bin=build/bench
+bin="${BUILD_DIR:-build}/bench"
 out=bench/results
 mkdir -p "$out"
 mpirun=(mpirun --allow-run-as-root --oversubscribe)
