@@ -13,6 +13,7 @@
 
 #include <Teuchos_ParameterList.hpp>
 
+#include "Bench_Fig4Chain.hpp"
 #include "Bench_Timing.hpp"
 #include "CutJoint_Parallel.hpp"
 #include "CutJoint_Solver.hpp"
@@ -23,21 +24,6 @@
 using namespace catena;
 
 namespace {
-
-decks::Deck chain(int n)
-{
-  const std::string xml = R"X(<ParameterList name="Catena"><ParameterList name="Model"><ParameterList name="Generators">
-    <ParameterList name="chain">
-      <Parameter name="Kind" type="string" value="Chain"/>
-      <Parameter name="Bodies" type="int" value=")X" + std::to_string(n) + R"X("/>
-      <Parameter name="Axis Pattern" type="string" value="Random"/>
-      <Parameter name="Initial Position" type="Array(double)" value="{0.3}"/>
-      <Parameter name="Initial Position Pattern" type="string" value="Random"/>
-      <Parameter name="Initial Velocity" type="Array(double)" value="{0.5}"/>
-      <Parameter name="Initial Velocity Pattern" type="string" value="Random"/>
-    </ParameterList></ParameterList></ParameterList></ParameterList>)X";
-  return decks::parseDeck(xml, "fig4-chain");
-}
 
 struct Solver {
   Teuchos::ParameterList linear, prec;
@@ -66,7 +52,7 @@ FILE* openCsv(const std::string& path, const char* header)
 // per-evaluation cost with k evenly spaced cuts, one rank
 void cuts(int n, const std::string& out, const cutjoint::ParallelSession& session)
 {
-  const decks::Deck d = chain(n);
+  const decks::Deck d = bench::fig4Chain(n);
   FILE* csv = openCsv(out, "bodies,cuts,solver,ns_per_eval_median,ns_per_eval_min,ratio_to_uncut");
   std::vector<double> qdd(d.model.nv());
   dynamics::RecursiveDynamics rec(d.model);
@@ -95,7 +81,7 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
 // P balanced subchains on P ranks vs the uncut chain on one rank
 void ranks(int n, const std::string& out, const cutjoint::ParallelSession& session)
 {
-  const decks::Deck d = chain(n);
+  const decks::Deck d = bench::fig4Chain(n);
   std::vector<double> qdd(d.model.nv());
   double uncut = 0.0;
   if (session.rank() == 0) {
@@ -124,7 +110,7 @@ void ranks(int n, const std::string& out, const cutjoint::ParallelSession& sessi
 // iterations per solve along a trajectory for hold orders 0, 1, 2 (full descriptor and 8 subchains)
 void holds(int n, const std::string& out, const cutjoint::ParallelSession& session)
 {
-  const decks::Deck d = chain(n);
+  const decks::Deck d = bench::fig4Chain(n);
   FILE* csv = openCsv(out, "bodies,cuts,hold_order,solves,iterations_per_solve");
   for (const bool all : {true, false}) {
     const model::CutSet cs = all ? model::CutSet::all(d.model) : model::CutSet::balanced(d.model, 8);

@@ -9,30 +9,13 @@
 #include <random>
 #include <string>
 
+#include "Bench_Fig4Chain.hpp"
 #include "Bench_Timing.hpp"
 #include "Decks_Deck.hpp"
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 
 using namespace catena;
-
-namespace {
-
-std::string chainDeck(int n)
-{
-  return R"X(<ParameterList name="Catena"><ParameterList name="Model"><ParameterList name="Generators">
-    <ParameterList name="chain">
-      <Parameter name="Kind" type="string" value="Chain"/>
-      <Parameter name="Bodies" type="int" value=")X" + std::to_string(n) + R"X("/>
-      <Parameter name="Axis Pattern" type="string" value="Random"/>
-      <Parameter name="Initial Position" type="Array(double)" value="{0.3}"/>
-      <Parameter name="Initial Position Pattern" type="string" value="Random"/>
-      <Parameter name="Initial Velocity" type="Array(double)" value="{0.5}"/>
-      <Parameter name="Initial Velocity Pattern" type="string" value="Random"/>
-    </ParameterList></ParameterList></ParameterList></ParameterList>)X";
-}
-
-}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -55,7 +38,7 @@ int main(int argc, char** argv)
   std::fprintf(csv, "method,bodies,ns_per_call_median,ns_per_call_min,ns_per_body_median\n");
   std::printf("%-12s %7s %14s %14s %12s\n", "method", "bodies", "ns/call(med)", "ns/call(min)", "ns/body");
   for (int n = 2; n <= maxBodies; n *= 2) {
-    const decks::Deck deck = decks::parseDeck(chainDeck(n), "fig4-chain");
+    const decks::Deck deck = bench::fig4Chain(n);
     std::unique_ptr<dynamics::DynamicsEvaluator> dyn;
     if (method == "mass-matrix") dyn = std::make_unique<dynamics::MassMatrixDynamics>(deck.model);
     else dyn = std::make_unique<dynamics::RecursiveDynamics>(deck.model);
