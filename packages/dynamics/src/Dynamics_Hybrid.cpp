@@ -10,7 +10,6 @@
 namespace catena::dynamics {
 
 using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
-using MatX6 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 
 /// What one subchain forms at its handles.
 struct HybridDynamics::Handles {
