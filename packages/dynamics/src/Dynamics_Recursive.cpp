@@ -10,37 +10,6 @@ using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
 using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
-// sin and cos of one angle, within 2 ulp of std::sin and std::cos: the
-// library pair costs about 18 ns, a sixth of a revolute body's whole step.
-// x = n pi/2 + y with |y| <= pi/4 (pi/2 in three parts of 33 bits, so n pi/2
-// is exact for |n| < 2^20), then Taylor series to y^17 and y^18, whose
-// truncation error on |y| <= pi/4 is below 1e-18.
-inline void sinCos(double x, double& s, double& c)
-{
-  if (!(std::abs(x) < 1.0e5)) {  // large or not finite: the library's reduction
-    s = std::sin(x);
-    c = std::cos(x);
-    return;
-  }
-  const double n = std::nearbyint(x * 0.63661977236758134308);  // x / (pi/2)
-  const double y = ((x - n * 1.57079632673412561417e+00) - n * 6.07710050630396597660e-11) -
-                   n * 2.02226624871116645580e-21;
-  const double z = y * y;
-  const double ps =
-      -1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 + z * (-1.0 / 39916800 +
-      z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 + z * (1.0 / 355687428096000)))))));
-  const double pc =
-      1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 + z * (1.0 / 479001600 +
-      z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)))))));
-  const double sy = y + y * z * ps, cy = 1.0 - 0.5 * z + z * z * pc;
-  switch (static_cast<long>(n) & 3) {
-    case 0: s = sy; c = cy; break;
-    case 1: s = cy; c = -sy; break;
-    case 2: s = -sy; c = -cy; break;
-    default: s = -cy; c = sy; break;
-  }
-}
-
 }  // namespace
 
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
@@ -61,6 +30,17 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
     const double* qk = q + m.qAdr(k);
     const double* vk = v + m.vAdr(k);
 
+    // the joint's motion in its own frames first, while little else is live
+    // across the calls (a revolute joint, the common case, turns about z)
+    const bool revolute = d.joint[j] == model::JointType::Revolute;
+    double c = 1.0, s = 0.0;
+    if (revolute) {
+      c = std::cos(qk[0]);
+      s = std::sin(qk[0]);
+    } else {
+      model::evaluateJoint(d.joint[j], qk, vk, jk);
+    }
+
     // the parent's pose and motion; A_t of a parent outside the subchain is left out
     const Mat3& Rp = p >= 0 ? kin.R[p] : kGroundR;
     const Vec3& op = p >= 0 ? kin.o[p] : kZero3;
@@ -80,10 +60,8 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
     Vec3& o = kin.o[k];
     Vec3 dk;  // Jc origin to mass center
     Vec3 wrel, prel, cang, clin;
-    if (d.joint[j] == model::JointType::Revolute) {
-      // about the z axis that Jp and Jc share (column 2 of RpJ): one sincos, no offset
-      double s, c;
-      sinCos(qk[0], s, c);
+    if (revolute) {
+      // about the z axis that Jp and Jc share (column 2 of RpJ), no offset
       R.col(0) = c * RpJ.col(0) + s * RpJ.col(1);
       R.col(1) = c * RpJ.col(1) - s * RpJ.col(0);
       R.col(2) = RpJ.col(2);
@@ -97,7 +75,6 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
       cang.setZero();
       clin.setZero();
     } else {
-      model::evaluateJoint(d.joint[j], qk, vk, jk);
       R.noalias() = RpJ * jk.R;
       o = opJ + RpJ * jk.p;
       dk.noalias() = R * m.comInJointFrame(k);
@@ -239,8 +216,9 @@ void solveBaseToTip(const Model& m, double t, SubchainData& d)
     const Vec3& r = d.S[j].r();
     const Vec3 alpha = alphap, acc = ap + alphap.cross(r);
     if (nu == 1 && !d.specified[j]) {
-      // eta = (P^T / M_kk) [F-hat - I-hat S^T eta-bar] (eq. 24), as (u - (S U)^T eta-bar_parent) / M_kk:
-      // S U does not wait for the parent, whose eta-bar then enters through one dot product
+      // eta = (P^T / M_kk) [F-hat - I-hat S^T eta-bar] (eq. 24), as
+      // (u - (S U)^T eta-bar_parent) / M_kk: S U does not wait for the parent,
+      // whose eta-bar then enters through one dot product
       const Vec3 Ua = d.U[a].head<3>(), Ul = d.U[a].tail<3>();
       const Vec3 SUa = Ua + r.cross(Ul);
       const double eta = d.Dinv[d.dAdr[j]] * (d.u[a] - SUa.dot(alphap) - Ul.dot(ap));

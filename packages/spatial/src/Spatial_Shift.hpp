@@ -45,7 +45,10 @@ public:
   }
 
   /// out += S M S^T for a symmetric M: shiftInertia() accumulated in place.
-  void addShiftedInertia(const Mat6& M, Mat6& out) const { addShiftedInertia(M, out, Vec6::Zero(), 0.0); }
+  void addShiftedInertia(const Mat6& M, Mat6& out) const
+  {
+    addShiftedInertia(M, out, Vec6::Zero(), 0.0);
+  }
 
   /// out += S M S^T - s u u^T for a symmetric M, u being already about the
   /// proximal point: a shifted inertia with a rank-one downdate (eq. 22).
@@ -53,7 +56,8 @@ public:
   /// as the next step of a recursion does, need not wait for partial stores)
   /// and uses r x through its 6 nonzeros. Always inlined: a call would pass u
   /// through memory, on the critical path of the recursion.
-  EIGEN_ALWAYS_INLINE void addShiftedInertia(const Mat6& M, Mat6& out, const Vec6& u, double s) const
+  EIGEN_ALWAYS_INLINE void addShiftedInertia(const Mat6& M, Mat6& out, const Vec6& u,
+                                             double s) const
   {
     // S M S^T = S K with K = M S^T: K's columns 0-2 are M's plus r x-weighted
     // columns 3-5 (K = M on 3-5); S then adds X times the lower half of each
