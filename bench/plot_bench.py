@@ -51,6 +51,7 @@ if r:
         a.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"hybrid, {solver}")
     a.axhline(1.0, color="k", lw=0.8)
     a.set_xscale("symlog", linthresh=1)
+    a.set_xlim(left=0)
     a.set_xlabel("cut joints (one rank)")
     a.set_ylabel("time / uncut O(n) time")
     a.set_title(f"{r[0]['bodies']}-body chain: cost of cutting")

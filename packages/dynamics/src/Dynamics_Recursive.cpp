@@ -173,9 +173,9 @@ void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
       d.u[a] = u;
       if (jp < 0) continue;
       // T = S (U - I-hat P P^T / M_kk) (eq. 22) applied to I-hat and F-hat:
-      // the parent gets S I-hat S^T - (S U)(S U)^T / M_kk and S (F-hat - U u / M_kk)
+      // the parent gets S (I-hat - U U^T / M_kk) S^T and S (F-hat - U u / M_kk)
       const Shift& S = d.S[j];
-      S.addShiftedInertia(I, d.Ihat[jp], S.shiftForce(U), Dinv);
+      S.addShiftedInertia(I, d.Ihat[jp], U, Dinv);
       d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
       continue;
     } else if (nu > 1) {

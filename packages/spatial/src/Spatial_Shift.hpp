@@ -50,32 +50,34 @@ public:
     addShiftedInertia(M, out, Vec6::Zero(), 0.0);
   }
 
-  /// out += S M S^T - s u u^T for a symmetric M, u being already about the
-  /// proximal point: a shifted inertia with a rank-one downdate (eq. 22).
-  /// Updates out a whole column at a time (so that reading it back as columns,
-  /// as the next step of a recursion does, need not wait for partial stores)
-  /// and uses r x through its 6 nonzeros. Always inlined: a call would pass u
-  /// through memory, on the critical path of the recursion.
+  /// out += S (M - s u u^T) S^T for a symmetric M and a u about the distal
+  /// point: a projected inertia (M - U U^T / M_kk of eq. 22) moved to the
+  /// proximal point. Updates out a whole column at a time, so that reading it
+  /// back as columns, as the next step of a recursion does, need not wait for
+  /// partial stores; uses r x through its 6 nonzeros. Always inlined: a call
+  /// would pass u through memory, on the critical path of the recursion.
   EIGEN_ALWAYS_INLINE void addShiftedInertia(const Mat6& M, Mat6& out, const Vec6& u,
                                              double s) const
   {
-    // S M S^T = S K with K = M S^T: K's columns 0-2 are M's plus r x-weighted
-    // columns 3-5 (K = M on 3-5); S then adds X times the lower half of each
-    // column to its upper half, X y being y0 X0 + y1 X1 + y2 X2 with X0, X1,
-    // X2 the columns of X (padded with zeros to 6)
+    // S (M - s u u^T) S^T = S K with K = (M - s u u^T) S^T: column c of K is
+    // column c of M, plus (c < 3) r x-weighted columns 3-5, less s w_c u with
+    // w = S u; S then adds X times the lower half of each column to its upper
+    // half, X y being y0 X0 + y1 X1 + y2 X2 with X0, X1, X2 the columns of X
+    // (padded with zeros to 6)
     const double x = r_.x(), y = r_.y(), z = r_.z();
     Vec6 X0, X1, X2;
     X0 << 0.0, z, -y, 0.0, 0.0, 0.0;
     X1 << -z, 0.0, x, 0.0, 0.0, 0.0;
     X2 << y, -x, 0.0, 0.0, 0.0, 0.0;
-    const Vec6 su = s * u;
-    const auto add = [&](int c, const Vec6& K) {
-      out.col(c) += K + K[3] * X0 + K[4] * X1 + K[5] * X2 - u[c] * su;
+    const Vec3 w = u.head<3>() + r_.cross(u.tail<3>());  // upper half of S u
+    const auto add = [&](int c, const Vec6& Mc, double wc) {
+      const Vec6 K = Mc - (s * wc) * u;
+      out.col(c) += K + K[3] * X0 + K[4] * X1 + K[5] * X2;
     };
-    add(0, M.col(0) - z * M.col(4) + y * M.col(5));
-    add(1, M.col(1) + z * M.col(3) - x * M.col(5));
-    add(2, M.col(2) - y * M.col(3) + x * M.col(4));
-    for (int c = 3; c < 6; ++c) add(c, M.col(c));
+    add(0, M.col(0) - z * M.col(4) + y * M.col(5), w[0]);
+    add(1, M.col(1) + z * M.col(3) - x * M.col(5), w[1]);
+    add(2, M.col(2) - y * M.col(3) + x * M.col(4), w[2]);
+    for (int c = 3; c < 6; ++c) add(c, M.col(c), u[c]);
   }
 
   /// S^{ij} = S^{ik} S^{kj}: shifts compose by adding their offsets.

@@ -36,12 +36,12 @@ TEST(Shift, MatchesEquationSix)
   S.addShiftedInertia(M, N);
   EXPECT_LT((N - N0 - S.matrix() * M * S.matrix().transpose()).norm(), 1e-13);
   EXPECT_LT((N - N.transpose()).norm(), 1e-14);
-  // with a rank-one downdate: out += S M S^T - s u u^T
+  // with a rank-one downdate first: out += S (M - s u u^T) S^T
   const Vec6 u = randomVec6(5);
   N = N0;
   S.addShiftedInertia(M, N, u, 0.7);
-  EXPECT_LT((N - N0 - S.matrix() * M * S.matrix().transpose() + 0.7 * u * u.transpose()).norm(),
-            1e-13);
+  const Mat6 Mu = M - 0.7 * u * u.transpose();
+  EXPECT_LT((N - N0 - S.matrix() * Mu * S.matrix().transpose()).norm(), 1e-13);
 }
 
 TEST(Shift, PreservesPowerAndComposes)
