@@ -171,26 +171,33 @@ void writeString(hid_t loc, const std::string& name, const std::string& value,
               "write dataset '" + name + "'");
 }
 
+namespace {
+
+// one numeric dataset of the given file and memory types
+void writeArray(hid_t loc, const std::string& name, hid_t fileType, hid_t memType, const void* data,
+                const std::vector<hsize_t>& dims, const std::string& context)
+{
+  Id sp = scalarOrSimple(dims, context);
+  Id d(check(H5Dcreate2(loc, name.c_str(), fileType, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), context,
+             "create dataset '" + name + "'"));
+  if (data)
+    checkStatus(H5Dwrite(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), context,
+                "write dataset '" + name + "'");
+}
+
+}  // namespace
+
 void writeInts(hid_t loc, const std::string& name, const std::vector<int>& values,
                const std::vector<hsize_t>& dims, const std::string& context)
 {
-  Id sp = scalarOrSimple(dims, context);
-  Id d(check(H5Dcreate2(loc, name.c_str(), H5T_STD_I32LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             context, "create dataset '" + name + "'"));
-  if (!values.empty())
-    checkStatus(H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), context,
-                "write dataset '" + name + "'");
+  writeArray(loc, name, H5T_STD_I32LE, H5T_NATIVE_INT, values.empty() ? nullptr : values.data(), dims, context);
 }
 
 void writeDoubles(hid_t loc, const std::string& name, const std::vector<double>& values,
                   const std::vector<hsize_t>& dims, const std::string& context)
 {
-  Id sp = scalarOrSimple(dims, context);
-  Id d(check(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             context, "create dataset '" + name + "'"));
-  if (!values.empty())
-    checkStatus(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-                context, "write dataset '" + name + "'");
+  writeArray(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.empty() ? nullptr : values.data(), dims,
+             context);
 }
 
 std::vector<hsize_t> extent(hid_t space)
