@@ -12,8 +12,12 @@ Evaluator makeEvaluator(const decks::Deck& deck, const std::string& method,
 {
   Evaluator e;
   const model::Model& m = deck.model;
-  const bool cut = deck.cuts.method != decks::CutOptions::Method::None;
+  const bool cut = deck.cuts.method != decks::CutOptions::Method::None || !m.loopJoints().empty();
   const std::string how = method == "auto" ? (cut || session.size() > 1 ? "hybrid" : "recursive") : method;
+  if (how != "hybrid" && !m.loopJoints().empty())
+    throw std::invalid_argument("--method " + how + ": the model has loop-closing joints ('" +
+                                m.loopJoints()[0].joint.name + "'" + (m.loopJoints().size() > 1 ? ", ..." : "") +
+                                "), which only the hybrid method handles");
   if (how != "hybrid" && session.size() > 1)
     throw std::invalid_argument("--method " + how + " runs on one rank; use the hybrid method under mpirun");
   if (how == "recursive") {
@@ -38,6 +42,7 @@ Evaluator makeEvaluator(const decks::Deck& deck, const std::string& method,
       e.solver = std::move(t);
     }
     auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.summer());
+    h->setBaumgarte(deck.constraints.baumgarte);
     e.hybrid = h.get();
     e.dynamics = std::move(h);
     e.description += ", " + std::to_string(e.cuts->cuts().size()) + " cuts, " +

@@ -50,15 +50,15 @@ int infoCommand(const CommandLine& cl, const ParallelSession& session)
     largest = std::max(largest, s.bodies.size());
     smallest = std::min(smallest, s.bodies.size());
   }
-  std::printf("subchains     %zu (%zu to %zu bodies), %zu cut joints\n", cuts.subchains().size(), smallest,
-              largest, cuts.cuts().size());
+  std::printf("subchains     %zu (%zu to %zu bodies), %zu cut joints (%zu closing loops)\n",
+              cuts.subchains().size(), smallest, largest, cuts.cuts().size(), m.loopJoints().size());
   if (!cuts.cuts().empty()) {
     std::printf("Gamma         %d rows, %d nonzero blocks, half-bandwidth %d (natural numbering %d, "
                 "reverse Cuthill-McKee %d)\n",
                 cuts.rowCount(), cuts.blockCount(), cuts.bandwidth(), cn.bandwidth(), cr.bandwidth());
     std::string names;
     for (std::size_t c = 0; c < cuts.cuts().size() && c < 12; ++c)
-      names += (c ? ", " : "") + m.joint(cuts.cuts()[c].joint).name;
+      names += (c ? ", " : "") + cuts.cuts()[c].name + (cuts.cuts()[c].isLoop() ? " (loop)" : "");
     if (cuts.cuts().size() > 12) names += ", ...";
     std::printf("cut joints    %s\n", names.c_str());
   }

@@ -19,6 +19,7 @@
 #include "Driver_Commands.hpp"
 #include "Driver_Evaluators.hpp"
 #include "Dynamics_Integrator.hpp"
+#include "Dynamics_LoopProjection.hpp"
 #include "Results_Writer.hpp"
 
 namespace catena::driver {
@@ -34,7 +35,8 @@ using clock = std::chrono::steady_clock;
 struct Series {
   int time, q, v, qdd, kinetic, potential, total, linear, angular;
   int steps, rejected, stepSize, evaluations, wall, drive = -1;
-  int loads = -1, iterations = -1, residual = -1, condition = -1, solves = -1;
+  int loads = -1, iterations = -1, residual = -1, condition = -1, solves = -1, singular = -1;
+  int positionViolation = -1, velocityViolation = -1;
 };
 
 Series defineSeries(results::ResultsWriter& w, const model::Model& m, const Evaluator& e)
@@ -57,13 +59,26 @@ Series defineSeries(results::ResultsWriter& w, const model::Model& m, const Eval
   s.wall = w.defineSeries("stats/wall_time", 1, "wall-clock time since the start", "s");
   if (m.prescribedSpeedCount() > 0)
     s.drive = w.defineSeries("joints/driving_force", m.nv(), "generalized force that specified joints need (0 elsewhere)", "N, N m", Layout::Matrix);
-  if (e.hybrid && e.cuts->rowCount() > 0)
-    s.loads = w.defineSeries("cuts/loads", e.cuts->rowCount(), "F_c: constraint load measure numbers of the cut joints (eq. 35), rows as /cuts/row_joint", "N, N m", Layout::Matrix);
+  if (e.hybrid && e.cuts->rowCount() > 0) {
+    s.loads = w.defineSeries("cuts/loads", e.cuts->rowCount(), "F_c: constraint load measure numbers of the cut joints (eq. 35), columns as /cuts/row_names", "N, N m", Layout::Matrix);
+    std::vector<std::string> rows;
+    for (const model::CutJoint& c : e.cuts->cuts())
+      for (int r = 0; r < c.rows; ++r) rows.push_back(c.name + ".lambda" + std::to_string(r) + (c.isLoop() ? " (loop)" : ""));
+    w.writeLabels("cuts/row_names", rows, "cut joint and load measure number of each column of /cuts/loads (chi-projected, eq. 32)");
+  }
   if (e.trilinos) {
     s.iterations = w.defineSeries("solver/iterations", 1, "mean iterations per Gamma F_c = Psi solve since the last row", "");
     s.residual = w.defineSeries("solver/residual", 1, "largest relative residual of the solves since the last row", "");
     s.condition = w.defineSeries("solver/condition", 1, "Belos' condition estimate of the last solve (-1: not estimated)", "");
     s.solves = w.defineSeries("solver/solves", 1, "solves so far", "");
+  }
+  if (e.solver && e.cuts->hasLoops())
+    s.singular = w.defineSeries("solver/singular_solves", 1, "solves so far that found Gamma singular (minimum-norm solution used)", "");
+  if (e.hybrid && e.cuts->hasLoops()) {
+    s.positionViolation = w.defineSeries("constraints/position_violation", 1,
+                                         "largest loop-joint pose violation |chi e| over the loop joints", "m, rad");
+    s.velocityViolation = w.defineSeries("constraints/velocity_violation", 1,
+                                         "largest loop-joint velocity violation |chi V_rel| over the loop joints", "m/s, rad/s");
   }
   return s;
 }
@@ -85,6 +100,11 @@ void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& e
     w.set(s.solves, double(st.solves));
     window.solves = st.solves;
     window.iterations = st.totalIterations;
+  }
+  if (s.singular >= 0) w.set(s.singular, double(ev.solver->singularSolves()));
+  if (s.positionViolation >= 0) {
+    w.set(s.positionViolation, ev.hybrid->positionViolation());
+    w.set(s.velocityViolation, ev.hybrid->velocityViolation());
   }
 }
 
@@ -158,6 +178,11 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   if (writer) series = defineSeries(*writer, m, ev);
 
   dynamics::Integrator integ(m, *ev.dynamics, deck.integration);
+  dynamics::LoopProjector projector(m);
+  if (deck.constraints.project && !m.loopJoints().empty())
+    integ.setStepHook([&](double, std::vector<double>& xs) {
+      projector.project(xs.data(), xs.data() + m.nq(), deck.constraints.projectionTolerance);
+    });
   std::vector<double> x = deck.q0, qdd(m.nv());
   x.insert(x.end(), deck.v0.begin(), deck.v0.end());
   if (root && !quiet) std::fprintf(stderr, "catena: %s: %s\n", deck.file.c_str(), ev.description.c_str());

@@ -5,6 +5,9 @@ add_library(catena_dynamics
   src/Dynamics_SubchainData.cpp
   src/Dynamics_Recursive.cpp
   src/Dynamics_MassMatrix.cpp
+  src/Dynamics_CutSystem.cpp
+  src/Dynamics_LoopJoint.cpp
+  src/Dynamics_LoopProjection.cpp
   src/Dynamics_Hybrid.cpp
   src/Dynamics_Integrator.cpp)
 target_include_directories(catena_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

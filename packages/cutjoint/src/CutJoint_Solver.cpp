@@ -81,8 +81,15 @@ struct TrilinosCutSolver::Impl {
   std::vector<double> flat;  ///< block values then Psi
   Eigen::SparseMatrix<double> sparse;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool ldltAnalyzed = false;
   bool sparseDirect() const { return solverType == "Direct" && directName == "Sparse LDLT"; }
-  void solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values, std::vector<double>& lambda);
+  /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
+  void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
+  Eigen::VectorXd psiGlobal;
+  /// Factors the assembled Gamma; false where its pivots say it is (nearly) singular.
+  bool factorSparse(double& pivotRatio);
+  /// Minimum-norm solve of the assembled Gamma (dense: Gamma must not be huge).
+  Eigen::VectorXd solveMinimumNorm(const model::CutSet& cuts, dynamics::GammaConditioning& cond) const;
 
   Impl(std::vector<int> own, const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc)
       : owner(std::move(own)), linear(ls), precond(pc),
@@ -109,6 +116,7 @@ TrilinosCutSolver::TrilinosCutSolver(const model::CutSet& cuts, std::vector<int>
 {
   if (impl_->owner.size() != cuts.cuts().size())
     throw std::invalid_argument("TrilinosCutSolver: one owner rank per cut joint is needed");
+  if (impl_->comm->getRank() != 0) setWarningSink({});  // one warning per run, not per rank
 }
 
 TrilinosCutSolver::~TrilinosCutSolver() = default;
@@ -324,8 +332,7 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
   psi->doExport(*psiOverlap, *exporter, Tpetra::ADD);
 }
 
-void TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
-                                          std::vector<double>& lambda)
+void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
 {
   std::fill(flat.begin(), flat.end(), 0.0);
   for (const auto& b : values.gamma) {
@@ -349,18 +356,30 @@ void TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, const dynam
       for (int j = 0; j < cc.rows; ++j)
         entries.emplace_back(rc.rowAdr + i, cc.rowAdr + j, flat[sl.offset + i * cc.rows + j]);
   }
-  const bool first = sparse.rows() == 0;
   sparse.resize(cuts.rowCount(), cuts.rowCount());
   sparse.setFromTriplets(entries.begin(), entries.end());
-  if (first) ldlt.analyzePattern(sparse);
+  psiGlobal = Eigen::Map<const Eigen::VectorXd>(psiFlat, cuts.rowCount());
+}
+
+bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
+{
+  if (!ldltAnalyzed) ldlt.analyzePattern(sparse);
+  ldltAnalyzed = true;
   ldlt.factorize(sparse);
-  if (ldlt.info() != Eigen::Success)
-    throw std::runtime_error("Linear Solver: the sparse LDL^T of Gamma failed (a singular or indefinite Gamma)");
-  const Eigen::Map<const Eigen::VectorXd> psiVec(psiFlat, cuts.rowCount());
-  const Eigen::VectorXd x = ldlt.solve(psiVec);
-  std::copy(x.data(), x.data() + x.size(), lambda.begin());
-  stats.residual = (sparse * x - psiVec).norm() / std::max(psiVec.norm(), 1e-300);
-  stats.iterations = 0;
+  const Eigen::VectorXd d = ldlt.vectorD().cwiseAbs();
+  pivotRatio = d.size() > 0 && d.maxCoeff() > 0.0 ? d.minCoeff() / d.maxCoeff() : 1.0;
+  return ldlt.info() == Eigen::Success && pivotRatio >= dynamics::kIllConditionedPivotRatio;
+}
+
+Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& cuts,
+                                                          dynamics::GammaConditioning& cond) const
+{
+  constexpr int kLargestDense = 4000;
+  if (cuts.rowCount() > kLargestDense)
+    throw std::runtime_error("Linear Solver: Gamma (" + std::to_string(cuts.rowCount()) +
+                             " rows) is singular or badly conditioned and too large for the dense minimum-norm "
+                             "solve; check the loop-closing joints for redundant constraints");
+  return dynamics::solveMinimumNorm(cuts, Eigen::MatrixXd(sparse), psiGlobal, cond);
 }
 
 void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
@@ -369,7 +388,21 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
   Impl& d = *impl_;
   if (d.sparseDirect()) {
     if (!d.initialized) d.initialize(cuts, values);
-    d.solveSparse(cuts, values, lambda);
+    d.assembleGlobal(cuts, values);
+    dynamics::GammaConditioning cond;
+    cond.rows = cond.rank = cuts.rowCount();
+    Eigen::VectorXd x;
+    if (d.factorSparse(cond.pivotRatio)) {
+      x = d.ldlt.solve(d.psiGlobal);
+    } else {
+      // tell singular from badly conditioned, and name the cut joints involved
+      x = d.solveMinimumNorm(cuts, cond);
+      if (cond.rank == cond.rows && d.ldlt.info() == Eigen::Success) x = d.ldlt.solve(d.psiGlobal);
+    }
+    reportConditioning(cuts, t, cond);
+    std::copy(x.data(), x.data() + x.size(), lambda.begin());
+    d.stats.residual = (d.sparse * x - d.psiGlobal).norm() / std::max(d.psiGlobal.norm(), 1e-300);
+    d.stats.iterations = 0;
     ++d.stats.solves;
     d.stats.maxResidual = std::max(d.stats.maxResidual, d.stats.residual);
     return;
@@ -404,11 +437,24 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
     st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
                        ? cg->getConditionEstimate() : -1.0;
     if (ret != Belos::Converged) {
-      std::ostringstream os;
-      os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
-         << st.iterations << " iterations (relative residual " << d.belos->achievedTol()
-         << "); raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
-      throw std::runtime_error(os.str());
+      // a singular Gamma (redundant or locked loops) stalls Krylov solvers:
+      // look at it directly before giving up
+      d.assembleGlobal(cuts, values);
+      dynamics::GammaConditioning cond;
+      cond.rows = cond.rank = cuts.rowCount();
+      if (cuts.hasLoops() && cuts.rowCount() <= 4000 && !d.factorSparse(cond.pivotRatio)) {
+        const Eigen::VectorXd xs = d.solveMinimumNorm(cuts, cond);
+        reportConditioning(cuts, t, cond);
+        auto xv = d.x->getDataNonConst(0);
+        for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
+          xv[i] = xs[d.ownedMap->getGlobalElement(i)];
+      } else {
+        std::ostringstream os;
+        os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
+           << st.iterations << " iterations (relative residual " << d.belos->achievedTol()
+           << "); raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
+        throw std::runtime_error(os.str());
+      }
     }
   }
   // relative residual |Psi - Gamma x| / |Psi|

@@ -8,6 +8,7 @@
 #include <Teuchos_XMLParameterListHelpers.hpp>
 
 #include "Decks_Sections.hpp"
+#include "Dynamics_LoopProjection.hpp"
 
 namespace catena::decks {
 
@@ -26,6 +27,7 @@ const ParameterList& validDeck()
     m.sublist("Bodies");
     m.sublist("Joints");
     m.sublist("Generators");
+    m.sublist("Loop Joints");
     ParameterList& loads = m.sublist("Loads");
     loads.sublist("Body Loads");
     loads.sublist("Point-to-Point");
@@ -51,6 +53,14 @@ const ParameterList& validDeck()
     cut.set("Subchains", 0, "Balanced: number of subchains, 0 = one per MPI rank");
     cut.set("Handle Cost", 0.4, "Balanced: extra work per body of a subchain with distal cuts");
     cut.set("Ordering", std::string("Reverse Cuthill-McKee"), "cut joint numbering: Reverse Cuthill-McKee or Natural");
+
+    ParameterList& cs = v.sublist("Constraint Stabilization");
+    cs.set("Baumgarte Alpha", 10.0, "loop joints: damping rate alpha of C'' + 2 alpha C' + beta^2 C = 0 [1/s], 0 = none");
+    cs.set("Baumgarte Beta", 10.0, "loop joints: stiffness rate beta [1/s], 0 = none");
+    cs.set("Projection", std::string("None"),
+           "None, or 'Positions and Velocities': after every step, project the state onto the loop constraints");
+    cs.set("Projection Tolerance", 1e-10, "largest loop violation a projection leaves [m, rad; m/s, rad/s]");
+    cs.set("Assemble Initial State", true, "project the initial state onto the loop constraints before the run");
 
     v.sublist("Linear Solver");   // Catena's keys checked in readSolver, the rest is Belos'
     v.sublist("Preconditioner");  // "Type" checked in readSolver, the rest is Ifpack2's
@@ -179,6 +189,36 @@ void initialState(const ModelInput& in, Deck& deck, const DeckPath& where)
   }
 }
 
+void readConstraints(const ParameterList& cs, const DeckPath& where, Deck& deck)
+{
+  ConstraintOptions& c = deck.constraints;
+  c.baumgarte.alpha = cs.get<double>("Baumgarte Alpha");
+  c.baumgarte.beta = cs.get<double>("Baumgarte Beta");
+  if (!(c.baumgarte.alpha >= 0.0) || !(c.baumgarte.beta >= 0.0))
+    where.fail("'Baumgarte Alpha' and 'Baumgarte Beta' must be >= 0");
+  c.project = getChoice(cs, "Projection", {"None", "Positions and Velocities"}, where) != "None";
+  c.projectionTolerance = cs.get<double>("Projection Tolerance");
+  if (!(c.projectionTolerance > 0.0)) where.fail("'Projection Tolerance' must be positive");
+  c.assembleInitialState = cs.get<bool>("Assemble Initial State");
+}
+
+/// Moves the deck's initial state onto the loop constraints (minimum-norm
+/// changes of the coordinates and speeds), so that a hand-written deck need
+/// not close its loops to machine precision.
+void assembleInitialState(Deck& deck, const DeckPath& where)
+{
+  dynamics::LoopProjector projector(deck.model);
+  const double tol = deck.constraints.projectionTolerance;
+  const dynamics::LoopViolation left = projector.project(deck.q0.data(), deck.v0.data(), tol, 50);
+  if (!(left.position <= 10 * tol) || !(left.velocity <= 10 * tol)) {
+    std::ostringstream os;
+    os << "the initial state cannot be put on the loop constraints (violation left: " << left.position
+       << " in position, " << left.velocity << " in velocity): can these loops close? Check the joint frames "
+       << "and 'Initial Position', or set 'Constraint Stabilization/Assemble Initial State' to false";
+    where.fail(os.str());
+  }
+}
+
 Deck parseList(ParameterList& top, const std::string& xml, const std::string& file)
 {
   const DeckPath root{file, "Catena"};  // Teuchos names the parsed top list ANONYMOUS
@@ -196,6 +236,7 @@ Deck parseList(ParameterList& top, const std::string& xml, const std::string& fi
   readBodies(m.sublist("Bodies"), mp.sub("Bodies"), in);
   readGenerators(m.sublist("Generators"), mp.sub("Generators"), in);
   readJoints(m.sublist("Joints"), mp.sub("Joints"), in);
+  readLoopJoints(m.sublist("Loop Joints"), mp.sub("Loop Joints"), in);
   readLoads(m.sublist("Loads"), mp.sub("Loads"), in);
   try {
     deck.model = in.builder.build();
@@ -206,6 +247,9 @@ Deck parseList(ParameterList& top, const std::string& xml, const std::string& fi
   readTimeIntegration(top.sublist("Time Integration"), root.sub("Time Integration"), deck);
   readOutput(top.sublist("Output"), root.sub("Output"), deck);
   readCuts(top.sublist("Cut Joints"), root.sub("Cut Joints"), deck);
+  readConstraints(top.sublist("Constraint Stabilization"), root.sub("Constraint Stabilization"), deck);
+  if (!deck.model.loopJoints().empty() && deck.constraints.assembleInitialState)
+    assembleInitialState(deck, mp.sub("Loop Joints"));
   readSolver(top.sublist("Linear Solver"), top.sublist("Preconditioner"), root, deck);
   return deck;
 }

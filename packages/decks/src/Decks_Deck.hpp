@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "Dynamics_Integrator.hpp"
+#include "Dynamics_LoopJoint.hpp"
 #include "Model_CutSet.hpp"
 #include "Model_Model.hpp"
 
@@ -30,6 +31,14 @@ struct CutOptions {
   model::CutSet cutSet(const model::Model& m, int ranks) const;
 };
 
+/// How the loop-closing joints' constraints are kept ("Constraint Stabilization").
+struct ConstraintOptions {
+  dynamics::BaumgarteGains baumgarte{10.0, 10.0};
+  bool project = false;               ///< project q, v onto the constraints after every step
+  double projectionTolerance = 1e-10;
+  bool assembleInitialState = true;   ///< project the initial state before the run
+};
+
 struct OutputOptions {
   std::string file;            ///< results file; default: the deck's name with .h5
   double interval = 0.01;      ///< simulated time between output rows [s]
@@ -48,6 +57,7 @@ struct Deck {
   double finalTime = 1.0;
   OutputOptions output;
   CutOptions cuts;
+  ConstraintOptions constraints;
   /// "Linear Solver" and "Preconditioner", validated for Catena's own keys;
   /// the rest goes to Belos and Ifpack2 unchanged.
   std::shared_ptr<const Teuchos::ParameterList> linearSolver, preconditioner;

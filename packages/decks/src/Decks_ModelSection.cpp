@@ -60,6 +60,20 @@ const ParameterList& validJoint()
   return pl;
 }
 
+/// A loop-closing joint: a joint's type and frames, no state and no loads.
+const ParameterList& validLoopJoint()
+{
+  static ParameterList pl = [] {
+    ParameterList v("Loop Joint");
+    const ParameterList& joint = validJoint();
+    for (const char* key : {"Type", "Parent", "Child", "Axis", "Position in Parent", "Rotation in Parent",
+                            "Position in Child", "Rotation in Child"})
+      v.setEntry(key, joint.getEntry(key));
+    return v;
+  }();
+  return pl;
+}
+
 const ParameterList& validMotion()
 {
   static ParameterList pl = [] {
@@ -126,6 +140,28 @@ model::TimeFunction readMotion(ParameterList& pl, const DeckPath& where)
   return f;
 }
 
+/// Type, bodies and frames of a joint sublist already validated.
+model::Joint readJointGeometry(const ParameterList& pl, const std::string& name, const DeckPath& here,
+                               const ModelInput& in)
+{
+  model::Joint j;
+  j.name = name;
+  try {
+    j.type = model::jointTypeFromName(pl.get<std::string>("Type"));
+  } catch (const std::invalid_argument& e) {
+    here.fail(std::string("'Type': ") + e.what());
+  }
+  const std::string child = pl.get<std::string>("Child");
+  if (child.empty()) here.fail("'Child' is required: the name of the body this joint carries");
+  j.child = bodyByName(in, child, "Child", here, false);
+  j.parent = bodyByName(in, pl.get<std::string>("Parent"), "Parent", here, true);
+  j.inParent.p = vec3(pl, "Position in Parent", here);
+  j.inParent.R = rotationFromVector(getArray(pl, "Rotation in Parent", 3, here));
+  j.inChild.p = vec3(pl, "Position in Child", here);
+  j.inChild.R = rotationFromVector(getArray(pl, "Rotation in Child", 3, here));
+  return j;
+}
+
 }  // namespace
 
 Mat3 rotationFromVector(const std::vector<double>& r)
@@ -175,21 +211,7 @@ void readJoints(ParameterList& joints, const DeckPath& where, ModelInput& in)
     if (!joints.entry(it).isList()) here.fail("each joint is a sublist named after the joint");
     ParameterList& pl = joints.sublist(name);
     validateAndSetDefaults(pl, validJoint(), here);
-    model::Joint j;
-    j.name = name;
-    try {
-      j.type = model::jointTypeFromName(pl.get<std::string>("Type"));
-    } catch (const std::invalid_argument& e) {
-      here.fail(std::string("'Type': ") + e.what());
-    }
-    const std::string child = pl.get<std::string>("Child");
-    if (child.empty()) here.fail("'Child' is required: the name of the body this joint carries");
-    j.child = bodyByName(in, child, "Child", here, false);
-    j.parent = bodyByName(in, pl.get<std::string>("Parent"), "Parent", here, true);
-    j.inParent.p = vec3(pl, "Position in Parent", here);
-    j.inParent.R = rotationFromVector(getArray(pl, "Rotation in Parent", 3, here));
-    j.inChild.p = vec3(pl, "Position in Child", here);
-    j.inChild.R = rotationFromVector(getArray(pl, "Rotation in Child", 3, here));
+    const model::Joint j = readJointGeometry(pl, name, here, in);
     const int nq = model::coordinateCount(j.type), nv = model::speedCount(j.type);
     std::vector<double> q = getArray(pl, "Initial Position", -1, here);
     std::vector<double> v = getArray(pl, "Initial Velocity", -1, here);
@@ -240,6 +262,23 @@ void readJoints(ParameterList& joints, const DeckPath& where, ModelInput& in)
       } catch (const std::invalid_argument& e) {
         here.fail(e.what());
       }
+    }
+  }
+}
+
+void readLoopJoints(ParameterList& joints, const DeckPath& where, ModelInput& in)
+{
+  for (auto it = joints.begin(); it != joints.end(); ++it) {
+    const std::string name = joints.name(it);
+    const DeckPath here = where.sub(name);
+    if (!joints.entry(it).isList()) here.fail("each loop-closing joint is a sublist named after the joint");
+    ParameterList& pl = joints.sublist(name);
+    validateAndSetDefaults(pl, validLoopJoint(), here);
+    const model::Joint j = readJointGeometry(pl, name, here, in);
+    try {
+      in.builder.addLoopJoint(j, vec3(pl, "Axis", here));
+    } catch (const std::invalid_argument& e) {
+      here.fail(e.what());
     }
   }
 }

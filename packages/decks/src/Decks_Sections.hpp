@@ -21,6 +21,8 @@ struct ModelInput {
 /// "Model/Bodies", "Model/Joints" and "Model/Loads".
 void readBodies(Teuchos::ParameterList& bodies, const DeckPath& where, ModelInput& in);
 void readJoints(Teuchos::ParameterList& joints, const DeckPath& where, ModelInput& in);
+/// "Model/Loop Joints": joints that close loops (always cut; no state of their own).
+void readLoopJoints(Teuchos::ParameterList& joints, const DeckPath& where, ModelInput& in);
 void readLoads(Teuchos::ParameterList& loads, const DeckPath& where, ModelInput& in);
 /// "Model/Generators": chains, stars and k-ary trees of identical bodies.
 void readGenerators(Teuchos::ParameterList& generators, const DeckPath& where, ModelInput& in);

@@ -1,5 +1,6 @@
 #include "Dynamics_Hybrid.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 #include <Eigen/Cholesky>
@@ -17,7 +18,7 @@ struct HybridDynamics::Handles {
   struct Touch {
     int cut = -1;
     int handle = -1;
-    bool base = false;  ///< the cut's child is this subchain's base (else its parent is in here)
+    bool child = false;  ///< the handle is the cut's child (for a tree cut: this subchain's base), else its parent
     Mat6 G;             ///< 6 x rows: load on the handle per unit load measure number
   };
   std::vector<Touch> touch;                ///< the cuts whose loads act on this subchain
@@ -61,6 +62,12 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     if (sc.baseCut >= 0) h.touch.push_back({sc.baseCut, handleOf(0), true, Mat6::Zero()});
     for (int c : sc.distalCuts)
       h.touch.push_back({c, handleOf(local[cuts_.cuts()[c].parentBody]), false, Mat6::Zero()});
+    for (int c : sc.loopCuts) {
+      const model::CutJoint& cut = cuts_.cuts()[c];
+      if (cuts_.subchainOf(cut.child) == s) h.touch.push_back({c, handleOf(local[cut.child]), true, Mat6::Zero()});
+      if (cut.parentBody >= 0 && cuts_.subchainOf(cut.parentBody) == s)
+        h.touch.push_back({c, handleOf(local[cut.parentBody]), false, Mat6::Zero()});
+    }
     h.through.assign(d.nbody, {});
     for (int i = 0; i < h.nh(); ++i)
       for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
@@ -82,10 +89,30 @@ Vec6 HybridDynamics::cutLoad(int c) const
   return F;
 }
 
+double HybridDynamics::positionViolation() const
+{
+  double worst = 0.0;
+  for (std::size_t c = 0; c < cutKin_.size(); ++c)
+    if (cuts_.cuts()[c].isLoop()) worst = std::max(worst, cutKin_[c].positionError.norm());
+  return worst;
+}
+
+double HybridDynamics::velocityViolation() const
+{
+  double worst = 0.0;
+  for (std::size_t c = 0; c < cutKin_.size(); ++c)
+    if (cuts_.cuts()[c].isLoop()) worst = std::max(worst, cutKin_[c].velocityError.norm());
+  return worst;
+}
+
 void HybridDynamics::formCutKinematics()
 {
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
     const model::CutJoint& cut = cuts_.cuts()[c];
+    if (cut.isLoop()) {
+      cutKin_[c] = evaluateLoopJoint(model_, cut.loop, kin_);
+      continue;
+    }
     const SubchainData& d = data_[cut.distal];
     CutKinematics& ck = cutKin_[c];
     ck.nu = d.nuCut;
@@ -107,7 +134,7 @@ void HybridDynamics::applyCutJointLoads()
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
-    if (ck.nu == 0 || !model_.jointLoads()[cut.joint].active()) continue;
+    if (cut.isLoop() || ck.nu == 0 || !model_.jointLoads()[cut.joint].active()) continue;
     const Mat6x P = ck.P.leftCols(ck.nu);
     const Eigen::Map<const Eigen::VectorXd> tau(loads_.tau.data() + model_.vAdr(cut.joint), ck.nu);
     const Vec6 F = P * (P.transpose() * P).ldlt().solve(tau);
@@ -192,7 +219,7 @@ void HybridDynamics::contribute(int s)
     tc.G.setZero();
     for (int r = 0; r < ck.rows; ++r) {
       const Vec6 col = ck.chi.row(r).transpose();
-      tc.G.col(r) = tc.base ? col : Vec6(-ck.S.shiftForce(col));
+      tc.G.col(r) = tc.child ? col : Vec6(-ck.S.shiftForce(col));
     }
   }
   const int nh = h.nh();
@@ -208,12 +235,19 @@ void HybridDynamics::contribute(int s)
           a.G.leftCols(ra).transpose() * h.Lambda[a.handle * nh + b.handle] * b.G.leftCols(rb);
       values_.gamma.push_back(blk);
     }
-    // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33)
+    // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33);
+    // a loop joint asks for C'' = -2 alpha C' - beta^2 C instead of C'' = 0
     CutSystemValues::Rhs rhs;
     rhs.cut = a.cut;
     rhs.value.setZero();
     rhs.value.head(ra) = -a.G.leftCols(ra).transpose() * h.A0[a.handle];
-    if (a.base) rhs.value.head(ra) += cutKin_[a.cut].chi.topRows(ra) * cutKin_[a.cut].kappa;
+    if (a.child) {
+      const CutKinematics& ck = cutKin_[a.cut];
+      rhs.value.head(ra) += ck.chi.topRows(ra) * ck.kappa;
+      if (cuts_.cuts()[a.cut].isLoop())
+        rhs.value.head(ra) -= 2.0 * baumgarte_.alpha * ck.velocityError.head(ra) +
+                              baumgarte_.beta * baumgarte_.beta * ck.positionError.head(ra);
+    }
     values_.psi.push_back(rhs);
   }
 }
@@ -279,6 +313,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     // A_child - kappa = S^T A_parent + P qdd
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
+    if (cut.isLoop()) continue;  // no coordinates of its own
     double* sides = gather_.data() + 2 * nv + 12 * c;
     Eigen::Map<Vec6> childSide(sides), parentSide(sides + 6);
     if (isOwned_[cut.distal]) childSide = data_[cut.distal].Abar[0] - ck.kappa;
@@ -303,7 +338,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
-    if (ck.nu == 0) continue;
+    if (ck.nu == 0 || cut.isLoop()) continue;
     const double* sides = gather_.data() + 2 * nv + 12 * c;
     const Vec6 rel = Eigen::Map<const Vec6>(sides) - Eigen::Map<const Vec6>(sides + 6);
     const Mat6x P = ck.P.leftCols(ck.nu);
@@ -313,32 +348,6 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
       drive_[model_.vAdr(cut.joint) + i] = 0.0;
     }
   }
-}
-
-void assembleDense(const CutSet& cuts, const CutSystemValues& values, Eigen::MatrixXd& gamma,
-                   Eigen::VectorXd& psi)
-{
-  const int n = cuts.rowCount();
-  gamma.setZero(n, n);
-  psi.setZero(n);
-  for (const auto& b : values.gamma) {
-    const model::CutJoint& r = cuts.cuts()[b.rowCut];
-    const model::CutJoint& c = cuts.cuts()[b.colCut];
-    gamma.block(r.rowAdr, c.rowAdr, r.rows, c.rows) += b.value.topLeftCorner(r.rows, c.rows);
-  }
-  for (const auto& p : values.psi) {
-    const model::CutJoint& r = cuts.cuts()[p.cut];
-    psi.segment(r.rowAdr, r.rows) += p.value.head(r.rows);
-  }
-}
-
-void DenseCutSolver::solve(const CutSet& cuts, const CutSystemValues& values, double, bool,
-                           std::vector<double>& lambda)
-{
-  Eigen::MatrixXd gamma;
-  Eigen::VectorXd psi;
-  assembleDense(cuts, values, gamma, psi);
-  Eigen::Map<Eigen::VectorXd>(lambda.data(), lambda.size()) = gamma.ldlt().solve(psi);
 }
 
 }  // namespace catena::dynamics

@@ -19,66 +19,23 @@
 /// handles, Gamma = sum_subchains G^T Lambda G (= C M^-1 C^T) and
 /// Psi_c = chi_c kappa_c - sum G_c^T A0, kappa_c being the velocity-product
 /// acceleration of the cut joint (eq. 33).
+///
+/// Loop-closing joints are cut joints whose child is any body (not a
+/// subchain's base): both of their bodies are handles, and their Psi rows
+/// carry Baumgarte's stabilization terms.
 #include <functional>
 #include <memory>
 #include <vector>
 
+#include "Dynamics_CutSystem.hpp"
 #include "Dynamics_Evaluator.hpp"
+#include "Dynamics_LoopJoint.hpp"
 #include "Dynamics_SubchainData.hpp"
 #include "Model_CutSet.hpp"
 
 namespace catena::dynamics {
 
 using model::CutSet;
-
-/// Geometry of one cut joint at the current state (eqs. 31-33).
-struct CutKinematics {
-  int nu = 0, rows = 0;
-  Mat6 P;        ///< partial velocities of the cut joint at the child's mass center, world (6 x nu)
-  Mat6 chi;      ///< orthogonal complement, chi P = 0, orthonormal rows (rows x 6), eq. (32)
-  Shift S;       ///< parent mass center to child mass center (eq. 6)
-  Vec6 kappa;    ///< velocity-product part of the child's acceleration relative to the parent
-};
-
-/// The values of Gamma and Psi that the subchains of one process contribute;
-/// blocks with the same (row, column) cut add up.
-struct CutSystemValues {
-  struct Block {
-    int rowCut = 0, colCut = 0;
-    Mat6 value;  ///< rows(rowCut) x rows(colCut) used
-  };
-  std::vector<Block> gamma;
-  struct Rhs {
-    int cut = 0;
-    Vec6 value;  ///< rows(cut) used
-  };
-  std::vector<Rhs> psi;
-};
-
-/// Solves Gamma F_c = Psi. The Trilinos (Tpetra, Belos, Ifpack2, Amesos2)
-/// implementation lives in the cutjoint package; DenseCutSolver here.
-class CutSystemSolver {
-public:
-  virtual ~CutSystemSolver() = default;
-  /// \param[in] t time of the evaluation, for warm starts
-  /// \param[in] discontinuity the applied loads jumped since the last solve
-  ///   (earlier solutions predict nothing)
-  /// \param[in,out] lambda the rowCount() load measure numbers: on return,
-  ///   every row of a cut that touches this process's subchains
-  virtual void solve(const CutSet& cuts, const CutSystemValues& values, double t, bool discontinuity,
-                     std::vector<double>& lambda) = 0;
-};
-
-/// Assembles Gamma and Psi densely on one process.
-void assembleDense(const CutSet& cuts, const CutSystemValues& values, Eigen::MatrixXd& gamma,
-                   Eigen::VectorXd& psi);
-
-/// Dense LDL^T of the whole Gamma: exact, for small systems and tests.
-class DenseCutSolver : public CutSystemSolver {
-public:
-  void solve(const CutSet& cuts, const CutSystemValues& values, double t, bool discontinuity,
-             std::vector<double>& lambda) override;
-};
 
 class HybridDynamics : public DynamicsEvaluator {
 public:
@@ -105,6 +62,13 @@ public:
   const CutSystemValues& systemValues() const { return values_; }
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
 
+  /// Stabilization of the loop-closing joints' drift (default: none).
+  void setBaumgarte(const BaumgarteGains& gains) { baumgarte_ = gains; }
+  /// Largest loop-constraint violations of the last call: |chi e| [rad, m]
+  /// and |chi V_rel| [rad/s, m/s] over the loop joints (0 without loops).
+  double positionViolation() const;
+  double velocityViolation() const;
+
 private:
   struct Handles;
   void formCutKinematics();
@@ -127,6 +91,7 @@ private:
   CutSystemValues values_;
   std::vector<double> lambda_, drive_;
   std::vector<double> gather_;  ///< [qdd (nv); drive (nv); per cut: child side, parent side (12); F_c]
+  BaumgarteGains baumgarte_;
   double lastTime_ = 0.0;
   bool solvedOnce_ = false;
 };

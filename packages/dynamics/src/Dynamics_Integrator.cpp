@@ -102,6 +102,7 @@ void Integrator::advance(double& t, State& x, double tEnd)
       for (int k = 0; k < model_.nbody(); ++k)
         model::normalizeCoordinates(model_.joint(k).type, x.data() + model_.qAdr(k));
     if (hasPrescribed_) applyPrescribed(t, x);
+    if (hook_) hook_(t, x);
   }
 }
 

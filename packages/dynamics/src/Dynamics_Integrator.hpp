@@ -4,6 +4,7 @@
 /// adaptive Dormand-Prince 5(4). Quaternion coordinates are renormalized after
 /// every accepted step; joints with specified motion follow their functions.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,10 @@ public:
   /// Overwrites the coordinates and speeds of specified joints with their values at t.
   void applyPrescribed(double t, std::vector<double>& x) const;
 
+  /// Called after every accepted step with the new (t, x), e.g. to project
+  /// the state onto loop constraints.
+  void setStepHook(std::function<void(double, std::vector<double>&)> hook) { hook_ = std::move(hook); }
+
   const IntegratorStats& stats() const { return stats_; }
 
 private:
@@ -59,6 +64,7 @@ private:
   double trialStep_;
   bool hasQuaternions_ = false, hasPrescribed_ = false;
   Steppers* steppers_;
+  std::function<void(double, std::vector<double>&)> hook_;
 };
 
 }  // namespace catena::dynamics

@@ -97,7 +97,9 @@ void CutSet::build(const Model& m, const std::vector<bool>& isCut)
       c.parentBody = p;
       c.proximal = p >= 0 ? subchain_of_[p] : -1;
       c.distal = static_cast<int>(subchains_.size());
+      c.child = k;
       c.rows = 6 - m.vNum(k);
+      c.name = m.joint(k).name;
       cut_at_[k] = static_cast<int>(cuts_.size());
       subchains_.emplace_back();
       subchains_.back().baseCut = cut_at_[k];
@@ -112,6 +114,24 @@ void CutSet::build(const Model& m, const std::vector<bool>& isCut)
       subchains_.emplace_back();
     }
     subchains_[subchain_of_[k]].bodies.push_back(k);
+  }
+  // loop-closing joints: always cut, touching the subchains of both bodies
+  loop_cut_at_.clear();
+  for (std::size_t l = 0; l < m.loopJoints().size(); ++l) {
+    const Joint& j = m.loopJoints()[l].joint;
+    CutJoint c;
+    c.loop = static_cast<int>(l);
+    c.child = j.child;
+    c.parentBody = j.parent;
+    c.distal = subchain_of_[j.child];
+    c.proximal = j.parent >= 0 ? subchain_of_[j.parent] : -1;
+    c.rows = 6 - speedCount(j.type);
+    c.name = j.name;
+    const int index = static_cast<int>(cuts_.size());
+    loop_cut_at_.push_back(index);
+    subchains_[c.distal].loopCuts.push_back(index);
+    if (c.proximal >= 0 && c.proximal != c.distal) subchains_[c.proximal].loopCuts.push_back(index);
+    cuts_.push_back(c);
   }
   numberRows();
 }
@@ -131,6 +151,7 @@ std::vector<std::vector<int>> CutSet::couplings() const
   std::vector<std::vector<int>> adj(cuts_.size());
   for (const Subchain& s : subchains_) {
     std::vector<int> touching = s.distalCuts;
+    touching.insert(touching.end(), s.loopCuts.begin(), s.loopCuts.end());
     if (s.baseCut >= 0) touching.push_back(s.baseCut);
     for (int a : touching)
       for (int b : touching) adj[a].push_back(b);
@@ -164,9 +185,11 @@ void CutSet::orderReverseCuthillMcKee()
   for (Subchain& s : subchains_) {
     if (s.baseCut >= 0) s.baseCut = newIndex[s.baseCut];
     for (int& c : s.distalCuts) c = newIndex[c];
+    for (int& c : s.loopCuts) c = newIndex[c];
   }
   for (int& c : cut_at_)
     if (c >= 0) c = newIndex[c];
+  for (int& c : loop_cut_at_) c = newIndex[c];
   numberRows();
 }
 

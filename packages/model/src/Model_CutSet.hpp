@@ -4,6 +4,10 @@
 /// cut, which bodies each subchain sweeps, and how the cut joints' constraint
 /// rows are numbered in Gamma F_c = Psi (eq. 35).
 ///
+/// Loop-closing joints (Model::loopJoints()) are cut joints in every cut set:
+/// they follow the tree cuts in the numbering and touch the subchains of both
+/// their bodies (Subchain::loopCuts).
+///
 /// Cutting joint c turns its child body into the floating base of a new
 /// subchain (6-DOF P, eq. 31); the joint's own speeds become redundant and are
 /// eliminated with chi (eqs. 32-33), leaving 6 - nu constraint load measure
@@ -17,13 +21,18 @@
 
 namespace catena::model {
 
+/// A cut joint: a tree joint cut to split the tree, or a loop-closing joint.
 struct CutJoint {
-  int joint = -1;       ///< model joint index (= its child body, the distal subchain's base)
+  int joint = -1;       ///< model joint index (= its child body, the distal subchain's base); -1 for a loop joint
+  int loop = -1;        ///< index in Model::loopJoints() of a loop-closing joint, else -1
+  int child = -1;       ///< the child body (for a tree cut: the distal subchain's base)
   int parentBody = -1;  ///< the joint's parent body, -1 for ground
-  int distal = -1;      ///< subchain whose floating base is the child
+  int distal = -1;      ///< subchain holding the child (for a tree cut: whose floating base it is)
   int proximal = -1;    ///< subchain holding the parent body, -1 for ground
   int rows = 0;         ///< 6 - nu constraint load measure numbers (eq. 32)
   int rowAdr = 0;       ///< first row of this cut in Gamma
+  std::string name;     ///< the joint's name, for messages
+  bool isLoop() const { return loop >= 0; }
 };
 
 class CutSet {
@@ -46,6 +55,9 @@ public:
   int subchainOf(int body) const { return subchain_of_[body]; }
   /// Index in cuts() of the cut at joint k, -1 if joint k is not cut.
   int cutAt(int joint) const { return cut_at_[joint]; }
+  /// Index in cuts() of loop-closing joint l.
+  int loopCutAt(int loop) const { return loop_cut_at_[loop]; }
+  bool hasLoops() const { return !loop_cut_at_.empty(); }
   int rowCount() const { return rows_; }  ///< rows of Gamma
 
   /// Renumbers the cut joints by reverse Cuthill-McKee on the graph of
@@ -65,7 +77,7 @@ private:
   void numberRows();
   std::vector<Subchain> subchains_;
   std::vector<CutJoint> cuts_;
-  std::vector<int> subchain_of_, cut_at_;
+  std::vector<int> subchain_of_, cut_at_, loop_cut_at_;
   int rows_ = 0;
 };
 

@@ -1,6 +1,9 @@
 #include "Model_Joint.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 #include "Spatial_Rotation.hpp"
 
@@ -72,6 +75,44 @@ JointType jointTypeFromName(const std::string& name)
   throw std::invalid_argument("unknown joint type '" + name +
                               "' (expected Revolute, Prismatic, Cylindrical, Universal, "
                               "Spherical, Planar, Free or Weld)");
+}
+
+void fitCoordinates(JointType type, const Mat3& R, const Vec3& p, double* q)
+{
+  auto wxyz = [&R](double* out) {
+    const Eigen::Quaterniond quat(R);
+    out[0] = quat.w();
+    out[1] = quat.x();
+    out[2] = quat.y();
+    out[3] = quat.z();
+  };
+  const double angleZ = std::atan2(R(1, 0), R(0, 0));
+  switch (type) {
+    case JointType::Revolute: q[0] = angleZ; break;
+    case JointType::Prismatic: q[0] = p.z(); break;
+    case JointType::Cylindrical:
+      q[0] = angleZ;
+      q[1] = p.z();
+      break;
+    case JointType::Universal:
+      // R = Rx(a) Ry(b): R(2,1) = sin a, R(1,1) = cos a, R(0,2) = sin b, R(0,0) = cos b
+      q[0] = std::atan2(R(2, 1), R(1, 1));
+      q[1] = std::atan2(R(0, 2), R(0, 0));
+      break;
+    case JointType::Spherical: wxyz(q); break;
+    case JointType::Planar:
+      q[0] = p.x();
+      q[1] = p.y();
+      q[2] = angleZ;
+      break;
+    case JointType::Free:
+      q[0] = p.x();
+      q[1] = p.y();
+      q[2] = p.z();
+      wxyz(q + 3);
+      break;
+    case JointType::Weld: break;
+  }
 }
 
 void evaluateJoint(JointType type, const double* q, const double* v, JointKinematics& out)

@@ -61,6 +61,11 @@ struct JointKinematics {
 /// (speedCount values).
 void evaluateJoint(JointType type, const double* q, const double* v, JointKinematics& out);
 
+/// The coordinates whose pose of Jc in Jp is nearest to (R, p): exact for a
+/// pose the joint can reach; otherwise the components it cannot reach are
+/// dropped (used for loop-closing joints, whose coordinates are not state).
+void fitCoordinates(JointType type, const Mat3& R, const Vec3& p, double* q);
+
 /// Time derivative of the coordinates for speeds v (qdot has coordinateCount entries).
 void coordinateRates(JointType type, const double* q, const double* v, double* qdot);
 

@@ -55,10 +55,12 @@ int ModelBuilder::addBody(const Body& body)
   return static_cast<int>(bodies_.size()) - 1;
 }
 
-int ModelBuilder::addJoint(const Joint& joint, const Vec3& axis)
+Joint ModelBuilder::checkedJoint(const Joint& joint, const Vec3& axis) const
 {
   if (joint.name.empty()) fail("a joint needs a name");
-  if (jointIndex(joint.name) >= 0) fail("joint '" + joint.name + "' is defined twice");
+  bool taken = jointIndex(joint.name) >= 0;
+  for (const Joint& l : loop_joints_) taken = taken || l.name == joint.name;
+  if (taken) fail("joint '" + joint.name + "' is defined twice");
   const int nb = bodyCount();
   if (joint.child < 0 || joint.child >= nb)
     fail("joint '" + joint.name + "': its child body does not exist");
@@ -74,10 +76,23 @@ int ModelBuilder::addJoint(const Joint& joint, const Vec3& axis)
     j.inParent.R = j.inParent.R * align;
     j.inChild.R = j.inChild.R * align;
   }
-  joints_.push_back(j);
+  return j;
+}
+
+int ModelBuilder::addJoint(const Joint& joint, const Vec3& axis)
+{
+  joints_.push_back(checkedJoint(joint, axis));
   joint_loads_.emplace_back();
   prescribed_.emplace_back();
   return static_cast<int>(joints_.size()) - 1;
+}
+
+int ModelBuilder::addLoopJoint(const Joint& joint, const Vec3& axis)
+{
+  if (joint.type == JointType::Free)
+    fail("loop-closing joint '" + joint.name + "' is Free: it would constrain nothing");
+  loop_joints_.push_back(checkedJoint(joint, axis));
+  return static_cast<int>(loop_joints_.size()) - 1;
 }
 
 void ModelBuilder::setJointLoad(int joint, const JointLoad& load) { joint_loads_.at(joint) = load; }
@@ -236,6 +251,21 @@ Model ModelBuilder::build() const
     if (e.bodyB >= 0) e.bodyB = newIndex.at(e.bodyB);
     if (e.freeLength < 0.0) fail("point-to-point element '" + e.name + "': 'Free Length' < 0");
   }
+  // loop-closing joints: frames in the bodies' computational frames (their Jc)
+  auto inComputationalFrame = [&](int body, const Pose& inBody) {
+    if (body < 0) return inBody;
+    const Pose& jc = m.joints_[body].inChild;
+    return Pose{jc.R.transpose() * inBody.R, jc.R.transpose() * (inBody.p - jc.p)};
+  };
+  for (const Joint& lj : loop_joints_) {
+    LoopJoint l;
+    l.joint = lj;
+    l.joint.child = newIndex[lj.child];
+    l.joint.parent = lj.parent < 0 ? -1 : newIndex[lj.parent];
+    l.parentFrame = inComputationalFrame(l.joint.parent, lj.inParent);
+    l.childFrame = inComputationalFrame(l.joint.child, lj.inChild);
+    m.loop_joints_.push_back(l);
+  }
   m.gravity_ = gravity_;
   m.subchains_.resize(1);
   m.subchains_[0].bodies.resize(nb);
@@ -254,6 +284,13 @@ int Model::jointIndex(const std::string& name) const
 {
   for (int k = 0; k < nbody(); ++k)
     if (joints_[k].name == name) return k;
+  return -1;
+}
+
+int Model::loopJointIndex(const std::string& name) const
+{
+  for (int i = 0; i < static_cast<int>(loop_joints_.size()); ++i)
+    if (loop_joints_[i].joint.name == name) return i;
   return -1;
 }
 

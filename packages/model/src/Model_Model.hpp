@@ -38,6 +38,16 @@ struct Joint {
   Pose inChild;        ///< the child joint frame Jc in the child body frame
 };
 
+/// A loop-closing joint: a joint between two bodies the tree already
+/// connects (or a body and ground). It adds no coordinates; it is always a
+/// cut joint, its constraint loads entering Gamma F_c = Psi (eq. 35), and its
+/// frames are kept in the bodies' computational frames for the kinematics.
+struct LoopJoint {
+  Joint joint;       ///< type, name, bodies (model indices) and frames in the body frames
+  Pose parentFrame;  ///< Jp in the parent's computational frame (world for ground)
+  Pose childFrame;   ///< Jc in the child's computational frame
+};
+
 /// One subchain: a connected set of bodies swept by one O(n) recursion
 /// (built by CutSet, Model_CutSet.hpp). Without cuts the whole tree is one
 /// subchain.
@@ -45,6 +55,7 @@ struct Subchain {
   std::vector<int> bodies;      ///< model body indices, parents first
   int baseCut = -1;             ///< cut joint whose child is the base (floating base); -1: grounded
   std::vector<int> distalCuts;  ///< cut joints whose parent body lies in this subchain
+  std::vector<int> loopCuts;    ///< cut loop-closing joints with a body in this subchain
 };
 
 class ModelBuilder;
@@ -83,6 +94,11 @@ public:
 
   const std::vector<Subchain>& subchains() const { return subchains_; }
 
+  /// The loop-closing joints, in the order declared.
+  const std::vector<LoopJoint>& loopJoints() const { return loop_joints_; }
+  /// Loop-closing joint index by name, -1 if absent.
+  int loopJointIndex(const std::string& name) const;
+
   /// Joint indices in the order the user declared them.
   const std::vector<int>& deckOrder() const { return deck_order_; }
   /// Body index by name, -1 if absent ("ground" is -1 too).
@@ -113,6 +129,7 @@ private:
   std::vector<PointToPointElement> p2p_;
   std::vector<PrescribedMotion> prescribed_;
   std::vector<Subchain> subchains_;
+  std::vector<LoopJoint> loop_joints_;
   std::vector<int> deck_order_;
   int nq_ = 0, nv_ = 0;
 };
@@ -128,6 +145,9 @@ public:
   /// parent joint frame, is the joint axis; the joint frames are turned so it
   /// becomes their z axis.
   int addJoint(const Joint& joint, const Vec3& axis = Vec3::UnitZ());
+  /// Adds a loop-closing joint (same conventions as addJoint) between two
+  /// bodies that the tree of ordinary joints connects already.
+  int addLoopJoint(const Joint& joint, const Vec3& axis = Vec3::UnitZ());
   void setGravity(const Vec3& g) { gravity_ = g; }
   void setJointLoad(int joint, const JointLoad& load);
   void addBodyLoad(const BodyLoad& load);
@@ -144,7 +164,8 @@ public:
 
 private:
   std::vector<Body> bodies_;
-  std::vector<Joint> joints_;
+  Joint checkedJoint(const Joint& joint, const Vec3& axis) const;
+  std::vector<Joint> joints_, loop_joints_;
   std::vector<JointLoad> joint_loads_;
   std::vector<BodyLoad> body_loads_;
   std::vector<PointToPointElement> p2p_;

@@ -150,7 +150,10 @@ void writeStrings(hid_t loc, const std::string& name, const std::vector<std::str
 {
   Id t = stringType();
   Id sp = scalarOrSimple({values.size()}, context);
-  Id d(check(H5Dcreate2(loc, name.c_str(), t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), context,
+  // intermediate groups as needed ("cuts/row_names")
+  Id lcpl(check(H5Pcreate(H5P_LINK_CREATE), context, "H5Pcreate"));
+  checkStatus(H5Pset_create_intermediate_group(lcpl, 1), context, "H5Pset_create_intermediate_group");
+  Id d(check(H5Dcreate2(loc, name.c_str(), t, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT), context,
              "create dataset '" + name + "'"));
   std::vector<const char*> p(values.size());
   for (std::size_t i = 0; i < values.size(); ++i) p[i] = values[i].c_str();

@@ -478,6 +478,22 @@ int ResultsWriter::defineSeries(const std::string& path, int width, const std::s
   return id;
 }
 
+void ResultsWriter::writeLabels(const std::string& path, const std::vector<std::string>& labels,
+                                const std::string& description)
+{
+  Impl& d = *impl_;
+  if (d.closed) throw std::logic_error(d.ctx + ": writeLabels() after close()");
+  const std::string p = normalizeSeriesPath(path);
+  QuietErrors quiet;
+  if (d.swmrActive) {
+    d.flush();
+    d.leaveSwmr();
+  }
+  detail::writeStrings(d.file, p, labels, d.ctx);
+  Id dset(check(H5Dopen2(d.file, p.c_str(), H5P_DEFAULT), d.ctx, "open '" + p + "'"));
+  detail::writeStringAttribute(dset, "description", description, d.ctx);
+}
+
 bool ResultsWriter::hasSeries(const std::string& path) const { return seriesId(path) >= 0; }
 
 int ResultsWriter::seriesId(const std::string& path) const

@@ -87,6 +87,12 @@ public:
   int defineSeries(const std::string& path, int width, const std::string& description,
                    const std::string& units, Layout layout = Layout::ScalarAs1D);
   bool hasSeries(const std::string& path) const;
+  /// Writes a fixed dataset of strings at `path` (labels of a series' columns,
+  /// e.g. "cuts/row_names"), with a "description" attribute. Call it before
+  /// the first row, like defineSeries().
+  void writeLabels(const std::string& path, const std::vector<std::string>& labels,
+                   const std::string& description);
+
   int seriesId(const std::string& path) const;  ///< -1 when not defined
   int seriesWidth(int id) const;
 

@@ -1,0 +1,97 @@
+#include "Dynamics_LoopJoint.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include "Spatial_Rotation.hpp"
+
+namespace catena::dynamics {
+
+using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+
+namespace {
+
+/// World pose of a frame given in body k's computational frame (world for ground).
+model::Pose worldPose(int k, const model::Pose& inBody, const BodyKinematics& kin)
+{
+  if (k < 0) return inBody;
+  return {kin.R[k] * inBody.R, kin.o[k] + kin.R[k] * inBody.p};
+}
+
+}  // namespace
+
+CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin)
+{
+  const model::LoopJoint& lj = m.loopJoints()[l];
+  const model::JointType type = lj.joint.type;
+  const int a = lj.joint.parent, b = lj.joint.child;
+  CutKinematics ck;
+  ck.nu = model::speedCount(type);
+  ck.rows = 6 - ck.nu;
+
+  // the two frames, the joint coordinates that fit them best, and what is left
+  const model::Pose Jp = worldPose(a, lj.parentFrame, kin);
+  const model::Pose Jc = worldPose(b, lj.childFrame, kin);
+  const Mat3 Rrel = Jp.R.transpose() * Jc.R;
+  const Vec3 prel = Jp.R.transpose() * (Jc.p - Jp.p);
+  double q[7];
+  model::fitCoordinates(type, Rrel, prel, q);
+  const double zero[6] = {0, 0, 0, 0, 0, 0};
+  model::JointKinematics jk;
+  model::evaluateJoint(type, q, zero, jk);
+
+  const Vec3 comA = a >= 0 ? kin.com[a] : Vec3::Zero();
+  const Vec3& comB = kin.com[b];
+  const Vec3 dk = comB - Jc.p;  // Jc origin to the child's mass center
+  ck.S = Shift(comB - comA);
+
+  // partial velocities at the child's mass center (eq. 9) and chi (eq. 32)
+  ck.P.setZero();
+  for (int i = 0; i < ck.nu; ++i) {
+    const Vec3 ang = Jp.R * jk.G.block<3, 1>(0, i), lin = Jp.R * jk.G.block<3, 1>(3, i);
+    ck.P.col(i) << ang, lin + ang.cross(dk);
+  }
+  const Mat6x P = ck.P.leftCols(ck.nu);
+  ck.chi.setZero();
+  ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(P);
+
+  // relative velocity at the child's mass center, and the joint speeds that fit it
+  const Vec6 Va = a >= 0 ? kin.V[a] : Vec6::Zero();
+  const Vec6& Vb = kin.V[b];
+  const Vec6 Vrel = Vb - ck.S.shiftMotion(Va);
+  Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
+  if (ck.nu > 0) v.head(ck.nu) = (P.transpose() * P).ldlt().solve(P.transpose() * Vrel);
+  model::evaluateJoint(type, q, v.data(), jk);
+
+  // kappa: the child's acceleration relative to the parent when every qdd and
+  // the parent's acceleration are zero, as in the tree sweep (eqs. 4-5)
+  const Vec3 wp = Va.head<3>(), vp = Va.tail<3>();
+  Vec3 wrel = Vec3::Zero(), plin = Vec3::Zero();
+  for (int i = 0; i < ck.nu; ++i) {
+    wrel += Jp.R * jk.G.block<3, 1>(0, i) * v[i];
+    plin += Jp.R * jk.G.block<3, 1>(3, i) * v[i];
+  }
+  const Vec3 cang = Jp.R * jk.c.head<3>();
+  const Vec3 clin = Jp.R * jk.c.tail<3>() + 2.0 * wp.cross(plin);
+  const Vec3 rpo = Jc.p - comA;
+  const Vec3 vop = vp + wp.cross(rpo), vo = vop + plin;
+  const Vec3 w = wp + wrel, vc = vo + w.cross(dk);
+  const Vec3 alpha = wp.cross(wrel) + cang;
+  const Vec3 ao = wp.cross(vop - vp) + clin;
+  ck.kappa << alpha, ao + alpha.cross(dk) + w.cross(vc - vo);
+
+  // violations: the pose of Jc off the joint's reach, rotation vector and
+  // translation (moved to the mass center like a small motion), and the
+  // relative velocity off the span of P
+  const Mat3 reach = Jp.R * jk.R;
+  const Eigen::AngleAxisd turn(Jc.R * reach.transpose());
+  const Vec3 theta = turn.angle() * turn.axis();
+  const Vec3 offset = Jc.p - (Jp.p + Jp.R * jk.p);
+  Vec6 e;
+  e << theta, offset + theta.cross(dk);
+  ck.positionError.head(ck.rows) = ck.chi.topRows(ck.rows) * e;
+  ck.velocityError.head(ck.rows) = ck.chi.topRows(ck.rows) * Vrel;
+  return ck;
+}
+
+}  // namespace catena::dynamics
