@@ -18,6 +18,7 @@ if(CATENA_BUILD_TESTS)
     test/Dynamics_Recursive_test.cpp
     test/Dynamics_MassMatrix_test.cpp
     test/Dynamics_Hybrid_test.cpp
+    test/Dynamics_ClosedLoop_test.cpp
     test/Dynamics_Integrator_test.cpp)
   target_link_libraries(dynamics_test PRIVATE catena_dynamics catena_test_support GTest::gtest_main)
   gtest_discover_tests(dynamics_test PROPERTIES LABELS unit)

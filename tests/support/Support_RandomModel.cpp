@@ -29,7 +29,7 @@ Vec3 randomVec(std::mt19937& rng, double scale)
 
 }  // namespace
 
-model::Model randomTree(const RandomTreeOptions& o)
+model::ModelBuilder randomTreeBuilder(const RandomTreeOptions& o)
 {
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -108,6 +108,63 @@ model::Model randomTree(const RandomTreeOptions& o)
       e.bodyB = o.nbody - 1;
       b.addPointToPoint(e);
     }
+  }
+  return b;
+}
+
+model::Model randomTree(const RandomTreeOptions& o) { return randomTreeBuilder(o).build(); }
+
+std::vector<model::Pose> bodyFramesInWorld(const model::Model& m, const std::vector<double>& q)
+{
+  // plain forward kinematics of the computational frames, then each body frame
+  std::vector<model::Pose> comp(m.nbody()), body(m.nbody());
+  const double zero[6] = {0, 0, 0, 0, 0, 0};
+  for (int k = 0; k < m.nbody(); ++k) {
+    model::JointKinematics jk;
+    model::evaluateJoint(m.joint(k).type, q.data() + m.qAdr(k), zero, jk);
+    const model::Pose parent = m.parent(k) >= 0 ? comp[m.parent(k)] : model::Pose{};
+    const Mat3 RJp = parent.R * m.treePose(k).R;
+    comp[k].R = RJp * jk.R;
+    comp[k].p = parent.p + parent.R * m.treePose(k).p + RJp * jk.p;
+    const model::Pose& jc = m.joint(k).inChild;
+    body[k].R = comp[k].R * jc.R.transpose();
+    body[k].p = comp[k].p - body[k].R * jc.p;
+  }
+  return body;
+}
+
+model::Model randomClosedLoops(const RandomTreeOptions& o, const std::vector<JointType>& loopTypes,
+                               unsigned seed, std::vector<double>& q)
+{
+  model::ModelBuilder b = randomTreeBuilder(o);
+  const model::Model tree = b.build();
+  std::vector<double> v;
+  randomState(tree, seed, q, v);
+  const std::vector<model::Pose> frame = bodyFramesInWorld(tree, q);
+  std::mt19937 rng(seed + 7919);
+  std::uniform_int_distribution<int> pick(0, o.nbody - 1);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (std::size_t l = 0; l < loopTypes.size(); ++l) {
+    // two distinct bodies (builder indices), or a body and ground
+    const int child = pick(rng);
+    int parent = u01(rng) < 0.2 ? -1 : pick(rng);
+    while (parent == child) parent = pick(rng);
+    auto world = [&](int builderBody) {
+      return builderBody < 0 ? model::Pose{} : frame[tree.bodyIndex("b" + std::to_string(builderBody))];
+    };
+    // one world frame seen from both bodies: the joint sits at its neutral pose
+    const model::Pose shared{randomRotation(rng), world(child).p + randomVec(rng, 0.5)};
+    auto inBody = [&](const model::Pose& f) {
+      return model::Pose{f.R.transpose() * shared.R, f.R.transpose() * (shared.p - f.p)};
+    };
+    Joint j;
+    j.name = "loop" + std::to_string(l);
+    j.type = loopTypes[l];
+    j.parent = parent;
+    j.child = child;
+    j.inParent = inBody(world(parent));
+    j.inChild = inBody(world(child));
+    b.addLoopJoint(j, randomVec(rng, 1.0) + Vec3(0.0, 0.0, 0.1));
   }
   return b.build();
 }

@@ -24,6 +24,18 @@ struct RandomTreeOptions {
 /// A tree with random mass properties, joint frames and joint types.
 model::Model randomTree(const RandomTreeOptions& options);
 
+/// The builder of randomTree(), to extend the tree before building it.
+model::ModelBuilder randomTreeBuilder(const RandomTreeOptions& options);
+
+/// randomTree(options) with loop-closing joints of the given types between
+/// random pairs of bodies (or a body and ground), placed so that every loop
+/// is closed exactly at the coordinates q it returns (randomState(tree, seed)).
+model::Model randomClosedLoops(const RandomTreeOptions& options, const std::vector<model::JointType>& loopTypes,
+                               unsigned seed, std::vector<double>& q);
+
+/// World poses of the body frames (not the computational frames) at q.
+std::vector<model::Pose> bodyFramesInWorld(const model::Model& m, const std::vector<double>& q);
+
 /// Random coordinates (unit quaternions) and speeds for the model.
 void randomState(const model::Model& m, unsigned seed, std::vector<double>& q,
                  std::vector<double>& v);

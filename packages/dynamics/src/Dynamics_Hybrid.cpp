@@ -31,14 +31,15 @@ struct HybridDynamics::Handles {
 };
 
 HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                               std::vector<int> owned, ProcessSum sum)
-    : model_(m), cuts_(cuts), solver_(solver), owned_(std::move(owned)), sum_(std::move(sum)),
+                               std::optional<std::vector<int>> owned, ProcessSum sum)
+    : model_(m), cuts_(cuts), solver_(solver), owned_(owned ? std::move(*owned) : std::vector<int>{}),
+      sum_(std::move(sum)),
       kin_(m.nbody()),
       loads_(m.nbody(), m.nv()), cutKin_(cuts.cuts().size()), lambda_(cuts.rowCount(), 0.0),
       drive_(m.nv(), 0.0)
 {
   const int ns = static_cast<int>(cuts_.subchains().size());
-  if (owned_.empty()) {
+  if (!owned) {
     owned_.resize(ns);
     std::iota(owned_.begin(), owned_.end(), 0);
   }

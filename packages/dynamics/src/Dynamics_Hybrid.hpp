@@ -25,6 +25,7 @@
 /// carry Baumgarte's stabilization terms.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "Dynamics_CutSystem.hpp"
@@ -43,11 +44,12 @@ public:
   /// leave it empty.
   using ProcessSum = std::function<void(std::vector<double>&)>;
 
-  /// \param owned subchains this process sweeps (empty: all of them). Every
+  /// \param owned subchains this process sweeps (none given: all of them; an
+  ///   empty list: none, as on a rank with more ranks than subchains). Every
   ///   process still forms the kinematics of all bodies; qdd and the driving
   ///   forces come back complete on every process through `sum`.
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                 std::vector<int> owned = {}, ProcessSum sum = {});
+                 std::optional<std::vector<int>> owned = std::nullopt, ProcessSum sum = {});
   ~HybridDynamics() override;
 
   void accelerations(double t, const double* q, const double* v, double* qdd) override;

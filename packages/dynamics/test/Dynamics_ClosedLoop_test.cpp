@@ -1,0 +1,338 @@
+// Closed loops against an independent Lagrange-multiplier solution: the
+// O(n^3) mass matrix M and bias Q of the tree, loop constraint rows C built
+// here from the joint frames (not from Catena's chi), their velocity-product
+// term by central differences, and [M C^T; C 0] solved by the null-space
+// method with a minimum-norm multiplier (so redundant loops are fine too).
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+
+#include "Dynamics_Hybrid.hpp"
+#include "Dynamics_Integrator.hpp"
+#include "Dynamics_LoopProjection.hpp"
+#include "Dynamics_MassMatrix.hpp"
+#include "Support_RandomModel.hpp"
+
+using namespace catena;
+using namespace catena::dynamics;
+using model::CutSet;
+using model::JointType;
+using spatial::Vec3;
+
+namespace {
+
+// Rows (world, acting on [w_rel; v_rel of the Jc origin]) that the joint's
+// allowed relative motion leaves zero, from the joint frames alone.
+std::vector<Vec6> constraintRows(JointType type, const Mat3& Rp, const Mat3& Rc)
+{
+  const Vec3 x = Rp.col(0), y = Rp.col(1), z = Rp.col(2);
+  auto ang = [](const Vec3& a) { Vec6 r; r << a, Vec3::Zero(); return r; };
+  auto lin = [](const Vec3& a) { Vec6 r; r << Vec3::Zero(), a; return r; };
+  switch (type) {
+    case JointType::Revolute: return {ang(x), ang(y), lin(x), lin(y), lin(z)};
+    case JointType::Prismatic: return {ang(x), ang(y), ang(z), lin(x), lin(y)};
+    case JointType::Cylindrical: return {ang(x), ang(y), lin(x), lin(y)};
+    case JointType::Universal: return {ang(x.cross(Rc.col(1))), lin(x), lin(y), lin(z)};  // axes x_p and y_c
+    case JointType::Spherical: return {lin(x), lin(y), lin(z)};
+    case JointType::Planar: return {ang(x), ang(y), lin(z)};
+    case JointType::Weld: return {ang(x), ang(y), ang(z), lin(x), lin(y), lin(z)};
+    case JointType::Free: return {};
+  }
+  return {};
+}
+
+// Phi(q, v) = C(q) v over all loop joints, from the world kinematics of the
+// O(n^3) formulation.
+Eigen::VectorXd loopVelocities(const Model& m, MassMatrixDynamics& mm, const std::vector<double>& q,
+                               const std::vector<double>& v)
+{
+  std::vector<double> qdd(m.nv());
+  mm.accelerations(0.0, q.data(), v.data(), qdd.data());
+  const BodyKinematics& kin = mm.kinematics();
+  std::vector<double> out;
+  for (const model::LoopJoint& l : m.loopJoints()) {
+    const int a = l.joint.parent, b = l.joint.child;
+    const Mat3 Rp = a >= 0 ? Mat3(kin.R[a] * l.parentFrame.R) : l.parentFrame.R;
+    const Mat3 Rc = kin.R[b] * l.childFrame.R;
+    const Vec3 oc = kin.o[b] + kin.R[b] * l.childFrame.p;
+    auto pointVelocity = [&](int k) {
+      if (k < 0) return Vec6(Vec6::Zero());
+      Vec6 V;
+      V << kin.V[k].head<3>(), kin.V[k].tail<3>() + kin.V[k].head<3>().cross(oc - kin.com[k]);
+      return V;
+    };
+    const Vec6 rel = pointVelocity(b) - pointVelocity(a);
+    for (const Vec6& row : constraintRows(l.joint.type, Rp, Rc)) out.push_back(row.dot(rel));
+  }
+  return Eigen::Map<Eigen::VectorXd>(out.data(), out.size());
+}
+
+Eigen::MatrixXd loopJacobian(const Model& m, MassMatrixDynamics& mm, const std::vector<double>& q)
+{
+  std::vector<double> e(m.nv(), 0.0);
+  Eigen::MatrixXd C(loopVelocities(m, mm, q, e).size(), m.nv());
+  for (int i = 0; i < m.nv(); ++i) {
+    e[i] = 1.0;
+    C.col(i) = loopVelocities(m, mm, q, e);
+    e[i] = 0.0;
+  }
+  return C;
+}
+
+// q moved by h along the motion of speeds v
+std::vector<double> moved(const Model& m, const std::vector<double>& q, const std::vector<double>& v, double h)
+{
+  std::vector<double> out = q, rate(7);
+  for (int k = 0; k < m.nbody(); ++k) {
+    model::coordinateRates(m.joint(k).type, q.data() + m.qAdr(k), v.data() + m.vAdr(k), rate.data());
+    for (int i = 0; i < m.qNum(k); ++i) out[m.qAdr(k) + i] += h * rate[i];
+    model::normalizeCoordinates(m.joint(k).type, out.data() + m.qAdr(k));
+  }
+  return out;
+}
+
+Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> minimumNorm(const Eigen::MatrixXd& A)
+{
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
+  cod.setThreshold(1e-10);
+  return cod;
+}
+
+/// qdd of the closed system by Lagrange multipliers: M qdd = Q + C^T mu, C qdd = gamma.
+std::vector<double> lagrangeQdd(const Model& m, const std::vector<double>& q, const std::vector<double>& v)
+{
+  MassMatrixDynamics mm(m);
+  std::vector<double> free(m.nv());
+  mm.accelerations(0.2, q.data(), v.data(), free.data());
+  const Eigen::MatrixXd M = mm.massMatrix();
+  const Eigen::LLT<Eigen::MatrixXd> llt(M);
+  const Eigen::MatrixXd C = loopJacobian(m, mm, q);
+  // C qdd = -d/dt(C) v: central differences of Phi along the motion (error ~ h^2)
+  const double h = 1e-5;
+  const Eigen::VectorXd gamma = -(loopVelocities(m, mm, moved(m, q, v, h), v) -
+                                  loopVelocities(m, mm, moved(m, q, v, -h), v)) / (2 * h);
+  const Eigen::Map<const Eigen::VectorXd> q0(free.data(), m.nv());
+  const Eigen::MatrixXd MinvCt = llt.solve(C.transpose());
+  const Eigen::VectorXd mu = minimumNorm(C * MinvCt).solve(gamma - C * q0);
+  const Eigen::VectorXd qdd = q0 + MinvCt * mu;
+  return {qdd.data(), qdd.data() + qdd.size()};
+}
+
+/// A random v with C v = 0 (constraint rows of this file).
+std::vector<double> admissibleSpeeds(const Model& m, const std::vector<double>& q, unsigned seed)
+{
+  std::vector<double> qq, v;
+  test::randomState(m, seed, qq, v);
+  MassMatrixDynamics mm(m);
+  const Eigen::MatrixXd C = loopJacobian(m, mm, q);
+  Eigen::Map<Eigen::VectorXd> vv(v.data(), v.size());
+  vv -= minimumNorm(C).solve(Eigen::VectorXd(C * vv));
+  return v;
+}
+
+test::RandomTreeOptions treeOptions(int nbody, unsigned seed)
+{
+  test::RandomTreeOptions o;
+  o.nbody = nbody;
+  o.seed = seed;
+  o.newRoot = 0.0;
+  return o;
+}
+
+const std::vector<JointType> kLoopTypes = {JointType::Spherical, JointType::Revolute, JointType::Universal,
+                                           JointType::Cylindrical, JointType::Prismatic, JointType::Planar,
+                                           JointType::Weld};
+
+}  // namespace
+
+TEST(ClosedLoop, RandomTreesWithLoopsMatchLagrangeMultipliers)
+{
+  // every loop-joint type, loops to ground and between bodies, with no,
+  // some and all tree joints cut as well
+  for (unsigned seed = 1; seed <= 7; ++seed) {
+    std::vector<double> q;
+    const std::vector<JointType> loops = {kLoopTypes[seed % kLoopTypes.size()], kLoopTypes[(seed + 3) % kLoopTypes.size()]};
+    const Model m = test::randomClosedLoops(treeOptions(14, seed), loops, seed, q);
+    ASSERT_EQ(m.loopJoints().size(), 2u);
+    const std::vector<double> v = admissibleSpeeds(m, q, seed + 100);
+    const std::vector<double> expected = lagrangeQdd(m, q, v);
+    for (const CutSet& cuts : {CutSet::none(m), CutSet::joints(m, {3, 7, 11}), CutSet::all(m)}) {
+      DenseCutSolver solver;
+      solver.setWarningSink({});
+      HybridDynamics hyb(m, cuts, solver);
+      std::vector<double> qdd(m.nv());
+      hyb.accelerations(0.2, q.data(), v.data(), qdd.data());
+      std::vector<double> freeQdd(m.nv());
+      MassMatrixDynamics mmf(m);
+      mmf.accelerations(0.2, q.data(), v.data(), freeQdd.data());
+      std::printf("DBG seed %u cuts %zu diff %.3g vs free %.3g singular %lld\n", seed, cuts.cuts().size(),
+                  test::relativeDifference(qdd, expected), test::relativeDifference(freeQdd, expected), solver.singularSolves());
+      // (measured 1e-15 to 8e-12; the central differences of gamma are good to ~1e-10)
+      EXPECT_LT(test::relativeDifference(qdd, expected), 1e-9)
+          << "seed " << seed << ", " << cuts.cuts().size() << " cuts";
+      // the state is on the constraints by both definitions
+      EXPECT_LT(hyb.positionViolation(), 1e-12);
+      EXPECT_LT(hyb.velocityViolation(), 1e-10);
+    }
+  }
+}
+
+TEST(ClosedLoop, GammaOfLoopsIsCMinvCt)
+{
+  // with no tree cuts Gamma holds only the loop rows: chi-rows of Catena's
+  // own Jacobian (the projector's), against the O(n^3) mass matrix
+  std::vector<double> q;
+  const Model m = test::randomClosedLoops(treeOptions(10, 1), {JointType::Spherical, JointType::Universal}, 1, q);
+  const std::vector<double> v = admissibleSpeeds(m, q, 9);
+  const CutSet cuts = CutSet::none(m);
+  DenseCutSolver solver;
+  solver.setWarningSink({});
+  HybridDynamics hyb(m, cuts, solver);
+  std::vector<double> qdd(m.nv());
+  hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
+  Eigen::MatrixXd gamma;
+  Eigen::VectorXd psi;
+  assembleDense(cuts, hyb.systemValues(), gamma, psi);
+  MassMatrixDynamics mm(m);
+  mm.accelerations(0.0, q.data(), v.data(), qdd.data());
+  LoopProjector projector(m);
+  const Eigen::MatrixXd C = projector.jacobian(q.data());
+  // rows in the order of the cuts: both loop cuts follow in declaration order here
+  Eigen::MatrixXd Cc(C.rows(), C.cols());
+  int r = 0;
+  for (std::size_t l = 0; l < m.loopJoints().size(); ++l) {
+    const model::CutJoint& cut = cuts.cuts()[cuts.loopCutAt(static_cast<int>(l))];
+    Cc.middleRows(cut.rowAdr, cut.rows) = C.middleRows(r, cut.rows);
+    r += cut.rows;
+  }
+  const Eigen::MatrixXd expected = Cc * mm.massMatrix().llt().solve(Cc.transpose());
+  EXPECT_LT((gamma - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff());
+  // and Catena's rows span the same constraints as this file's
+  const Eigen::MatrixXd Ct = loopJacobian(m, mm, q);
+  Eigen::MatrixXd both(Ct.rows() + C.rows(), C.cols());
+  both << Ct, C;
+  EXPECT_EQ(minimumNorm(both).rank(), minimumNorm(Ct).rank());
+  EXPECT_EQ(solver.singularSolves(), 0);  // this seed's loops are independent
+}
+
+namespace {
+
+// A planar four-bar (hinges along y) closed by a spatial revolute: 3 of its 5
+// constraint rows repeat what the parallel hinges already enforce.
+Model fourBar(double closeAngle = 0.0)
+{
+  model::ModelBuilder b;
+  auto rod = [&](const std::string& name, double length, double mass) {
+    model::Body body;
+    body.name = name;
+    body.mass = mass;
+    body.com = Vec3(length / 2, 0, 0);
+    body.inertia = Vec3(1e-3, mass * length * length / 12, mass * length * length / 12).asDiagonal();
+    return b.addBody(body);
+  };
+  const int crank = rod("crank", 1.0, 1.0), coupler = rod("coupler", 3.0, 3.0), rocker = rod("rocker", 2.5, 2.5);
+  auto hinge = [&](const std::string& name, int parent, int child, const Vec3& at, const Vec3& inChild,
+                   bool loop) {
+    model::Joint j;
+    j.name = name;
+    j.parent = parent;
+    j.child = child;
+    j.inParent.p = at;
+    j.inChild.p = inChild;
+    if (loop) b.addLoopJoint(j, Vec3::UnitY());
+    else b.addJoint(j, Vec3::UnitY());
+  };
+  hinge("crank hinge", -1, crank, Vec3::Zero(), Vec3::Zero(), false);
+  hinge("crank-coupler", crank, coupler, Vec3(1, 0, 0), Vec3::Zero(), false);
+  hinge("rocker hinge", -1, rocker, Vec3(3, 0, 0), Vec3::Zero(), false);
+  hinge("close", coupler, rocker, Vec3(3, 0, 0), Vec3(2.5, 0, 0), true);
+  (void)closeAngle;
+  b.setGravity(Vec3(0, 0, -9.81));
+  return b.build();
+}
+
+}  // namespace
+
+TEST(ClosedLoop, RedundantFourBarIsDetectedAndSolvedByMinimumNorm)
+{
+  const Model m = fourBar();
+  std::vector<double> q = {-1.0472, 0.4712, -1.5644}, v = {3.0, 0.0, 0.0};
+  LoopProjector projector(m);
+  const LoopViolation left = projector.project(q.data(), v.data(), 1e-12);
+  ASSERT_LT(left.position, 1e-11);
+  ASSERT_LT(left.velocity, 1e-11);
+  const std::vector<double> expected = lagrangeQdd(m, q, v);
+  std::vector<std::string> warnings;
+  DenseCutSolver solver;
+  solver.setWarningSink([&](const std::string& w) { warnings.push_back(w); });
+  const CutSet cuts = CutSet::none(m);
+  HybridDynamics hyb(m, cuts, solver);
+  std::vector<double> qdd(m.nv());
+  hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
+  EXPECT_LT(test::relativeDifference(qdd, expected), 1e-8);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("rank 2 of 5"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("'close'"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("t = 0"), std::string::npos) << warnings[0];
+  EXPECT_EQ(solver.singularSolves(), 1);
+  // the same rank again is not repeated
+  hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
+  EXPECT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(solver.singularSolves(), 2);
+}
+
+TEST(ClosedLoop, ProjectionRestoresTheConstraints)
+{
+  std::vector<double> q;
+  const Model m = test::randomClosedLoops(treeOptions(12, 3), {JointType::Revolute, JointType::Spherical}, 3, q);
+  std::vector<double> v = admissibleSpeeds(m, q, 4);
+  // knock the state off the constraints
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] += 1e-3 * std::sin(3.0 * i);
+  for (int k = 0; k < m.nbody(); ++k) model::normalizeCoordinates(m.joint(k).type, q.data() + m.qAdr(k));
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] += 1e-2 * std::cos(2.0 * i);
+  LoopProjector projector(m);
+  const LoopViolation before = projector.violation(q.data(), v.data());
+  EXPECT_GT(before.position, 1e-5);
+  const LoopViolation after = projector.project(q.data(), v.data(), 1e-12);
+  EXPECT_LT(after.position, 1e-12);
+  EXPECT_LT(after.velocity, 1e-12);
+  // by this file's own constraint rows too
+  MassMatrixDynamics mm(m);
+  EXPECT_LT(loopVelocities(m, mm, q, v).cwiseAbs().maxCoeff(), 1e-11);
+}
+
+TEST(ClosedLoop, FourBarStaysClosedAndConservesEnergyOverTenSeconds)
+{
+  // Dormand-Prince at 1e-10 with Baumgarte alpha = beta = 10: the violation
+  // stays at the integration error, energy is conserved (no dissipation)
+  const Model m = fourBar();
+  std::vector<double> q = {-1.0472, 0.4712, -1.5644}, v = {3.0, 0.0, 0.0};
+  LoopProjector projector(m);
+  projector.project(q.data(), v.data(), 1e-12);
+  DenseCutSolver solver;
+  solver.setWarningSink({});
+  const CutSet cuts = CutSet::none(m);
+  HybridDynamics hyb(m, cuts, solver);
+  hyb.setBaumgarte({10.0, 10.0});
+  IntegratorOptions o;
+  o.absTol = o.relTol = 1e-10;
+  Integrator integ(m, hyb, o);
+  std::vector<double> x = q;
+  x.insert(x.end(), v.begin(), v.end());
+  std::vector<double> qdd(m.nv());
+  hyb.accelerations(0.0, x.data(), x.data() + m.nq(), qdd.data());
+  const double e0 = computeEnergy(m, x.data(), hyb.kinematics()).total();
+  double t = 0.0, worstPosition = 0.0, worstVelocity = 0.0, worstEnergy = 0.0;
+  for (int i = 1; i <= 100; ++i) {
+    integ.advance(t, x, 0.1 * i);
+    const LoopViolation now = projector.violation(x.data(), x.data() + m.nq());
+    worstPosition = std::max(worstPosition, now.position);
+    worstVelocity = std::max(worstVelocity, now.velocity);
+    hyb.accelerations(t, x.data(), x.data() + m.nq(), qdd.data());
+    worstEnergy = std::max(worstEnergy, std::abs(computeEnergy(m, x.data(), hyb.kinematics()).total() - e0));
+  }
+  EXPECT_LT(worstPosition, 1e-8);
+  EXPECT_LT(worstVelocity, 1e-7);
+  EXPECT_LT(worstEnergy, 1e-7 * std::abs(e0));
+}
