@@ -43,6 +43,7 @@ struct UsageError {
 int runCommand(const CommandLine& cl, const ParallelSession& session);    ///< catena run DECK.xml
 int accelCommand(const CommandLine& cl, const ParallelSession& session);  ///< catena accel DECK.xml
 int infoCommand(const CommandLine& cl, const ParallelSession& session);   ///< catena info DECK.xml
+int compareCommand(const CommandLine& cl, const ParallelSession& session);  ///< catena compare DECK.xml
 int plotCommand(const CommandLine& cl);                                    ///< catena plot RESULTS.h5
 
 /// Reads the deck on rank 0 and parses the same text on every rank.

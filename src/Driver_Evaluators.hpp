@@ -11,9 +11,24 @@
 
 namespace catena::driver {
 
+/// Forwards to another cut solver and adds up the wall time of its solves
+/// (assembly, preconditioner compute and solve), which SolveStats leaves out.
+class TimedCutSolver : public dynamics::CutSystemSolver {
+public:
+  explicit TimedCutSolver(std::unique_ptr<dynamics::CutSystemSolver> inner) : inner_(std::move(inner)) {}
+  void solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t, bool discontinuity,
+             std::vector<double>& lambda) override;
+  double seconds() const { return seconds_; }  ///< in solve() since construction, failed solves included
+  double lastSeconds() const { return last_; }
+
+private:
+  std::unique_ptr<dynamics::CutSystemSolver> inner_;
+  double seconds_ = 0.0, last_ = 0.0;
+};
+
 struct Evaluator {
   std::unique_ptr<dynamics::DynamicsEvaluator> dynamics;
-  std::unique_ptr<dynamics::CutSystemSolver> solver;
+  std::unique_ptr<TimedCutSolver> solver;
   cutjoint::TrilinosCutSolver* trilinos = nullptr;  ///< the solver, when it is Trilinos'
   dynamics::HybridDynamics* hybrid = nullptr;       ///< the dynamics, when hybrid
   std::unique_ptr<model::CutSet> cuts;
@@ -24,5 +39,13 @@ struct Evaluator {
 /// deck cuts joints or runs on several ranks, else recursive).
 Evaluator makeEvaluator(const decks::Deck& deck, const std::string& method,
                         const cutjoint::ParallelSession& session);
+
+/// The hybrid method on the cut set `cuts` makes of `m`, with the solver of a
+/// "Linear Solver" and "Preconditioner" list pair (the deck's, or one of its
+/// Compare configurations').
+Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cuts,
+                              const Teuchos::ParameterList& linearSolver,
+                              const Teuchos::ParameterList& preconditioner,
+                              const cutjoint::ParallelSession& session);
 
 }  // namespace catena::driver

@@ -15,6 +15,9 @@ const char* kUsage =
     "  accel DECK.xml [--method M] [--repeat K]\n"
     "                          print qdd at the initial state (deck joint order)\n"
     "  info DECK.xml           summarize the model\n"
+    "  compare DECK.xml [--out FILE.csv] [--plot FILE.png] [--no-plot] [--quiet]\n"
+    "                          run the deck's Compare solver configurations on one\n"
+    "                          trajectory: iterations, times, errors (table, CSV, PNG)\n"
     "  plot RESULTS.h5 [-o OUT.png] [--coords a.q0,b.q0]\n"
     "                          plot energy and coordinates to PNG\n"
     "methods: auto (default: hybrid when the deck cuts joints or under mpirun),\n"
@@ -29,7 +32,7 @@ catena::driver::CommandLine parse(int argc, char** argv)
     const std::string a = argv[i];
     if (a.rfind("--", 0) == 0 || a == "-o") {
       const std::string name = a == "-o" ? "output" : a.substr(2);
-      const bool flag = name == "overwrite" || name == "quiet" || name == "help";
+      const bool flag = name == "overwrite" || name == "quiet" || name == "help" || name == "no-plot";
       if (flag) {
         cl.options.emplace_back(name, "");
       } else {
@@ -59,6 +62,7 @@ int main(int argc, char** argv)
     if (cl.command == "run") return runCommand(cl, session);
     if (cl.command == "accel") return accelCommand(cl, session);
     if (cl.command == "info") return infoCommand(cl, session);
+    if (cl.command == "compare") return compareCommand(cl, session);
     if (cl.command == "plot") return plotCommand(cl);
     throw UsageError{"unknown command '" + cl.command + "'"};
   } catch (const UsageError& e) {

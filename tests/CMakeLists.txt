@@ -20,3 +20,13 @@ add_test(NAME driver_mpi
   COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_driver_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
           ${MPIEXEC_EXECUTABLE})
 set_tests_properties(driver_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)
+
+# catena compare: solver configurations on one trajectory (see compare_test.py),
+# serially and on 2 ranks.
+add_test(NAME driver_compare
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
+set_tests_properties(driver_compare PROPERTIES LABELS regression TIMEOUT 600)
+add_test(NAME driver_compare_mpi
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
+          ${MPIEXEC_EXECUTABLE})
+set_tests_properties(driver_compare_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)

@@ -4,12 +4,13 @@ add_library(catena_decks
   src/Decks_Validation.cpp
   src/Decks_ModelSection.cpp
   src/Decks_Generators.cpp
-  src/Decks_Deck.cpp)
+  src/Decks_Deck.cpp
+  src/Decks_Compare.cpp)
 target_include_directories(catena_decks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(catena_decks PUBLIC catena_dynamics PRIVATE catena_teuchos)
 
 if(CATENA_BUILD_TESTS)
-  add_executable(decks_test test/Decks_Deck_test.cpp)
+  add_executable(decks_test test/Decks_Deck_test.cpp test/Decks_Compare_test.cpp)
   target_link_libraries(decks_test PRIVATE catena_decks catena_teuchos GTest::gtest_main)
   gtest_discover_tests(decks_test PROPERTIES LABELS unit)
 endif()

@@ -7,6 +7,7 @@
 #include <Teuchos_Array.hpp>
 #include <Teuchos_XMLParameterListHelpers.hpp>
 
+#include "Decks_Compare.hpp"
 #include "Decks_Sections.hpp"
 
 namespace catena::decks {
@@ -45,15 +46,10 @@ const ParameterList& validDeck()
     out.set("Overwrite", false, "replace an existing results file");
     out.set("Progress Interval", 2.0, "wall seconds between progress lines, 0 = silent");
 
-    ParameterList& cut = v.sublist("Cut Joints");
-    cut.set("Method", std::string("None"), "None (sequential O(n)), All (full descriptor), List, or Balanced");
-    cut.set("Joints", Teuchos::Array<std::string>{}, "List: the names of the joints to cut");
-    cut.set("Subchains", 0, "Balanced: number of subchains, 0 = one per MPI rank");
-    cut.set("Handle Cost", 0.4, "Balanced: extra work per body of a subchain with distal cuts");
-    cut.set("Ordering", std::string("Reverse Cuthill-McKee"), "cut joint numbering: Reverse Cuthill-McKee or Natural");
-
-    v.sublist("Linear Solver");   // Catena's keys checked in readSolver, the rest is Belos'
-    v.sublist("Preconditioner");  // "Type" checked in readSolver, the rest is Ifpack2's
+    v.sublist("Cut Joints").setParameters(validCutJoints());
+    v.sublist("Linear Solver");   // Catena's keys checked in readSolverLists, the rest is Belos'
+    v.sublist("Preconditioner");  // "Type" checked in readSolverLists, the rest is Ifpack2's
+    v.sublist("Compare");         // checked in readCompare
     return v;
   }();
   return pl;
@@ -97,59 +93,6 @@ void readOutput(const ParameterList& out, const DeckPath& where, Deck& deck)
   deck.output.progressInterval = out.get<double>("Progress Interval");
   if (!(deck.output.interval > 0.0)) where.fail("'Interval' must be positive");
   if (deck.output.flushInterval < 1) where.fail("'Flush Interval' must be at least 1");
-}
-
-void readCuts(const ParameterList& cut, const DeckPath& where, Deck& deck)
-{
-  const std::string method = getChoice(cut, "Method", {"None", "All", "List", "Balanced"}, where);
-  CutOptions& c = deck.cuts;
-  c.method = method == "None" ? CutOptions::Method::None
-             : method == "All" ? CutOptions::Method::All
-             : method == "List" ? CutOptions::Method::List : CutOptions::Method::Balanced;
-  for (const std::string& name : cut.get<Teuchos::Array<std::string>>("Joints")) {
-    const int k = deck.model.jointIndex(name);
-    if (k < 0) where.fail("'Joints' names joint '" + name + "', which the model does not have");
-    if (deck.model.isPrescribed(k)) where.fail("'Joints': joint '" + name + "' has specified motion and cannot be cut");
-    c.joints.push_back(k);
-  }
-  if (c.method == CutOptions::Method::List && c.joints.empty())
-    where.fail("'Method' = 'List' needs the joints to cut in 'Joints'");
-  c.subchains = cut.get<int>("Subchains");
-  if (c.subchains < 0) where.fail("'Subchains' must be >= 0");
-  c.handleCost = cut.get<double>("Handle Cost");
-  c.reverseCuthillMcKee =
-      getChoice(cut, "Ordering", {"Reverse Cuthill-McKee", "Natural"}, where) == "Reverse Cuthill-McKee";
-}
-
-void readSolver(ParameterList& ls, ParameterList& pc, const DeckPath& where, Deck& deck)
-{
-  // Catena's own keys get checked types and defaults; Belos and Ifpack2
-  // check the rest when the solver is built
-  ParameterList own("Linear Solver");
-  own.set("Solver Type", std::string("Pseudo Block CG"), "Direct, Dense, or a Belos solver: Pseudo Block CG, Block CG, GMRES, MINRES, TFQMR, BiCGStab, ...");
-  own.set("Hold Order", 1, "warm start: 0, 1 or 2 (zero-, first-, second-order hold of earlier F_c)");
-  own.set("Direct Solver", std::string("Sparse LDLT"), "Solver Type = Direct: Sparse LDLT (any ranks) or an Amesos2 solver such as KLU2 (one rank)");
-  own.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance");
-  own.set("Maximum Iterations", 1000, "Belos iteration limit");
-  for (auto it = own.begin(); it != own.end(); ++it) {
-    const std::string& name = own.name(it);
-    if (ls.isParameter(name)) {
-      ParameterList one;
-      one.setEntry(name, ls.getEntry(name));
-      ParameterList valid;
-      valid.setEntry(name, own.getEntry(name));
-      validateAndSetDefaults(one, valid, where.sub("Linear Solver"));
-      ls.setEntry(name, one.getEntry(name));
-    } else {
-      ls.setEntry(name, own.getEntry(name));
-    }
-  }
-  const int hold = ls.get<int>("Hold Order");
-  if (hold < 0 || hold > 2) where.sub("Linear Solver").fail("'Hold Order' must be 0, 1 or 2, got " + std::to_string(hold));
-  if (!pc.isParameter("Type")) pc.set("Type", std::string("RELAXATION"));
-  if (!pc.isType<std::string>("Type")) where.sub("Preconditioner").fail("'Type' must be a string (an Ifpack2 preconditioner name)");
-  deck.linearSolver = std::make_shared<ParameterList>(ls);
-  deck.preconditioner = std::make_shared<ParameterList>(pc);
 }
 
 // initial state in model order; neutral / zero where the deck is silent
@@ -205,8 +148,11 @@ Deck parseList(ParameterList& top, const std::string& xml, const std::string& fi
   initialState(in, deck, root);
   readTimeIntegration(top.sublist("Time Integration"), root.sub("Time Integration"), deck);
   readOutput(top.sublist("Output"), root.sub("Output"), deck);
-  readCuts(top.sublist("Cut Joints"), root.sub("Cut Joints"), deck);
-  readSolver(top.sublist("Linear Solver"), top.sublist("Preconditioner"), root, deck);
+  deck.cuts = readCutOptions(top.sublist("Cut Joints"), root.sub("Cut Joints"), deck.model);
+  const SolverLists solver = readSolverLists(top.sublist("Linear Solver"), top.sublist("Preconditioner"), root);
+  deck.linearSolver = solver.linearSolver;
+  deck.preconditioner = solver.preconditioner;
+  deck.compare = std::make_shared<CompareOptions>(readCompare(top.sublist("Compare"), root.sub("Compare"), deck, top.sublist("Cut Joints")));
   return deck;
 }
 
@@ -223,6 +169,73 @@ std::string firstLine(const std::string& s)
 }
 
 }  // namespace
+
+const ParameterList& validCutJoints()
+{
+  static const ParameterList cut = [] {
+    ParameterList c("Cut Joints");
+    c.set("Method", std::string("None"), "None (sequential O(n)), All (full descriptor), List, or Balanced");
+    c.set("Joints", Teuchos::Array<std::string>{}, "List: the names of the joints to cut");
+    c.set("Subchains", 0, "Balanced: number of subchains, 0 = one per MPI rank");
+    c.set("Handle Cost", 0.4, "Balanced: extra work per body of a subchain with distal cuts");
+    c.set("Ordering", std::string("Reverse Cuthill-McKee"), "cut joint numbering: Reverse Cuthill-McKee or Natural");
+    return c;
+  }();
+  return cut;
+}
+
+CutOptions readCutOptions(const ParameterList& cut, const DeckPath& where, const model::Model& m)
+{
+  const std::string method = getChoice(cut, "Method", {"None", "All", "List", "Balanced"}, where);
+  CutOptions c;
+  c.method = method == "None" ? CutOptions::Method::None
+             : method == "All" ? CutOptions::Method::All
+             : method == "List" ? CutOptions::Method::List : CutOptions::Method::Balanced;
+  for (const std::string& name : cut.get<Teuchos::Array<std::string>>("Joints")) {
+    const int k = m.jointIndex(name);
+    if (k < 0) where.fail("'Joints' names joint '" + name + "', which the model does not have");
+    if (m.isPrescribed(k)) where.fail("'Joints': joint '" + name + "' has specified motion and cannot be cut");
+    c.joints.push_back(k);
+  }
+  if (c.method == CutOptions::Method::List && c.joints.empty())
+    where.fail("'Method' = 'List' needs the joints to cut in 'Joints'");
+  c.subchains = cut.get<int>("Subchains");
+  if (c.subchains < 0) where.fail("'Subchains' must be >= 0");
+  c.handleCost = cut.get<double>("Handle Cost");
+  c.reverseCuthillMcKee =
+      getChoice(cut, "Ordering", {"Reverse Cuthill-McKee", "Natural"}, where) == "Reverse Cuthill-McKee";
+  return c;
+}
+
+SolverLists readSolverLists(ParameterList ls, ParameterList pc, const DeckPath& where)
+{
+  // Catena's own keys get checked types and defaults; Belos and Ifpack2
+  // check the rest when the solver is built
+  ParameterList own("Linear Solver");
+  own.set("Solver Type", std::string("Pseudo Block CG"), "Direct, Dense, or a Belos solver: Pseudo Block CG, Block CG, GMRES, MINRES, TFQMR, BiCGStab, ...");
+  own.set("Hold Order", 1, "warm start: 0, 1 or 2 (zero-, first-, second-order hold of earlier F_c)");
+  own.set("Direct Solver", std::string("Sparse LDLT"), "Solver Type = Direct: Sparse LDLT (any ranks) or an Amesos2 solver such as KLU2 (one rank)");
+  own.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance");
+  own.set("Maximum Iterations", 1000, "Belos iteration limit");
+  for (auto it = own.begin(); it != own.end(); ++it) {
+    const std::string& name = own.name(it);
+    if (ls.isParameter(name)) {
+      ParameterList one;
+      one.setEntry(name, ls.getEntry(name));
+      ParameterList valid;
+      valid.setEntry(name, own.getEntry(name));
+      validateAndSetDefaults(one, valid, where.sub("Linear Solver"));
+      ls.setEntry(name, one.getEntry(name));
+    } else {
+      ls.setEntry(name, own.getEntry(name));
+    }
+  }
+  const int hold = ls.get<int>("Hold Order");
+  if (hold < 0 || hold > 2) where.sub("Linear Solver").fail("'Hold Order' must be 0, 1 or 2, got " + std::to_string(hold));
+  if (!pc.isParameter("Type")) pc.set("Type", std::string("RELAXATION"));
+  if (!pc.isType<std::string>("Type")) where.sub("Preconditioner").fail("'Type' must be a string (an Ifpack2 preconditioner name)");
+  return {std::make_shared<ParameterList>(ls), std::make_shared<ParameterList>(pc)};
+}
 
 model::CutSet CutOptions::cutSet(const model::Model& m, int ranks) const
 {

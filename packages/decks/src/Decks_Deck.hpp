@@ -38,6 +38,8 @@ struct OutputOptions {
   double progressInterval = 2.0;  ///< wall-clock seconds between progress lines (0: none)
 };
 
+struct CompareOptions;  // Decks_Compare.hpp
+
 struct Deck {
   std::string file;   ///< path it was read from
   std::string text;   ///< the XML text, stored with the results
@@ -51,6 +53,8 @@ struct Deck {
   /// "Linear Solver" and "Preconditioner", validated for Catena's own keys;
   /// the rest goes to Belos and Ifpack2 unchanged.
   std::shared_ptr<const Teuchos::ParameterList> linearSolver, preconditioner;
+  /// "Compare": the solver configurations of `catena compare` (none when the deck has no such list).
+  std::shared_ptr<const CompareOptions> compare;
 };
 
 /// Reads and checks a deck file; throws DeckError with "<file>: <path>: <what>".
