@@ -2,8 +2,10 @@
      bodies joined by arbitrarily oriented revolute joints. The deck's own cut set is 8 balanced
      subchains with a direct solve; "Compare" lists hand-written configurations and a sweep
      (Pseudo Block CG + Jacobi at hold orders 0-2, on the full descriptor and on the hybrid cut).
-     One configuration is capped at 5 iterations to show how a failure is reported.
-     `catena run` ignores "Compare"; `catena compare` replays the run's trajectory. -->
+     One configuration is capped at 5 iterations to show how a failure is reported. With Debian's
+     Trilinos 13.2, MINRES fails on its first warm-started solve here (it stalls near a relative
+     residual of 5e-8, with any preconditioner or hold order) and is reported as failed.
+     `catena run` ignores "Compare"; `catena compare` replays the run's trajectory, 163 evaluations. -->
 <ParameterList name="Catena">
   <Parameter name="Title" type="string" value="128-body spatial chain: Gamma solver comparison"/>
   <ParameterList name="Model">

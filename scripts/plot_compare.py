@@ -9,7 +9,8 @@ One PNG, one horizontal bar per configuration in three panels:
   * the largest q-double-dot error relative to max |qdd| and the largest
     relative residual (log scale)
 Failed configurations are drawn in red (their numbers cover the evaluations
-before the failure); skipped ones are named but have no bars.
+before the failure); skipped ones, and failures at the first evaluation, are
+named but have no bars. Exact results (error 0) get a bar at 1e-17.
 
 Exit status: 0 on success, 2 for a missing or malformed table.
 Needs Debian's python3-matplotlib (hence /usr/bin/python3).
@@ -54,6 +55,10 @@ def read_table(path):
     return rows
 
 
+def legend(ax):
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize="small", frameon=False)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("table")
@@ -65,7 +70,7 @@ def main():
     names = [r["configuration"] + ("" if r["status"] == "ok" else f" ({r['status']})") for r in rows]
     colors = ["tab:red" if r["status"] == "failed" else "tab:blue" for r in rows]
     y = list(range(len(rows)))
-    ran = [r["status"] != "skipped" for r in rows]
+    ran = [r["status"] != "skipped" and int(r["evaluations"] or 0) > 0 for r in rows]
 
     def series(column, scale=1.0):
         return [(number(r[column]) or 0.0) * scale if ok else 0.0 for r, ok in zip(rows, ran)]
@@ -75,15 +80,16 @@ def main():
     ax.barh(y, series("mean_iterations"), color=colors, alpha=0.8, label="mean")
     ax.plot(series("max_iterations"), y, "k|", markersize=12, label="max")
     ax.set_xlabel("iterations per solve")
-    ax.legend(loc="lower right", fontsize="small")
+    legend(ax)
 
     ax = axes[1]
     h = 0.4
     ax.barh([v - h / 2 for v in y], series("mean_solve_time_s", 1e6), height=h, color=colors, label="per solve")
     ax.barh([v + h / 2 for v in y], series("mean_evaluation_time_s", 1e6), height=h, color="tab:gray",
             alpha=0.6, label="per evaluation")
+    ax.set_xscale("log")
     ax.set_xlabel("mean wall time [us]")
-    ax.legend(loc="lower right", fontsize="small")
+    legend(ax)
 
     ax = axes[2]
     err = series("max_qdd_error")
@@ -95,7 +101,7 @@ def main():
             height=h, color="tab:orange", alpha=0.7, label="max relative residual")
     ax.set_xscale("log")
     ax.set_xlabel("error")
-    ax.legend(loc="lower right", fontsize="small")
+    legend(ax)
 
     axes[0].set_yticks(y)
     axes[0].set_yticklabels(names, fontsize="small")
@@ -105,7 +111,7 @@ def main():
     fig.suptitle(f"solver comparison: {os.path.basename(args.table)}")
     fig.tight_layout()
     try:
-        fig.savefig(out, dpi=110)
+        fig.savefig(out, dpi=110, bbox_inches="tight")  # the legends sit below the panels
     except OSError as e:
         fail(f"cannot write '{out}': {e}")
 
