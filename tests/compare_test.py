@@ -189,6 +189,15 @@ def serial_checks():
     check("default CSV next to the results file", r.returncode == 0 and os.path.exists(os.path.join(TMP, "small-compare.csv"))
           and not os.path.exists(os.path.join(TMP, "small-compare.png")), r.stderr[-300:])
 
+    # the recursion as the reference: every direct solve agrees with it to rounding
+    rdeck = write_deck("recursive.xml", deck_text(CONFIGURATIONS[:3], "",
+                                                  '<Parameter name="Reference" type="string" value="Recursive"/>'))
+    r = run("compare", rdeck, "--out", os.path.join(TMP, "recursive.csv"), "--no-plot", "--quiet")
+    rr = read_csv(os.path.join(TMP, "recursive.csv")) if r.returncode == 0 else {}
+    check("Reference = Recursive: integrated with the recursion", "the uncut O(n) recursion" in r.stdout, r.stdout[:400])
+    check("Reference = Recursive: direct solves agree to rounding",
+          len(rr) == 3 and all(float(rr[n]["max_qdd_error"]) < 1e-12 for n in ("direct-all", "direct-deck")), rr)
+
     # a progress line on stderr (Progress Interval 0 would silence it)
     fast = write_deck("progress.xml", deck_text(extra="").replace(
         '<ParameterList name="Output">', '<ParameterList name="Output"><Parameter name="Progress Interval" type="double" value="1e-9"/>'))

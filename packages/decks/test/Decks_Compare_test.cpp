@@ -185,3 +185,21 @@ TEST(Compare, MistakesAreNamedWithTheirPath)
   e = errorOf(R"X(<ParameterList name="Sweep"><Parameter name="Solver Types" type="Array(string)" value="{GMRES, GMRES}"/></ParameterList>)X");
   EXPECT_NE(e.find("Catena/Compare: two configurations are named 'GMRES/ILUT/h1/Balanced'"), std::string::npos) << e;
 }
+
+TEST(Compare, TheReferenceIsADirectSolveOnTheDecksCutsOrTheRecursion)
+{
+  const decks::Deck direct = parseDeck(withCompare(""), "c.xml");
+  EXPECT_FALSE(direct.compare->recursiveReference);
+  EXPECT_EQ(direct.compare->reference.cuts.method, CutOptions::Method::Balanced);
+  EXPECT_EQ(direct.compare->reference.solver, "Direct (Sparse LDLT)");
+  const decks::Deck recursive =
+      parseDeck(withCompare(R"X(<Parameter name="Reference" type="string" value="Recursive"/>)X"), "c.xml");
+  EXPECT_TRUE(recursive.compare->recursiveReference);
+  // a deck that cuts nothing has only the recursion to offer
+  std::string uncut = withCompare("");
+  uncut.replace(uncut.find("\"Balanced\""), 10, "\"None\"");
+  EXPECT_TRUE(parseDeck(uncut, "c.xml").compare->recursiveReference);
+  EXPECT_NE(errorOf(R"X(<Parameter name="Reference" type="string" value="Exact"/>)X").find(
+                "Catena/Compare: 'Reference' = 'Exact' is not one of 'Direct', 'Recursive'"),
+            std::string::npos);
+}
