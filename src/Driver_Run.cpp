@@ -101,7 +101,7 @@ void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& e
     window.solves = st.solves;
     window.iterations = st.totalIterations;
   }
-  if (s.singular >= 0) w.set(s.singular, double(ev.solver->singularSolves()));
+  if (s.singular >= 0) w.set(s.singular, double(ev.cutSolver->singularSolves()));
   if (s.positionViolation >= 0) {
     w.set(s.positionViolation, ev.hybrid->positionViolation());
     w.set(s.velocityViolation, ev.hybrid->velocityViolation());

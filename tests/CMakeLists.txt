@@ -1,7 +1,7 @@
 # Deck-driven regression tests and the shared test support library.
-add_library(catena_test_support STATIC support/Support_RandomModel.cpp)
+add_library(catena_test_support STATIC support/Support_RandomModel.cpp support/Support_Lagrange.cpp)
 target_include_directories(catena_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(catena_test_support PUBLIC catena_model)
+target_link_libraries(catena_test_support PUBLIC catena_dynamics)
 
 add_executable(regression_decks_test Regression_Decks_test.cpp)
 target_link_libraries(regression_decks_test PRIVATE catena_decks catena_dynamics catena_test_support GTest::gtest_main)
@@ -20,3 +20,13 @@ add_test(NAME driver_mpi
   COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_driver_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
           ${MPIEXEC_EXECUTABLE})
 set_tests_properties(driver_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)
+
+# catena compare: solver configurations on one trajectory (see compare_test.py),
+# serially and on 2 ranks.
+add_test(NAME driver_compare
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
+set_tests_properties(driver_compare PROPERTIES LABELS regression TIMEOUT 600)
+add_test(NAME driver_compare_mpi
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
+          ${MPIEXEC_EXECUTABLE})
+set_tests_properties(driver_compare_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)

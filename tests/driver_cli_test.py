@@ -63,6 +63,12 @@ for d in all_decks:
     r = run("info", deck(d))
     check(f"info {d}", r.returncode == 0 and "bodies" in r.stdout, r.stderr)
     a = run("accel", deck(d))
+    if "Loop Joints" in open(os.path.join(DECKS, d)).read():
+        # closed loops: only the hybrid method; the others refuse clearly
+        b = run("accel", deck(d), "--method", "mass-matrix")
+        check(f"accel mass-matrix refuses loops {d}", a.returncode == 0 and b.returncode != 0
+              and "loop-closing joints" in b.stderr, a.stderr + b.stderr)
+        continue
     b = run("accel", deck(d), "--method", "mass-matrix")
     ok = a.returncode == 0 and b.returncode == 0
     if ok:

@@ -70,6 +70,38 @@ for np_ in (2, 3):
             check(f"{np_} ranks: q agrees with 1 rank", dq < 1e-9, dq)
             check(f"{np_} ranks: F_c agrees with 1 rank", dl < 1e-9, dl)
 
+# closed loops: qdd and a short run agree across rank counts (more ranks than
+# subchains included), and the loop violation stays small on every count
+for d in ("four-bar.xml", "tree-with-loops.xml"):
+    deck = os.path.join(DECKS, d)
+    base = mpirun(1, "accel", deck)
+    want = values(base.stdout) if base.returncode == 0 else np.array([])
+    check(f"accel {d} on 1 rank", base.returncode == 0, base.stderr[-300:])
+    for np_ in (2, 3):
+        r = mpirun(np_, "accel", deck)
+        got = values(r.stdout) if r.returncode == 0 else np.array([])
+        check(f"accel {d} on {np_} ranks == 1 rank", got.shape == want.shape and want.size > 0 and
+              np.abs(got - want).max() / max(1.0, np.abs(want).max()) < 1e-10, r.stderr[-300:])
+    with open(deck) as f:
+        text = f.read().replace('<Parameter name="Final Time" type="double" value="10.0"/>',
+                                '<Parameter name="Final Time" type="double" value="1.0"/>')
+    short = os.path.join(TMP, "short-" + d)
+    with open(short, "w") as f:
+        f.write(text)
+    loops = {}
+    for np_ in (1, 2):
+        out = os.path.join(TMP, f"{d}-np{np_}.h5")
+        r = mpirun(np_, "run", short, "--output", out, "--quiet")
+        check(f"run {d} on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+        if r.returncode == 0:
+            with h5py.File(out, "r") as f:
+                loops[np_] = f["q"][:]
+                viol = f["constraints/position_violation"][:].max()
+                check(f"run {d} on {np_} ranks: loop violation {viol:.2g} < 1e-8", viol < 1e-8)
+    if 1 in loops and 2 in loops:
+        dq = np.abs(loops[1] - loops[2]).max() if loops[1].shape == loops[2].shape else np.inf
+        check(f"run {d}: 2 ranks agree with 1 rank", dq < 1e-9, dq)
+
 # bad solver settings fail on every rank count with one line
 with open(os.path.join(DECKS, "spatial-chain-32-hybrid.xml")) as f:
     text = f.read().replace('value="Direct"', 'value="Conjugate Gradient Pro"')

@@ -49,6 +49,18 @@ T valueOr(const Teuchos::ParameterList& pl, const std::string& name, const T& fa
   return pl.isParameter(name) ? pl.get<T>(name) : fallback;
 }
 
+/// The first non-empty line of a (Trilinos) exception message, which can run to pages.
+std::string firstLine(const std::string& s)
+{
+  std::istringstream is(s);
+  std::string line;
+  while (std::getline(is, line))
+    if (line.find_first_not_of(" \t") != std::string::npos && line.find("Throw") == std::string::npos &&
+        line.find(".hpp:") == std::string::npos)
+      return line;
+  return s.substr(0, 200);
+}
+
 }  // namespace
 
 struct TrilinosCutSolver::Impl {
@@ -431,7 +443,14 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
     if (!d.prec.is_null()) d.prec->compute();
     d.problem->setProblem(d.x, d.psi);
     d.belos->setProblem(d.problem);
-    const Belos::ReturnType ret = d.belos->solve();
+    // Belos throws on a breakdown (NaN in the residual, as CG on a singular Gamma can give)
+    Belos::ReturnType ret = Belos::Unconverged;
+    std::string breakdown;
+    try {
+      ret = d.belos->solve();
+    } catch (const std::exception& e) {
+      breakdown = e.what();
+    }
     st.iterations = d.belos->getNumIters();
     auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
     st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
@@ -451,8 +470,9 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
       } else {
         std::ostringstream os;
         os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
-           << st.iterations << " iterations (relative residual " << d.belos->achievedTol()
-           << "); raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
+           << st.iterations << " iterations (relative residual " << d.belos->achievedTol() << ")";
+        if (!breakdown.empty()) os << ": it broke down (" << firstLine(breakdown) << ")";
+        os << "; raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
         throw std::runtime_error(os.str());
       }
     }
