@@ -94,6 +94,7 @@ struct TrilinosCutSolver::Impl {
   Eigen::SparseMatrix<double> sparse;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool ldltAnalyzed = false;
+  bool singular = false;  ///< the last iterative solve found Gamma singular
   bool sparseDirect() const { return solverType == "Direct" && directName == "Sparse LDLT"; }
   /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
   void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
@@ -440,40 +441,53 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
     d.direct->solve(d.x.ptr(), d.psi.ptr());
     st.iterations = 0;
   } else {
-    if (!d.prec.is_null()) d.prec->compute();
-    d.problem->setProblem(d.x, d.psi);
-    d.belos->setProblem(d.problem);
-    // Belos throws on a breakdown (NaN in the residual, as CG on a singular Gamma can give)
-    Belos::ReturnType ret = Belos::Unconverged;
-    std::string breakdown;
-    try {
-      ret = d.belos->solve();
-    } catch (const std::exception& e) {
-      breakdown = e.what();
-    }
-    st.iterations = d.belos->getNumIters();
-    auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
-    st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
-                       ? cg->getConditionEstimate() : -1.0;
-    if (ret != Belos::Converged) {
-      // a singular Gamma (redundant or locked loops) stalls Krylov solvers:
-      // look at it directly before giving up
+    // once Gamma was found singular, go straight to the minimum-norm solve
+    // until its rank is full again (a Krylov solver would only stall again)
+    auto minimumNormSolve = [&](dynamics::GammaConditioning& cond) {
+      const Eigen::VectorXd xs = d.solveMinimumNorm(cuts, cond);
+      reportConditioning(cuts, t, cond);
+      auto xv = d.x->getDataNonConst(0);
+      for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
+        xv[i] = xs[d.ownedMap->getGlobalElement(i)];
+      d.singular = cond.rank < cond.rows;
+      st.iterations = 0;
+    };
+    if (d.singular) {
       d.assembleGlobal(cuts, values);
       dynamics::GammaConditioning cond;
-      cond.rows = cond.rank = cuts.rowCount();
-      if (cuts.hasLoops() && cuts.rowCount() <= 4000 && !d.factorSparse(cond.pivotRatio)) {
-        const Eigen::VectorXd xs = d.solveMinimumNorm(cuts, cond);
-        reportConditioning(cuts, t, cond);
-        auto xv = d.x->getDataNonConst(0);
-        for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
-          xv[i] = xs[d.ownedMap->getGlobalElement(i)];
-      } else {
-        std::ostringstream os;
-        os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
-           << st.iterations << " iterations (relative residual " << d.belos->achievedTol() << ")";
-        if (!breakdown.empty()) os << ": it broke down (" << firstLine(breakdown) << ")";
-        os << "; raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
-        throw std::runtime_error(os.str());
+      minimumNormSolve(cond);
+    } else {
+      if (!d.prec.is_null()) d.prec->compute();
+      d.problem->setProblem(d.x, d.psi);
+      d.belos->setProblem(d.problem);
+      // Belos throws on a breakdown (NaN in the residual, as CG on a singular Gamma can give)
+      Belos::ReturnType ret = Belos::Unconverged;
+      std::string breakdown;
+      try {
+        ret = d.belos->solve();
+      } catch (const std::exception& e) {
+        breakdown = e.what();
+      }
+      st.iterations = d.belos->getNumIters();
+      auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
+      st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
+                         ? cg->getConditionEstimate() : -1.0;
+      if (ret != Belos::Converged) {
+        // a singular Gamma (redundant or locked loops) stalls Krylov solvers:
+        // look at it directly before giving up
+        d.assembleGlobal(cuts, values);
+        dynamics::GammaConditioning cond;
+        cond.rows = cond.rank = cuts.rowCount();
+        if (cuts.hasLoops() && cuts.rowCount() <= 4000 && !d.factorSparse(cond.pivotRatio)) {
+          minimumNormSolve(cond);
+        } else {
+          std::ostringstream os;
+          os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
+             << st.iterations << " iterations (relative residual " << d.belos->achievedTol() << ")";
+          if (!breakdown.empty()) os << ": it broke down (" << firstLine(breakdown) << ")";
+          os << "; raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
+          throw std::runtime_error(os.str());
+        }
       }
     }
   }
