@@ -10,6 +10,7 @@ endif()
 option(CATENA_NATIVE "tune the small 6x6 kernels for this CPU (-march=native)" ON)
 option(CATENA_BUILD_TESTS "build the unit and regression tests" ON)
 option(CATENA_BUILD_BENCH "build the benchmarks in bench/" ON)
+option(CATENA_PEERS "build bench/peers: the benchmark against MuJoCo, Simbody, DART, KDL, Bullet" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 if(CATENA_NATIVE)

@@ -6,3 +6,9 @@ target_link_libraries(catena-bench-recursion PRIVATE catena_decks catena_dynamic
 add_executable(catena-bench-hybrid Bench_Hybrid.cpp)
 target_include_directories(catena-bench-hybrid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(catena-bench-hybrid PRIVATE catena_decks catena_cutjoint catena_dynamics catena_teuchos)
+
+# Side by side with MuJoCo, Simbody, DART, KDL, Bullet: optional, never needed
+# by the core build (bench/peers/CMakeLists.txt).
+if(CATENA_PEERS)
+  add_subdirectory(peers)
+endif()

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Side by side with the peers: configures and builds catena-bench-peers
+# (-DCATENA_PEERS=ON) in BUILD_DIR (default build-peers), runs it and writes
+# bench/results/peers.csv and peers.png. Needs the Debian packages
+# libmujoco-dev libsimbody-dev libdart-dev liborocos-kdl-dev libbullet-dev
+# (engines not installed are skipped). Takes about 4 minutes; slow cases are
+# capped by the program (catena-bench-peers --help).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build="${BUILD_DIR:-build-peers}"
+out=bench/results
+mkdir -p "$out"
+mkdir -p "$build"
+cmake -S . -B "$build" -DCATENA_PEERS=ON > "$build/peers-configure.log" 2>&1 ||
+  { cat "$build/peers-configure.log"; exit 1; }
+grep "peers:" "$build/peers-configure.log" || true
+cmake --build "$build" -j2 --target catena-bench-peers
+lscpu | grep -E "Model name|^CPU\(s\)" > "$out/machine-peers.txt" || true
+date -u +"%Y-%m-%d %H:%M UTC" >> "$out/machine-peers.txt"
+
+echo "== peers: chain, star, binary tree, N = 8..4096"
+"$build/bench/peers/catena-bench-peers" --out "$out/peers.csv"
+/usr/bin/python3 bench/peers/plot_peers.py "$out"
