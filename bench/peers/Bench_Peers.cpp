@@ -3,15 +3,17 @@
 // measured in the same run. For each model (the Fig. 4 chain, a star, a
 // binary tree: N unit bodies, random revolute axes, random state, gravity)
 // and N = 8 ... 4096: ns per forward-dynamics call (median over batches,
-// Bench_Timing.hpp) and the largest difference in qdd from Catena's,
-// relative to max |qdd|. Writes bench/results/peers.csv.
+// Bench_Timing.hpp; Catena timed in batches alternating with each peer's)
+// and the largest difference in qdd from Catena's, relative to max |qdd|.
+// Writes bench/results/peers.csv.
 //
 //   catena-bench-peers [--out FILE] [--max-bodies N] [--models chain,star,tree]
 //                      [--engines NAME,...] [--setup-cap SECONDS] [--call-cap-ms MS]
 //
 // Slow cases are skipped, not waited for: an engine stops growing N for a
-// model once its setup time times 4, or its call time times the last growth
-// ratio, would pass the caps. Skipped rows are written with the reason.
+// model once its setup time or its call time, times its growth over the last
+// doubling of N, would pass the caps (setup: 10 s, call: 300 ms). Skipped rows
+// are written with the reason.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -37,8 +39,8 @@ struct Options {
   int maxBodies = 4096;
   std::vector<std::string> models{"chain", "star", "tree"};
   std::vector<std::string> engines;  // empty: all found
-  double setupCapSeconds = 20.0;
-  double callCapMs = 40.0;
+  double setupCapSeconds = 10.0;
+  double callCapMs = 300.0;
 };
 
 std::vector<std::string> splitList(const std::string& s)
@@ -104,18 +106,26 @@ double maxRelativeDifference(const std::vector<double>& a, const std::vector<dou
   return std::isfinite(diff) ? diff / scale : INFINITY;
 }
 
-// batches so that one timing takes about half a second, 5 to 31 of them
-bench::Timing timeAdaptively(const std::function<void()>& call, double firstCallSeconds)
+// The peer and Catena in alternating batches (Bench_Timing.hpp), so the ratio
+// holds on a loaded machine; fewer batches for slow calls: about half a
+// second of peer calls, 5 to 31 batches.
+std::pair<bench::Timing, bench::Timing> timeAgainstCatena(const std::function<void()>& peer,
+                                                         const std::function<void()>& catena,
+                                                         double firstCallSeconds)
 {
   const double batchSeconds = std::max(2e-3, firstCallSeconds);
   const int batches = std::clamp(static_cast<int>(0.5 / batchSeconds), 5, 31);
-  return bench::timeCall(call, batches, batchSeconds);
+  return bench::timeCallPair(peer, catena, batches, batchSeconds);
 }
+
+// a relative difference above this is a translation bug, not roundoff (the
+// mass-matrix methods reach 1e-8 on the 512-body chain, bench/peers/README.md)
+constexpr double kAgreement = 1e-6;
 
 // what is known about one engine on one model as N grows
 struct Progress {
   std::string skipReason;  // non-empty: skip every larger N
-  double lastNs = 0.0;
+  double lastNs = 0.0, lastSetup = 0.0;
 };
 
 }  // namespace
@@ -136,39 +146,47 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "%s: cannot write %s\n", argv[0], opt.out.c_str());
     return 1;
   }
-  std::fprintf(csv, "model,engine,bodies,ns_per_call,catena_ns_per_call,speedup,max_rel_diff,setup_s,note\n");
+  std::fprintf(csv, "model,engine,bodies,ns_per_call,catena_ns_per_call,speedup,max_rel_diff,setup_s,"
+                    "ns_per_call_min,catena_ns_per_call_min,note\n");
   std::printf("%-6s %-17s %6s %13s %13s %8s %10s %8s  %s\n", "model", "engine", "bodies", "ns/call",
               "catena ns", "speedup", "rel diff", "setup s", "note");
   for (const PeerEntry& p : peers) std::printf("# %s: %s\n", p.name.c_str(), p.method.c_str());
 
+  int disagreements = 0;
   for (const std::string& modelName : opt.models) {
     std::map<std::string, Progress> progress;
     for (int n = 8; n <= opt.maxBodies; n *= 2) {
       const decks::Deck deck = bench::randomUnitBodies(generatorKind(modelName), n);
       const model::Model& m = deck.model;
       dynamics::RecursiveDynamics catena(m);
-      std::vector<double> qddCatena(m.nv()), qdd(m.nv());
+      std::vector<double> qddCatena(m.nv()), qdd(m.nv()), qddScratch(m.nv());
       catena.accelerations(0.0, deck.q0.data(), deck.v0.data(), qddCatena.data());
-      const double catenaNs = bench::timeCall([&] {
-        catena.accelerations(0.0, deck.q0.data(), deck.v0.data(), qdd.data());
-      }).medianNs;
+      const auto catenaCall = [&] {
+        catena.accelerations(0.0, deck.q0.data(), deck.v0.data(), qddScratch.data());
+      };
       const PeerModel description = describeForPeers(m);
 
       for (const PeerEntry& peer : peers) {
         Progress& pr = progress[peer.name];
-        auto row = [&](double ns, double diff, double setup, const std::string& note) {
+        auto row = [&](const bench::Timing& t, const bench::Timing& tc, double diff, double setup,
+                       std::string note) {
+          const double ns = t.medianNs, catenaNs = tc.medianNs;
           std::fprintf(csv, "%s,%s,%d,", modelName.c_str(), peer.name.c_str(), n);
-          if (ns > 0.0) std::fprintf(csv, "%.1f,%.1f,%.3f,%.3e,%.3f,", ns, catenaNs, ns / catenaNs, diff, setup);
-          else std::fprintf(csv, ",%.1f,,,,", catenaNs);
+          if (ns > 0.0)
+            std::fprintf(csv, "%.1f,%.1f,%.3f,%.3e,%.3f,%.1f,%.1f,", ns, catenaNs, ns / catenaNs, diff, setup,
+                         t.minNs, tc.minNs);
+          else std::fprintf(csv, ",,,,,,,");
+          std::replace(note.begin(), note.end(), ',', ';');  // one CSV field
           std::fprintf(csv, "%s\n", note.c_str());
           std::printf("%-6s %-17s %6d %13.0f %13.0f %8.2f %10.2e %8.2f  %s\n", modelName.c_str(),
                       peer.name.c_str(), n, ns, catenaNs, ns > 0.0 ? ns / catenaNs : 0.0, diff, setup,
                       note.c_str());
+          if (diff > kAgreement) disagreements++;
           std::fflush(csv);
           std::fflush(stdout);
         };
         if (!pr.skipReason.empty()) {
-          row(0.0, 0.0, 0.0, "skipped: " + pr.skipReason);
+          row({}, {}, 0.0, 0.0, "skipped: " + pr.skipReason);
           continue;
         }
         std::unique_ptr<PeerEngine> engine;
@@ -177,11 +195,11 @@ int main(int argc, char** argv)
           engine = peer.make(description);
         } catch (const PeerUnsupported& e) {
           pr.skipReason = e.what();
-          row(0.0, 0.0, 0.0, "skipped: " + pr.skipReason);
+          row({}, {}, 0.0, 0.0, "skipped: " + pr.skipReason);
           continue;
         } catch (const std::exception& e) {
           pr.skipReason = std::string("setup failed at N = ") + std::to_string(n) + ": " + e.what();
-          row(0.0, 0.0, 0.0, "failed: " + std::string(e.what()));
+          row({}, {}, 0.0, 0.0, "failed: " + std::string(e.what()));
           continue;
         }
         const double setup = secondsSince(t0);
@@ -194,16 +212,18 @@ int main(int argc, char** argv)
         call();
         const double firstCall = secondsSince(t1);
         const double diff = maxRelativeDifference(qdd, qddCatena);
-        const bench::Timing t = timeAdaptively(call, firstCall);
-        row(t.medianNs, diff, setup, "");
+        const auto [t, tCatena] = timeAgainstCatena(call, catenaCall, firstCall);
+        row(t, tCatena, diff, setup, diff > kAgreement ? "DISAGREES with Catena" : "");
 
         // stop before the next size would pass a cap
         const double growth = pr.lastNs > 0.0 ? std::clamp(t.medianNs / pr.lastNs, 2.0, 8.0) : 2.0;
+        const double setupGrowth = pr.lastSetup > 0.05 ? std::clamp(setup / pr.lastSetup, 2.0, 16.0) : 8.0;
         pr.lastNs = t.medianNs;
+        pr.lastSetup = setup;
         char why[200] = "";
-        if (4.0 * setup > opt.setupCapSeconds)
-          std::snprintf(why, sizeof why, "setup took %.1f s at N = %d (cap %.0f s for the next size)", setup,
-                        n, opt.setupCapSeconds);
+        if (setupGrowth * setup > opt.setupCapSeconds)
+          std::snprintf(why, sizeof why, "setup took %.1f s at N = %d, growing %.1fx per doubling (cap %.0f s)",
+                        setup, n, setupGrowth, opt.setupCapSeconds);
         else if (growth * t.medianNs * 1e-6 > opt.callCapMs)
           std::snprintf(why, sizeof why, "%.1f ms per call at N = %d, growing %.1fx per doubling (cap %.0f ms)",
                         t.medianNs * 1e-6, n, growth, opt.callCapMs);
@@ -212,5 +232,10 @@ int main(int argc, char** argv)
     }
   }
   std::fclose(csv);
+  if (disagreements > 0) {
+    std::fprintf(stderr, "%s: %d rows disagree with Catena by more than %.0e (see %s)\n", argv[0], disagreements,
+                 kAgreement, opt.out.c_str());
+    return 1;
+  }
   return 0;
 }

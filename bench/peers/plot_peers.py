@@ -7,6 +7,7 @@ engine, Catena's O(n) recursion from the same run in black.
 """
 import csv
 import os
+import statistics
 import sys
 
 import matplotlib
@@ -28,11 +29,13 @@ titles = {"chain": "Fig. 4 chain", "star": "star (N-1 bodies on one hub)", "tree
 fig, axes = plt.subplots(1, len(models), figsize=(5.2 * len(models), 4.4), squeeze=False)
 for ax, model in zip(axes[0], models):
     mine = [r for r in rows if r["model"] == model]
+    # Catena was timed against each peer in turn: plot the median of those
     catena = {}
     for r in mine:
-        catena[int(r["bodies"])] = float(r["catena_ns_per_call"])
+        if r["catena_ns_per_call"]:
+            catena.setdefault(int(r["bodies"]), []).append(float(r["catena_ns_per_call"]))
     n = sorted(catena)
-    ax.loglog(n, [catena[k] / 1e3 for k in n], "k-o", lw=2.2, label="Catena O(n)")
+    ax.loglog(n, [statistics.median(catena[k]) / 1e3 for k in n], "k-o", lw=2.2, label="Catena O(n)")
     for e in engines:
         pts = [(int(r["bodies"]), float(r["ns_per_call"])) for r in mine if r["engine"] == e and r["ns_per_call"]]
         if pts:
