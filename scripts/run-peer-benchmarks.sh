@@ -3,8 +3,8 @@
 # (-DCATENA_PEERS=ON) in BUILD_DIR (default build-peers), runs it and writes
 # bench/results/peers.csv and peers.png. Needs the Debian packages
 # libmujoco-dev libsimbody-dev libdart-dev liborocos-kdl-dev libbullet-dev
-# (engines not installed are skipped). Takes about 4 minutes; slow cases are
-# capped by the program (catena-bench-peers --help).
+# (engines not installed are skipped). The run takes about 2 minutes, plus
+# the build; slow cases are capped by the program (Bench_Peers.cpp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${BUILD_DIR:-build-peers}"
@@ -17,7 +17,10 @@ grep "peers:" "$build/peers-configure.log" || true
 cmake --build "$build" -j2 --target catena-bench-peers
 lscpu | grep -E "Model name|^CPU\(s\)" > "$out/machine-peers.txt" || true
 date -u +"%Y-%m-%d %H:%M UTC" >> "$out/machine-peers.txt"
+# the machine is shared: the load says how far to trust the medians
+echo "load average before the run: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$out/machine-peers.txt"
 
 echo "== peers: chain, star, binary tree, N = 8..4096"
 "$build/bench/peers/catena-bench-peers" --out "$out/peers.csv"
+echo "load average after the run: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$out/machine-peers.txt"
 /usr/bin/python3 bench/peers/plot_peers.py "$out"

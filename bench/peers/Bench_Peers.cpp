@@ -10,10 +10,11 @@
 //   catena-bench-peers [--out FILE] [--max-bodies N] [--models chain,star,tree]
 //                      [--engines NAME,...] [--setup-cap SECONDS] [--call-cap-ms MS]
 //
-// Slow cases are skipped, not waited for: an engine stops growing N for a
-// model once its setup time or its call time, times its growth over the last
-// doubling of N, would pass the caps (setup: 10 s, call: 300 ms). Skipped rows
-// are written with the reason.
+// Slow cases are skipped, not waited for: each engine has size limits where
+// the next size would take minutes (Peer_Registry.cpp), and as a safety net
+// on slower machines an engine stops growing N for a model once its setup
+// time or its call time, times its growth over the last doubling of N, would
+// pass the caps (setup 30 s, call 1 s). Skipped rows are written with the reason.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -39,8 +40,8 @@ struct Options {
   int maxBodies = 4096;
   std::vector<std::string> models{"chain", "star", "tree"};
   std::vector<std::string> engines;  // empty: all found
-  double setupCapSeconds = 10.0;
-  double callCapMs = 300.0;
+  double setupCapSeconds = 30.0;
+  double callCapMs = 1000.0;
 };
 
 std::vector<std::string> splitList(const std::string& s)
@@ -185,6 +186,9 @@ int main(int argc, char** argv)
           std::fflush(csv);
           std::fflush(stdout);
         };
+        const int limit = description.isChain() ? peer.maxChainBodies : peer.maxTreeBodies;
+        if (pr.skipReason.empty() && limit > 0 && n > limit)
+          pr.skipReason = "N > " + std::to_string(limit) + ": " + peer.limitReason;
         if (!pr.skipReason.empty()) {
           row({}, {}, 0.0, 0.0, "skipped: " + pr.skipReason);
           continue;

@@ -72,6 +72,10 @@ using PeerFactory = std::unique_ptr<PeerEngine> (*)(const PeerModel&);
 struct PeerEntry {
   std::string name, method;
   PeerFactory make;
+  /// Largest N benchmarked on a chain and on the other trees (0: no limit),
+  /// where the next size would take minutes; `limitReason` says why.
+  int maxChainBodies = 0, maxTreeBodies = 0;
+  std::string limitReason;
 };
 
 /// The engines this build found (bench/peers/CMakeLists.txt), in a fixed order.
