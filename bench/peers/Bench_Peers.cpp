@@ -120,7 +120,7 @@ std::pair<bench::Timing, bench::Timing> timeAgainstCatena(const std::function<vo
 }
 
 // a relative difference above this is a translation bug, not roundoff (the
-// mass-matrix methods reach 1e-8 on the 512-body chain, bench/peers/README.md)
+// mass-matrix methods reach 1e-7 on the 1024-body chain, bench/peers/README.md)
 constexpr double kAgreement = 1e-6;
 
 // what is known about one engine on one model as N grows
@@ -153,7 +153,7 @@ int main(int argc, char** argv)
               "catena ns", "speedup", "rel diff", "setup s", "note");
   for (const PeerEntry& p : peers) std::printf("# %s: %s\n", p.name.c_str(), p.method.c_str());
 
-  int disagreements = 0;
+  int errors = 0;  // rows that disagree with Catena or whose setup failed
   for (const std::string& modelName : opt.models) {
     std::map<std::string, Progress> progress;
     for (int n = 8; n <= opt.maxBodies; n *= 2) {
@@ -182,7 +182,7 @@ int main(int argc, char** argv)
           std::printf("%-6s %-17s %6d %13.0f %13.0f %8.2f %10.2e %8.2f  %s\n", modelName.c_str(),
                       peer.name.c_str(), n, ns, catenaNs, ns > 0.0 ? ns / catenaNs : 0.0, diff, setup,
                       note.c_str());
-          if (diff > kAgreement) disagreements++;
+          if (diff > kAgreement || note.rfind("failed", 0) == 0) errors++;
           std::fflush(csv);
           std::fflush(stdout);
         };
@@ -236,9 +236,9 @@ int main(int argc, char** argv)
     }
   }
   std::fclose(csv);
-  if (disagreements > 0) {
-    std::fprintf(stderr, "%s: %d rows disagree with Catena by more than %.0e (see %s)\n", argv[0], disagreements,
-                 kAgreement, opt.out.c_str());
+  if (errors > 0) {
+    std::fprintf(stderr, "%s: %d rows failed or disagree with Catena by more than %.0e (see %s)\n", argv[0],
+                 errors, kAgreement, opt.out.c_str());
     return 1;
   }
   return 0;
