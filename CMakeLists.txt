@@ -50,6 +50,9 @@ endif()
 # Layering: spatial <- model <- dynamics <- decks, results <- driver.
 foreach(dir packages/spatial packages/model packages/dynamics packages/cutjoint packages/decks packages/results
             src examples tests bench)
+  if(dir STREQUAL "tests" AND NOT CATENA_BUILD_TESTS)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

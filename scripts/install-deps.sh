@@ -12,6 +12,10 @@ packages=(
   libgtest-dev libgmock-dev
   python3 python3-h5py python3-matplotlib python3-numpy
 )
+# --peers: also the engines of the side-by-side benchmark (bench/peers)
+if [ "${1:-}" = "--peers" ]; then
+  packages+=(libmujoco-dev libsimbody-dev libdart-dev liborocos-kdl-dev libbullet-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

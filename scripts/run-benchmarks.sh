@@ -30,4 +30,8 @@ for n in 1024 4096; do
 done
 
 /usr/bin/python3 bench/plot_bench.py "$out"
+
+echo "== side by side with MuJoCo, Simbody, DART, KDL, Bullet (optional build in build-peers)"
+scripts/install-deps.sh --peers
+scripts/run-peer-benchmarks.sh
 echo "results in $out"

@@ -120,7 +120,7 @@ std::pair<bench::Timing, bench::Timing> timeAgainstCatena(const std::function<vo
 }
 
 // a relative difference above this is a translation bug, not roundoff (the
-// mass-matrix methods reach 1e-7 on the 1024-body chain, bench/peers/README.md)
+// mass-matrix methods reach 1e-7 on the 1024-body chain, bench/README.md)
 constexpr double kAgreement = 1e-6;
 
 // what is known about one engine on one model as N grows

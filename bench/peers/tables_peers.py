@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Markdown tables from bench/results/peers.csv for bench/peers/README.md, so
+"""Markdown tables from bench/results/peers.csv for bench/README.md, so
 that every number there is copied from the CSV by this script.
 
     /usr/bin/python3 bench/peers/tables_peers.py [RESULTS_DIR]
