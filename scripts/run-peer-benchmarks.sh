@@ -14,7 +14,7 @@ mkdir -p "$build"
 cmake -S . -B "$build" -DCATENA_PEERS=ON > "$build/peers-configure.log" 2>&1 ||
   { cat "$build/peers-configure.log"; exit 1; }
 grep "peers:" "$build/peers-configure.log" || true
-cmake --build "$build" -j2 --target catena-bench-peers
+cmake --build "$build" -j2 --target catena-bench-peers peers_fourbar_test
 lscpu | grep -E "Model name|^CPU\(s\)" > "$out/machine-peers.txt" || true
 date -u +"%Y-%m-%d %H:%M UTC" >> "$out/machine-peers.txt"
 # the machine is shared: the load says how far to trust the medians
@@ -24,3 +24,6 @@ echo "== peers: chain, star, binary tree, N = 8..4096"
 "$build/bench/peers/catena-bench-peers" --out "$out/peers.csv"
 echo "load average after the run: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$out/machine-peers.txt"
 /usr/bin/python3 bench/peers/plot_peers.py "$out"
+
+echo "== closed loop: Catena's four-bar against Simbody's (q̈ and the loop force)"
+"$build/bench/peers/peers_fourbar_test" | tee "$out/peers-fourbar.txt" | grep -E "Catena vs Simbody|PASSED|FAILED"

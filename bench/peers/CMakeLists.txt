@@ -80,8 +80,8 @@ message(STATUS "peers: engines found:${CATENA_PEERS_FOUND}")
 
 # the Simbody four-bar checked against a dense KKT solve
 if(Simbody_FOUND AND CATENA_BUILD_TESTS)
-  add_executable(peers_fourbar_test Peer_SimbodyFourBar_test.cpp)
+  add_executable(peers_fourbar_test Peer_SimbodyFourBar_test.cpp Peer_CatenaFourBar_test.cpp)
   target_include_directories(peers_fourbar_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(peers_fourbar_test PRIVATE catena_peer_simbody Eigen3::Eigen GTest::gtest_main)
+  target_link_libraries(peers_fourbar_test PRIVATE catena_peer_simbody catena_dynamics Eigen3::Eigen GTest::gtest_main)
   gtest_discover_tests(peers_fourbar_test PROPERTIES LABELS peers)
 endif()

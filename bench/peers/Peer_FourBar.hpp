@@ -69,6 +69,17 @@ inline FourBarState assembleFourBar(const FourBar& fb, double crankAngle, double
   return s;
 }
 
+/// The crank-rocker of the tests (Grashof: the crank turns all the way round).
+inline FourBar crankRockerExample()
+{
+  FourBar fb;
+  fb.groundLength = 1.0;
+  fb.links[0] = {0.4, 0.7, {0.01, 0.02, 0.015}};
+  fb.links[1] = {1.1, 1.3, {0.02, 0.15, 0.14}};
+  fb.links[2] = {0.9, 0.9, {0.01, 0.07, 0.065}};
+  return fb;
+}
+
 /// What an engine returns for the four-bar at one state.
 struct FourBarDynamics {
   std::array<double, 3> qdd{};  ///< relative joint accelerations [rad/s^2]

@@ -65,21 +65,11 @@ Reference kktReference(const FourBar& fb, const FourBarState& s)
   return {x.head<3>(), x.tail<2>()};
 }
 
-FourBar crankRocker()
-{
-  FourBar fb;
-  fb.groundLength = 1.0;
-  fb.links[0] = {0.4, 0.7, {0.01, 0.02, 0.015}};
-  fb.links[1] = {1.1, 1.3, {0.02, 0.15, 0.14}};
-  fb.links[2] = {0.9, 0.9, {0.01, 0.07, 0.065}};
-  return fb;
-}
-
 }  // namespace
 
 TEST(SimbodyFourBar, AssembledStateClosesTheLoop)
 {
-  const FourBar fb = crankRocker();
+  const FourBar fb = crankRockerExample();
   const FourBarState s = assembleFourBar(fb, 0.7, 2.0);
   const double p1 = s.q[0], p2 = p1 + s.q[1], p3 = p2 + s.q[2];
   const double L1 = fb.links[0].length, L2 = fb.links[1].length, L3 = fb.links[2].length;
@@ -94,7 +84,7 @@ TEST(SimbodyFourBar, AssembledStateClosesTheLoop)
 
 TEST(SimbodyFourBar, MatchesDenseKkt)
 {
-  const FourBar fb = crankRocker();
+  const FourBar fb = crankRockerExample();
   for (double crank : {0.0, 0.7, 2.5, -1.9}) {
     const FourBarState s = assembleFourBar(fb, crank, 1.5);
     const FourBarDynamics sim = simbodyFourBarDynamics(fb, s);
