@@ -45,7 +45,40 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   }
   isOwned_.assign(ns, false);
   for (int s : owned_) isOwned_.at(s) = true;
-  gather_.assign(2 * m.nv() + 12 * cuts_.cuts().size() + cuts_.rowCount(), 0.0);
+  // the subchains whose kinematics this process needs: its own and every
+  // subchain proximal to them, loop partners and point-to-point partners
+  // (with theirs), and the bases of its distal neighbours
+  need_.assign(ns, 0);
+  auto markAll = [&](int s) {
+    for (; s >= 0 && need_[s] < 2;) {
+      need_[s] = 2;
+      const int base = cuts_.subchains()[s].baseCut;
+      s = base >= 0 ? cuts_.cuts()[base].proximal : -1;
+    }
+  };
+  for (int s : owned_) markAll(s);
+  for (const model::CutJoint& c : cuts_.cuts())
+    if (c.isLoop() && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
+      markAll(c.distal);
+      markAll(c.proximal);
+    }
+  if (!m.pointToPoint().empty())
+    for (const model::PointToPointElement& e : m.pointToPoint())
+      for (int b : {e.bodyA, e.bodyB})
+        if (b >= 0) markAll(cuts_.subchainOf(b));
+  for (int s : owned_)
+    for (int c : cuts_.subchains()[s].distalCuts) {
+      char& n = need_[cuts_.cuts()[c].distal];
+      n = std::max<char>(n, 1);
+    }
+  needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return n == 2; });
+  for (int k = 0; k < m.nbody(); ++k) {
+    kin_.R[k].setIdentity();
+    kin_.o[k].setZero();
+    kin_.com[k].setZero();
+    kin_.V[k].setZero();
+  }
+  gather_.assign(2 * m.nv() + cuts_.rowCount(), 0.0);
   for (int s = 0; s < ns; ++s) data_.emplace_back(m, cuts_.subchains()[s]);
   handles_.resize(ns);
   for (int s = 0; s < ns; ++s) {
@@ -88,6 +121,16 @@ Vec6 HybridDynamics::cutLoad(int c) const
   Vec6 F = Vec6::Zero();
   for (int r = 0; r < ck.rows; ++r) F += ck.chi.row(r).transpose() * lambda_[adr + r];
   return F;
+}
+
+const BodyKinematics& HybridDynamics::kinematics() const
+{
+  if (!kinComplete_) {
+    for (std::size_t s = 0; s < data_.size(); ++s)
+      if (need_[s] < 2) computeKinematicsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
+    kinComplete_ = true;
+  }
+  return kin_;
 }
 
 double HybridDynamics::positionViolation() const
@@ -271,8 +314,15 @@ void HybridDynamics::backSubstitute(double t, int s)
 
 void HybridDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
-  // kinematics of every subchain (their bases' motion comes from the proximal ones)
-  for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
+  // kinematics of the subchains this process needs (their bases' motion
+  // comes from the proximal ones, which come first)
+  for (std::size_t s = 0; s < data_.size(); ++s)
+    if (need_[s] > 0) computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, need_[s] == 2 ? -1 : 1);
+  if (!needsAll_) {
+    lastQ_.assign(q, q + model_.nq());
+    lastV_.assign(v, v + model_.nv());
+    kinComplete_ = false;
+  }
   evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
   formCutKinematics();
   applyCutJointLoads();
@@ -310,23 +360,31 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
       }
     }
   }
+  // a cut joint's qdd from A_child - kappa = S^T A_parent + P qdd: the least
+  // squares solution is linear in the two sides, so the process of the
+  // distal subchain adds the child's part and that of the proximal one
+  // subtracts the parent's (each has the cut's geometry), and the process
+  // sum adds them up
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
-    // A_child - kappa = S^T A_parent + P qdd
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
-    if (cut.isLoop()) continue;  // no coordinates of its own
-    double* sides = gather_.data() + 2 * nv + 12 * c;
-    Eigen::Map<Vec6> childSide(sides), parentSide(sides + 6);
-    if (isOwned_[cut.distal]) childSide = data_[cut.distal].Abar[0] - ck.kappa;
-    if (cut.parentBody >= 0 && isOwned_[cut.proximal]) {
+    if (cut.isLoop() || ck.nu == 0) continue;  // a loop joint has no coordinates of its own
+    const bool child = isOwned_[cut.distal], parent = cut.parentBody >= 0 && isOwned_[cut.proximal];
+    if (!child && !parent) continue;
+    Vec6 rel = Vec6::Zero();
+    if (child) rel = data_[cut.distal].Abar[0] - ck.kappa;
+    if (parent) {
       const SubchainData& dp = data_[cut.proximal];
       int jp = 0;
       while (dp.body[jp] != cut.parentBody) ++jp;
-      parentSide = ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]);
+      rel -= ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]);
     }
+    const Mat6x P = ck.P.leftCols(ck.nu);
+    const Eigen::VectorXd qc = (P.transpose() * P).ldlt().solve(P.transpose() * rel);
+    for (int i = 0; i < ck.nu; ++i) gather_[model_.vAdr(cut.joint) + i] += qc[i];
   }
   // F_c rows of the cuts whose rows this process's distal subchains hold
-  double* loads = gather_.data() + 2 * nv + 12 * cuts_.cuts().size();
+  double* loads = gather_.data() + 2 * nv;
   for (const model::CutJoint& cut : cuts_.cuts())
     if (isOwned_[cut.distal])
       std::copy(lambda_.begin() + cut.rowAdr, lambda_.begin() + cut.rowAdr + cut.rows, loads + cut.rowAdr);
@@ -336,19 +394,6 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   }
   std::copy(gather_.begin(), gather_.begin() + nv, qdd);
   std::copy(gather_.begin() + nv, gather_.begin() + 2 * nv, drive_.begin());
-  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
-    const model::CutJoint& cut = cuts_.cuts()[c];
-    const CutKinematics& ck = cutKin_[c];
-    if (ck.nu == 0 || cut.isLoop()) continue;
-    const double* sides = gather_.data() + 2 * nv + 12 * c;
-    const Vec6 rel = Eigen::Map<const Vec6>(sides) - Eigen::Map<const Vec6>(sides + 6);
-    const Mat6x P = ck.P.leftCols(ck.nu);
-    const Eigen::VectorXd qc = (P.transpose() * P).ldlt().solve(P.transpose() * rel);
-    for (int i = 0; i < ck.nu; ++i) {
-      qdd[model_.vAdr(cut.joint) + i] = qc[i];
-      drive_[model_.vAdr(cut.joint) + i] = 0.0;
-    }
-  }
 }
 
 }  // namespace catena::dynamics

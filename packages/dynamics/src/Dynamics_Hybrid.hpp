@@ -45,15 +45,21 @@ public:
   using ProcessSum = std::function<void(std::vector<double>&)>;
 
   /// \param owned subchains this process sweeps (none given: all of them; an
-  ///   empty list: none, as on a rank with more ranks than subchains). Every
-  ///   process still forms the kinematics of all bodies; qdd and the driving
+  ///   empty list: none, as on a rank with more ranks than subchains). A
+  ///   process forms the kinematics only of the subchains it needs: its own,
+  ///   those proximal to them (their bases' motion comes from there), the
+  ///   bases of the subchains distal to them, and the subchains of loop
+  ///   joints and point-to-point elements touching them. qdd and the driving
   ///   forces come back complete on every process through `sum`.
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                  std::optional<std::vector<int>> owned = std::nullopt, ProcessSum sum = {});
   ~HybridDynamics() override;
 
   void accelerations(double t, const double* q, const double* v, double* qdd) override;
-  const BodyKinematics& kinematics() const override { return kin_; }
+  /// All bodies' kinematics of the last call; on a process that needs only
+  /// some subchains, the others are formed here, on the first call after
+  /// each evaluation (for output, energies).
+  const BodyKinematics& kinematics() const override;
   const std::vector<double>& drivingForces() const override { return drive_; }
 
   const CutSet& cutSet() const { return cuts_; }
@@ -85,14 +91,20 @@ private:
   std::vector<int> owned_;
   ProcessSum sum_;
   std::vector<bool> isOwned_;
-  BodyKinematics kin_;
+  mutable BodyKinematics kin_;
   AppliedLoads loads_;
-  std::vector<SubchainData> data_;      ///< per subchain (only owned ones are swept)
+  mutable std::vector<SubchainData> data_;  ///< per subchain (only owned ones are swept)
+  /// Per subchain, the kinematics this process forms in every call: 0 none,
+  /// 1 the base body alone (a distal neighbour's cut geometry), 2 all bodies.
+  std::vector<char> need_;
+  bool needsAll_ = true;
+  mutable bool kinComplete_ = true;
+  std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)
   std::vector<Handles> handles_;        ///< per subchain
   std::vector<CutKinematics> cutKin_;   ///< per cut
   CutSystemValues values_;
   std::vector<double> lambda_, drive_;
-  std::vector<double> gather_;  ///< [qdd (nv); drive (nv); per cut: child side, parent side (12); F_c]
+  std::vector<double> gather_;  ///< [qdd (nv); drive (nv); F_c], summed over the processes
   BaumgarteGains baumgarte_;
   double lastTime_ = 0.0;
   bool solvedOnce_ = false;

@@ -1,5 +1,6 @@
 #include "Dynamics_Recursive.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace catena::dynamics {
@@ -13,14 +14,15 @@ using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 }  // namespace
 
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
-                                SubchainData& d, BodyKinematics& kin)
+                                SubchainData& d, BodyKinematics& kin, int bodies)
 {
+  const int nb = bodies < 0 ? d.nbody : std::min(bodies, d.nbody);
   // ground: at rest at the origin
   static const Mat3 kGroundR = Mat3::Identity();
   static const Vec3 kZero3 = Vec3::Zero();
   static const Vec6 kZero6 = Vec6::Zero();
   model::JointKinematics jk;
-  for (int j = 0; j < d.nbody; ++j) {
+  for (int j = 0; j < nb; ++j) {
     const int k = d.body[j];
     const int p = m.parent(k);
     // a floating base (the child of a cut joint) sweeps with its own 6 speeds;

@@ -21,8 +21,10 @@ namespace catena::dynamics {
 /// (the applied loads come in triangularizeTipToBase).
 /// \param[in,out] kin world kinematics, model-indexed: parents outside the
 ///   subchain are read from it, the subchain's bodies are written to it.
+/// \param bodies how many of the subchain's bodies, from its base (-1: all);
+///   1 gives a floating base's cut joint geometry (Pcut, kappa) alone.
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
-                                SubchainData& d, BodyKinematics& kin);
+                                SubchainData& d, BodyKinematics& kin, int bodies = -1);
 
 /// Adds the applied loads to F (eq. 10), then forms the composite inertia and
 /// force of every body and the triangularization of eq. (22), tip to base.
