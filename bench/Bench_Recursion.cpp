@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "Bench_Fig4Chain.hpp"
+#include "Bench_Systems.hpp"
 #include "Bench_Timing.hpp"
 #include "Decks_Deck.hpp"
 #include "Dynamics_MassMatrix.hpp"

@@ -19,15 +19,62 @@ echo "== cost of one evaluation vs number of cuts (1024-body chain, one rank)"
 rm -f "$out/hybrid-cuts.csv"
 "$bin/catena-bench-hybrid" cuts --bodies 1024 --out "$out/hybrid-cuts.csv"
 
-echo "== Belos iterations per solve vs hold order (256-body chain, 0.1 s of RK4)"
-rm -f "$out/hybrid-holds.csv"
-"$bin/catena-bench-hybrid" holds --bodies 256 --out "$out/hybrid-holds.csv"
-
 echo "== one cut on 2 ranks vs the uncut chain on 1 rank"
 rm -f "$out/hybrid-ranks.csv"
 for n in 1024 4096; do
   "${mpirun[@]}" -np 2 "$bin/catena-bench-hybrid" ranks --bodies "$n" --out "$out/hybrid-ranks.csv"
 done
 
+# ---- the paper's section III (bench/README.md, "Reproducing the paper") ----
+paper="$bin/catena-bench-paper"
+fig5="$bin/catena-bench-fig5"
+
+echo "   ($SECONDS s so far)"
+echo "== MPI ping-pong: alpha and beta of the paper's Table 1"
+"${mpirun[@]}" -np 2 "$bin/catena-bench-pingpong" --out "$out/pingpong.csv" --fit-out "$out/pingpong-fit.csv"
+
+echo "   ($SECONDS s so far)"
+echo "== Fig. 4: one evaluation vs N along RK4 trajectories (state-space, descriptor, hybrid)"
+rm -f "$out/paper-fig4.csv"
+"$paper" fig4 --max-bodies 4096 --out "$out/paper-fig4.csv"
+
+echo "   ($SECONDS s so far)"
+echo "== CG iterations per solve vs N: hold orders and preconditioners"
+rm -f "$out/paper-iterations.csv"
+for n in 32 64 128 256 512 1024; do
+  steps=$(( n >= 1024 ? 10 : (n >= 512 ? 20 : 40) ))
+  "$paper" iterations --bodies "$n" --steps "$steps" --holds 0,1,2 --preconditioners jacobi \
+    --out "$out/paper-iterations.csv"
+  "$paper" iterations --bodies "$n" --steps "$steps" --holds 0 --preconditioners sgs,block,chebyshev,riluk,ilut \
+    --out "$out/paper-iterations.csv"
+done
+for n in 2048 4096; do
+  "$paper" iterations --bodies "$n" --steps 3 --holds 0 --preconditioners jacobi --out "$out/paper-iterations.csv"
+done
+
+echo "   ($SECONDS s so far)"
+echo "== Fig. 5: emulated N_P = 1..64 from one-process phases, measured on 1 and 2 MPI ranks"
+rm -f "$out"/fig5-*.csv
+for n in 32 1024; do
+  "$fig5" phases --bodies "$n" --max-ranks 64 --out "$out/fig5-phases.csv" --ranks-out "$out/fig5-ranks.csv"
+  for np in 1 2; do
+    "${mpirun[@]}" -np "$np" "$fig5" measure --bodies "$n" --steps $(( n >= 1024 ? 4 : 40 )) \
+      --out "$out/fig5-measure.csv"
+  done
+done
+/usr/bin/python3 bench/emulate_fig5.py "$out"
+
+echo "   ($SECONDS s so far)"
+echo "== branched systems (section III.C): star and binary trees, Gamma with and without RCM"
+rm -f "$out/paper-branched.csv" "$out/gamma-pattern.csv"
+for n in 16 32 64 128; do
+  "$paper" branched --system star --bodies "$n" --out "$out/paper-branched.csv"
+done
+for n in 15 63 255 1023; do
+  pattern=()
+  [ "$n" = 63 ] && pattern=(--pattern "$out/gamma-pattern.csv")
+  "$paper" branched --system tree --bodies "$n" "${pattern[@]}" --out "$out/paper-branched.csv"
+done
+
 /usr/bin/python3 bench/plot_bench.py "$out"
-echo "results in $out"
+echo "results in $out ($SECONDS s)"

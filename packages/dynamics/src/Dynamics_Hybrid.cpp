@@ -1,5 +1,6 @@
 #include "Dynamics_Hybrid.hpp"
 
+#include <chrono>
 #include <numeric>
 
 #include <Eigen/Cholesky>
@@ -234,8 +235,22 @@ void HybridDynamics::backSubstitute(double t, int s)
   solveBaseToTip(model_, t, d);
 }
 
+void HybridDynamics::setPhaseTiming(bool on)
+{
+  timePhases_ = on;
+  phaseTimes_ = HybridPhaseTimes{};
+}
+
 void HybridDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
+  using clock = std::chrono::steady_clock;
+  clock::time_point mark = timePhases_ ? clock::now() : clock::time_point{};
+  auto phaseEnds = [&](double& sumNs) {
+    if (!timePhases_) return;
+    const clock::time_point now = clock::now();
+    sumNs += std::chrono::duration<double, std::nano>(now - mark).count();
+    mark = now;
+  };
   // kinematics of every subchain (their bases' motion comes from the proximal ones)
   for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
   evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
@@ -243,11 +258,13 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   applyCutJointLoads();
   values_.gamma.clear();
   values_.psi.clear();
+  phaseEnds(phaseTimes_.kinematicsNs);
   for (int s : owned_) {
     triangularizeTipToBase(model_, t, loads_, kin_, data_[s]);
     formHandles(t, s);
     contribute(s);
   }
+  phaseEnds(phaseTimes_.sweepNs);
   if (!cuts_.cuts().empty()) {
     // a tabulated joint force with a kink since the last solve breaks the warm start
     bool jump = false;
@@ -257,7 +274,9 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     lastTime_ = t;
     solvedOnce_ = true;
   }
+  phaseEnds(phaseTimes_.solveNs);
   for (int s : owned_) backSubstitute(t, s);
+  phaseEnds(phaseTimes_.backSubstitutionNs);
 
   // qdd of every original joint: the subchains' own speeds, then the cut
   // joints' from the accelerations on either side (eq. 31); what other
@@ -313,6 +332,8 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
       drive_[model_.vAdr(cut.joint) + i] = 0.0;
     }
   }
+  phaseEnds(phaseTimes_.gatherNs);
+  if (timePhases_) ++phaseTimes_.calls;
 }
 
 void assembleDense(const CutSet& cuts, const CutSystemValues& values, Eigen::MatrixXd& gamma,

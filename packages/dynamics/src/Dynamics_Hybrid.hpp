@@ -80,6 +80,18 @@ public:
              std::vector<double>& lambda) override;
 };
 
+/// Wall time spent in the phases of HybridDynamics::accelerations(), summed
+/// over the calls made while phase timing is on. The benchmarks emulate
+/// parallel runs from it (bench/README.md, Fig. 5).
+struct HybridPhaseTimes {
+  double kinematicsNs = 0.0;        ///< kinematics of all bodies, applied loads, cut geometry (every process)
+  double sweepNs = 0.0;             ///< owned subchains: triangularization, handles, Gamma/Psi blocks
+  double solveNs = 0.0;             ///< Gamma F_c = Psi (eq. 35)
+  double backSubstitutionNs = 0.0;  ///< owned subchains: qdd with the cut loads (eqs. 23-30)
+  double gatherNs = 0.0;            ///< the cut joints' qdd (eq. 31) and the process sum
+  long long calls = 0;
+};
+
 class HybridDynamics : public DynamicsEvaluator {
 public:
   /// Sums a vector over all processes in place (MPI_Allreduce); serial runs
@@ -104,6 +116,10 @@ public:
   Vec6 cutLoad(int c) const;
   const CutSystemValues& systemValues() const { return values_; }
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
+  /// Starts (or stops) summing phaseTimes() from zero; off by default, as
+  /// it reads the clock five times per call.
+  void setPhaseTiming(bool on);
+  const HybridPhaseTimes& phaseTimes() const { return phaseTimes_; }
 
 private:
   struct Handles;
@@ -129,6 +145,8 @@ private:
   std::vector<double> gather_;  ///< [qdd (nv); drive (nv); per cut: child side, parent side (12); F_c]
   double lastTime_ = 0.0;
   bool solvedOnce_ = false;
+  bool timePhases_ = false;
+  HybridPhaseTimes phaseTimes_;
 };
 
 }  // namespace catena::dynamics

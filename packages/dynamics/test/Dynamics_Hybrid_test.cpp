@@ -266,3 +266,27 @@ TEST(CutSet, RefusesToCutASpecifiedJoint)
   const Model m = b.build();
   EXPECT_THROW(CutSet::joints(m, {0}), std::invalid_argument);
 }
+
+// The phase timer (for the benchmarks' emulation of parallel runs) counts
+// only while on, and does not change the result.
+TEST(HybridDynamics, PhaseTimesSumWhileOn)
+{
+  DenseCutSolver solver;
+  const Model m = randomModel(20, 77);
+  std::vector<double> q, v;
+  test::randomState(m, 3, q, v);
+  HybridDynamics hyb(m, CutSet::balanced(m, 4), solver);
+  const auto before = qddOf(hyb, m, q, v);
+  EXPECT_EQ(hyb.phaseTimes().calls, 0);
+  hyb.setPhaseTiming(true);
+  const auto timed = qddOf(hyb, m, q, v);
+  qddOf(hyb, m, q, v);
+  const HybridPhaseTimes& p = hyb.phaseTimes();
+  EXPECT_EQ(p.calls, 2);
+  EXPECT_EQ(test::relativeDifference(timed, before), 0.0);
+  for (double ns : {p.kinematicsNs, p.sweepNs, p.solveNs, p.backSubstitutionNs, p.gatherNs}) EXPECT_GE(ns, 0.0);
+  EXPECT_GT(p.kinematicsNs + p.sweepNs + p.solveNs + p.backSubstitutionNs + p.gatherNs, 0.0);
+  hyb.setPhaseTiming(false);
+  qddOf(hyb, m, q, v);
+  EXPECT_EQ(hyb.phaseTimes().calls, 0);
+}
