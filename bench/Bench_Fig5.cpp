@@ -44,7 +44,7 @@ CutSet cutSetFor(const std::string& method, const model::Model& m, int np)
 void phases(const Options& o)
 {
   const int n = o.bodies;
-  const decks::Deck d = bench::fig4Chain(n);
+  const decks::Deck d = bench::fig4Chain(n, bench::kReleasedFromRest);
   FILE* csv = bench::openCsv(o.out, "bodies,method,np,cuts,rows,evaluations,ns_per_eval,kinematics_ns,sweep_ns,solve_ns,"
                                     "backsub_ns,gather_ns,iterations_per_solve,gather_doubles");
   FILE* rcsv = bench::openCsv(o.ranksOut, "bodies,method,np,rank,subchains,bodies_on_rank,kinematics_ns,sweep_ns,backsub_ns,gather_ns");
@@ -59,7 +59,7 @@ void phases(const Options& o)
         dynamics::HybridDynamics hyb(d.model, cs, solver);
         bench::TrajectoryRun run(d, hyb);
         run.advanceSteps(1);
-        const int steps = run.calibrateSteps(20e-3, 2, 512);
+        const int steps = run.calibrateSteps(20e-3, 2, 32);  // at most 0.13 s of motion: see Bench_Paper.cpp
         solver.clearRecord();
         hyb.setPhaseTiming(true);
         const bench::Timing whole = run.timeSegments(3, steps);
@@ -104,7 +104,7 @@ void phases(const Options& o)
 void measure(const Options& o, const cutjoint::ParallelSession& session)
 {
   const int n = o.bodies, np = session.size();
-  const decks::Deck d = bench::fig4Chain(n);
+  const decks::Deck d = bench::fig4Chain(n, bench::kReleasedFromRest);
   FILE* csv = session.rank() == 0
                   ? bench::openCsv(o.out, "bodies,method,ranks,cuts,rows,steps,ns_per_eval_median,ns_per_eval_min,iterations_per_solve")
                   : nullptr;

@@ -5,9 +5,10 @@
 //       bodies: state-space O(n), full descriptor (Jacobi-CG, zero-order hold, 1e-8;
 //       Catena's Trilinos solver and a lean Eigen CG), and the hybrid with 4 and 16
 //       cuts (sparse direct and Trilinos Jacobi-CG).
-//   catena-bench-paper iterations --bodies N [--steps S] [--holds 0,1,2]
+//   catena-bench-paper iterations --bodies N [--steps S] [--speed W] [--holds 0,1,2]
 //                      [--preconditioners jacobi,sgs,...] [--out FILE]
-//       CG iterations per solve over S RK4 steps, full descriptor and 16 subchains.
+//       CG iterations per solve over S RK4 steps (default 10), full descriptor and 16
+//       subchains, from rest (W = 0, default) or from random joint speeds of +-W rad/s.
 //   catena-bench-paper branched --system star|tree --bodies N [--pattern FILE] [--out FILE]
 //       Section III.C: a star (bodies 2..N on body 1) or a binary tree, per-evaluation
 //       time and Gamma's size, fill and bandwidth with and without reverse Cuthill-McKee
@@ -37,9 +38,13 @@ namespace {
 
 constexpr int kSegments = 9;
 constexpr double kSegmentSeconds = 10e-3;
+// at most 0.18 s of the fall in all (calibration and 9 segments), so that
+// every N is timed over a similar stretch of motion
+constexpr int kMaxSegmentSteps = 16;
 
 struct Options {
-  int bodies = 1024, maxBodies = 4096, steps = 50;
+  int bodies = 1024, maxBodies = 4096, steps = 10;
+  double speed = bench::kReleasedFromRest;
   std::string out, system = "tree", pattern;
   std::vector<int> holds = {0, 1, 2};
   std::vector<std::string> preconditioners = {"jacobi"};
@@ -58,7 +63,7 @@ Measured measure(const decks::Deck& d, dynamics::DynamicsEvaluator& e, bench::Re
   bench::TrajectoryRun run(d, e);
   run.advanceSteps(1);  // the first solve starts from zero and builds the Tpetra objects
   const auto t0 = std::chrono::steady_clock::now();
-  const int steps = run.calibrateSteps(kSegmentSeconds, 1, 256);
+  const int steps = run.calibrateSteps(kSegmentSeconds, 1, kMaxSegmentSteps);
   // evaluations of a tenth of a second or more (large descriptor systems) get 3 segments
   const bool slow = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > 0.4;
   if (solver) solver->clearRecord();
@@ -110,7 +115,7 @@ void fig4(const Options& o)
     std::fflush(csv);
   };
   for (int n = 2; n <= o.maxBodies; n *= 2) {
-    const decks::Deck d = bench::fig4Chain(n);
+    const decks::Deck d = bench::fig4Chain(n, bench::kReleasedFromRest);
     {
       dynamics::RecursiveDynamics rec(d.model);
       report(n, "state-space", nullptr, "-", measure(d, rec, nullptr));
@@ -141,8 +146,9 @@ void fig4(const Options& o)
 void iterations(const Options& o)
 {
   const int n = o.bodies;
-  const decks::Deck d = bench::fig4Chain(n);
-  FILE* csv = bench::openCsv(o.out, "bodies,method,cuts,rows,hold_order,preconditioner,t_end,solves,iterations_per_solve,max_iterations,ns_per_solve");
+  const decks::Deck d = bench::fig4Chain(n, o.speed);
+  const char* start = o.speed == 0.0 ? "rest" : "moving";
+  FILE* csv = bench::openCsv(o.out, "bodies,start,method,cuts,rows,hold_order,preconditioner,t_end,solves,iterations_per_solve,max_iterations,ns_per_solve");
   for (const bool all : {true, false}) {
     if (!all && n <= 16) continue;
     const CutSet cs = all ? CutSet::all(d.model) : CutSet::joints(d.model, evenCuts(n, 15));
@@ -156,10 +162,10 @@ void iterations(const Options& o)
         solver.clearRecord();
         run.advanceSteps(o.steps);
         const char* method = all ? "descriptor" : "hybrid";
-        std::printf("%5d bodies %-10s %4zu cuts hold %d %-9s: %zu solves, %7.2f iterations per solve (max %d), %9.0f ns per solve\n",
-                    n, method, cs.cuts().size(), hold, prec.c_str(), solver.iterations().size(),
+        std::printf("%5d bodies %-6s %-10s %4zu cuts hold %d %-9s: %zu solves, %7.2f iterations per solve (max %d), %9.0f ns per solve\n",
+                    n, start, method, cs.cuts().size(), hold, prec.c_str(), solver.iterations().size(),
                     solver.meanIterations(), solver.maxIterations(), solver.meanSolveNs());
-        std::fprintf(csv, "%d,%s,%zu,%d,%d,%s,%.4f,%zu,%.3f,%d,%.0f\n", n, method, cs.cuts().size(), cs.rowCount(),
+        std::fprintf(csv, "%d,%s,%s,%zu,%d,%d,%s,%.4f,%zu,%.3f,%d,%.0f\n", n, start, method, cs.cuts().size(), cs.rowCount(),
                      hold, prec.c_str(), run.time(), solver.iterations().size(), solver.meanIterations(),
                      solver.maxIterations(), solver.meanSolveNs());
         std::fflush(stdout);
@@ -190,7 +196,7 @@ void branched(const Options& o)
     std::fprintf(stderr, "--system must be star or tree, not '%s'\n", o.system.c_str());
     std::exit(2);
   }
-  const decks::Deck d = bench::generatedSystem(star ? "Star" : "Tree", n, 2);
+  const decks::Deck d = bench::generatedSystem(star ? "Star" : "Tree", n, 2, bench::kReleasedFromRest);
   FILE* csv = bench::openCsv(o.out, "system,bodies,method,cuts,rows,ordering,blocks,nonzeros,bandwidth,solver,ns_per_eval_median,ns_per_eval_min,iterations_per_solve");
   auto report = [&](const char* method, const CutSet* cs, const char* ordering, const char* solver, const Measured* m) {
     const GammaShape g = cs ? shapeOf(*cs) : GammaShape{};
@@ -270,7 +276,7 @@ std::vector<T> listOf(const std::string& s)
 int main(int argc, char** argv)
 {
   cutjoint::ParallelSession session(&argc, &argv);
-  const char* usage = "usage: %s fig4|iterations|branched [--bodies N] [--max-bodies N] [--steps S] [--holds 0,1,2] "
+  const char* usage = "usage: %s fig4|iterations|branched [--bodies N] [--max-bodies N] [--steps S] [--speed W] [--holds 0,1,2] "
                       "[--preconditioners jacobi,...] [--system star|tree] [--pattern FILE] [--out FILE]\n";
   if (argc < 2) {
     std::fprintf(stderr, usage, argv[0]);
@@ -288,6 +294,7 @@ int main(int argc, char** argv)
     if (key == "--bodies") o.bodies = std::atoi(value.c_str());
     else if (key == "--max-bodies") o.maxBodies = std::atoi(value.c_str());
     else if (key == "--steps") o.steps = std::atoi(value.c_str());
+    else if (key == "--speed") o.speed = std::atof(value.c_str());
     else if (key == "--holds") o.holds = listOf<int>(value);
     else if (key == "--preconditioners") o.preconditioners = listOf<std::string>(value);
     else if (key == "--system") o.system = value;

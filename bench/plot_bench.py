@@ -127,22 +127,25 @@ if r:
 
 r = rows("paper-iterations.csv")
 if r:
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.6), sharey=True)
-    for a, method in zip(ax, ("descriptor", "hybrid")):
-        keys = sorted({(x["preconditioner"], int(x["hold_order"])) for x in r if x["method"] == method})
-        for prec, hold in keys:
-            pts = sorted((int(x["bodies"]), float(x["iterations_per_solve"])) for x in r
-                         if x["method"] == method and x["preconditioner"] == prec and int(x["hold_order"]) == hold)
-            n = np.array([p[0] for p in pts])
-            it = np.array([p[1] for p in pts])
-            label = f"{prec}, hold {hold}"
-            k = exponent(n, it, 1, 1 << 30, f"iterations-{method}", label)
-            a.loglog(n, np.maximum(it, 0.1), "o-", ms=4, label=f"{label}: N^{k:.2f}" if k is not None else label)
-        a.set_xlabel("bodies N")
-        a.set_title({"descriptor": "full descriptor (N cuts)", "hybrid": "hybrid (15 cuts)"}[method])
-        a.grid(True, which="both", alpha=0.3)
-        a.legend(fontsize=7)
-    ax[0].set_ylabel("CG iterations per solve (tolerance 1e-8)")
+    starts = [s_ for s_ in ("rest", "moving") if any(x["start"] == s_ for x in r)]
+    fig, ax = plt.subplots(len(starts), 2, figsize=(12, 4.4 * len(starts)), sharey=True, squeeze=False)
+    for row, start in zip(ax, starts):
+        for a, method in zip(row, ("descriptor", "hybrid")):
+            sel = [x for x in r if x["method"] == method and x["start"] == start]
+            for prec, hold in sorted({(x["preconditioner"], int(x["hold_order"])) for x in sel}):
+                pts = sorted((int(x["bodies"]), float(x["iterations_per_solve"])) for x in sel
+                             if x["preconditioner"] == prec and int(x["hold_order"]) == hold)
+                n = np.array([p[0] for p in pts])
+                it = np.array([p[1] for p in pts])
+                label = f"{prec}, hold {hold}"
+                k = exponent(n, it, 1, 1 << 30, f"iterations-{method}-{start}", label)
+                a.loglog(n, np.maximum(it, 0.1), "o-", ms=4, label=f"{label}: N^{k:.2f}" if k is not None else label)
+            a.set_xlabel("bodies N")
+            a.set_title({"descriptor": "full descriptor (N cuts)", "hybrid": "hybrid (15 cuts)"}[method] +
+                        {"rest": ", chain released from rest", "moving": ", random joint speeds ±0.5 rad/s"}[start])
+            a.grid(True, which="both", alpha=0.3)
+            a.legend(fontsize=7)
+        row[0].set_ylabel("CG iterations per solve (tolerance 1e-8)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "paper-iterations.png"), dpi=110)
 
@@ -225,7 +228,10 @@ if r:
         a.set_xlim(0, size)
         a.set_ylim(size, 0)
         a.set_aspect("equal")
-        a.set_title(f"Γ, full descriptor, {'reverse Cuthill–McKee' if o == 'rcm' else 'breadth-first'} numbering")
+        bw = max(max(int(x["row"]) + int(x["rows"]), int(x["col"]) + int(x["cols"])) - 1 - min(int(x["row"]), int(x["col"]))
+                 for x in blocks)
+        a.set_title(f"Γ of the {len({x['row'] for x in blocks})}-body binary tree, full descriptor,\n"
+                    f"{'reverse Cuthill–McKee' if o == 'rcm' else 'breadth-first (joint)'} numbering: half-bandwidth {bw}")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "gamma-pattern.png"), dpi=110)
 

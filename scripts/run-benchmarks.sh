@@ -41,15 +41,18 @@ rm -f "$out/paper-fig4.csv"
 echo "   ($SECONDS s so far)"
 echo "== CG iterations per solve vs N: hold orders and preconditioners"
 rm -f "$out/paper-iterations.csv"
-for n in 32 64 128 256 512 1024; do
-  steps=$(( n >= 1024 ? 10 : (n >= 512 ? 20 : 40) ))
-  "$paper" iterations --bodies "$n" --steps "$steps" --holds 0,1,2 --preconditioners jacobi \
-    --out "$out/paper-iterations.csv"
-  "$paper" iterations --bodies "$n" --steps "$steps" --holds 0 --preconditioners sgs,block,chebyshev,riluk,ilut \
-    --out "$out/paper-iterations.csv"
-done
-for n in 2048 4096; do
-  "$paper" iterations --bodies "$n" --steps 3 --holds 0 --preconditioners jacobi --out "$out/paper-iterations.csv"
+# 10 RK4 steps (40 solves) for every N: from rest, and from random joint speeds of
+# +-0.5 rad/s (the Fig. 4 deck's state; longer runs of it diverge at N = 2048)
+for speed in 0 0.5; do
+  for n in 32 64 128 256 512 1024; do
+    "$paper" iterations --bodies "$n" --speed "$speed" --holds 0,1,2 --preconditioners jacobi \
+      --out "$out/paper-iterations.csv"
+    "$paper" iterations --bodies "$n" --speed "$speed" --holds 0 --preconditioners sgs,block,chebyshev,riluk,ilut \
+      --out "$out/paper-iterations.csv"
+  done
+  for n in 2048 4096; do
+    "$paper" iterations --bodies "$n" --speed "$speed" --holds 0 --preconditioners jacobi --out "$out/paper-iterations.csv"
+  done
 done
 
 echo "   ($SECONDS s so far)"
