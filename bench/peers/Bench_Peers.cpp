@@ -25,7 +25,7 @@
 #include <sstream>
 #include <string>
 
-#include "Bench_Fig4Chain.hpp"
+#include "Bench_Systems.hpp"
 #include "Bench_Timing.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Peer_Description.hpp"
@@ -157,7 +157,7 @@ int main(int argc, char** argv)
   for (const std::string& modelName : opt.models) {
     std::map<std::string, Progress> progress;
     for (int n = 8; n <= opt.maxBodies; n *= 2) {
-      const decks::Deck deck = bench::randomUnitBodies(generatorKind(modelName), n);
+      const decks::Deck deck = bench::generatedSystem(generatorKind(modelName), n);
       const model::Model& m = deck.model;
       dynamics::RecursiveDynamics catena(m);
       std::vector<double> qddCatena(m.nv()), qdd(m.nv()), qddScratch(m.nv());
