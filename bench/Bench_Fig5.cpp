@@ -65,7 +65,8 @@ void phases(const Options& o)
         const bench::Timing whole = run.timeSegments(3, steps);
         const dynamics::HybridPhaseTimes p = hyb.phaseTimes();
         const double calls = std::max(1.0, double(p.calls));
-        const long gatherDoubles = 2L * d.model.nv() + 12L * cs.cuts().size() + cs.rowCount();
+        // HybridDynamics' process sum: qdd, driving forces, F_c
+        const long gatherDoubles = 2L * d.model.nv() + cs.rowCount();
         char row[512];
         std::snprintf(row, sizeof row, "%zu,%d,%lld,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.3f,%ld", cs.cuts().size(),
                       cs.rowCount(), p.calls, whole.medianNs, p.kinematicsNs / calls, p.sweepNs / calls,

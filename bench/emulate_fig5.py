@@ -17,9 +17,10 @@ bodies dealt out in contiguous runs), with p over the emulated ranks:
   kin_p, gather_p   two models:
     paper   each processor forms only its own bodies' kinematics and qdd:
             the one-process phases scaled by rank p's share of the bodies
-    catena  as Catena runs today: every rank forms all bodies' kinematics
-            and the cut joints' qdd (measured per rank), and sums qdd with
-            one MPI_Allreduce of gather_doubles: log2 N_P (alpha + 8 n beta)
+    catena  as Catena runs today: every rank forms the kinematics of the
+            subchains it needs, its own and the proximal ones (measured per
+            rank), and sums qdd, driving forces and F_c with one
+            MPI_Allreduce of gather_doubles: log2 N_P (alpha + 8 n beta)
 
 alpha, beta come from the ping-pong (pingpong-fit.csv); "ideal" is the
 paper's model with alpha = beta = 0, the paper's own Fig. 5 setting.
