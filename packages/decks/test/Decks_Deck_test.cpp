@@ -208,3 +208,81 @@ TEST(Deck, LoadsAndSpecifiedMotion)
   EXPECT_DOUBLE_EQ(d.q0[0], 0.2);  // starts on its motion
   EXPECT_DOUBLE_EQ(d.v0[0], 1.5);
 }
+
+namespace {
+
+// the pendulum with a second pendulum beside it, the two bobs joined by a loop joint
+std::string withLoop(const std::string& loopJoint)
+{
+  std::string xml = replaced(kPendulum, R"X(    </ParameterList>
+    <ParameterList name="Joints">)X", R"X(      <ParameterList name="bob2">
+        <Parameter name="Mass" type="double" value="1"/>
+        <Parameter name="Center of Mass" type="Array(double)" value="{0, -0.5, 0}"/>
+        <Parameter name="Inertia" type="Array(double)" value="{0.1, 0.1, 0.1, 0, 0, 0}"/>
+      </ParameterList>
+    </ParameterList>
+    <ParameterList name="Joints">
+      <ParameterList name="pivot2">
+        <Parameter name="Type" type="string" value="Revolute"/>
+        <Parameter name="Child" type="string" value="bob2"/>
+        <Parameter name="Position in Parent" type="Array(double)" value="{1, 0, 0}"/>
+        <Parameter name="Initial Position" type="Array(double)" value="{0.3}"/>
+      </ParameterList>)X");
+  return replaced(xml, R"X(    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Time Integration">)X", R"X(    </ParameterList>
+    <ParameterList name="Loop Joints">)X" + loopJoint + R"X(    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Time Integration">)X");
+}
+
+// a coupler bar would need a body; here the bobs' tips meet at a spherical joint
+const char* kTipsJoined = R"X(
+      <ParameterList name="link">
+        <Parameter name="Type" type="string" value="Spherical"/>
+        <Parameter name="Parent" type="string" value="bob"/>
+        <Parameter name="Child" type="string" value="bob2"/>
+        <Parameter name="Position in Parent" type="Array(double)" value="{0.5, -1, 0}"/>
+        <Parameter name="Position in Child" type="Array(double)" value="{-0.5, -1, 0}"/>
+      </ParameterList>
+)X";
+
+}  // namespace
+
+TEST(Deck, LoopJointsAreReadAndTheInitialStateAssembled)
+{
+  const decks::Deck d = parseDeck(withLoop(kTipsJoined), "loop.xml");
+  ASSERT_EQ(d.model.loopJoints().size(), 1u);
+  EXPECT_EQ(d.model.loopJoints()[0].joint.name, "link");
+  EXPECT_EQ(d.model.loopJoints()[0].joint.type, model::JointType::Spherical);
+  // the two pendulums were started at 0.5 and 0.3 rad: the loop makes them swing together
+  const int a = d.model.jointIndex("pivot"), b = d.model.jointIndex("pivot2");
+  EXPECT_NEAR(d.q0[d.model.qAdr(a)], d.q0[d.model.qAdr(b)], 1e-9);
+  EXPECT_NE(d.q0[d.model.qAdr(a)], 0.5);
+}
+
+TEST(Deck, LoopJointErrorsNameTheParameter)
+{
+  EXPECT_NE(errorOf(withLoop(replaced(kTipsJoined, "Position in Child", "Position in Kid")))
+                .find("test.xml: Catena/Model/Loop Joints/link: unknown parameter 'Position in Kid' (did you mean "
+                      "'Position in Child'?)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withLoop(replaced(kTipsJoined, R"X(value="bob2")X", R"X(value="bob3")X")))
+                .find("'Child' names body 'bob3'"),
+            std::string::npos);
+  // a loop joint may not carry state
+  const std::string withState = replaced(kTipsJoined, "      </ParameterList>",
+                                         R"X(        <Parameter name="Initial Position" type="Array(double)" value="{1, 0, 0, 0}"/>
+      </ParameterList>)X");
+  EXPECT_NE(errorOf(withLoop(withState)).find("'Initial Position'"), std::string::npos);
+  EXPECT_NE(errorOf(withLoop(replaced(kTipsJoined, "Spherical", "Free"))).find("it would constrain nothing"),
+            std::string::npos);
+  // frames that cannot meet: the tips 10 m apart
+  const std::string apart = replaced(kTipsJoined, "{-0.5, -1, 0}", "{-10, -1, 0}");
+  const std::string e = errorOf(withLoop(apart));
+  EXPECT_NE(e.find("test.xml: Catena/Model/Loop Joints: the initial state cannot be put on the loop constraints"),
+            std::string::npos) << e;
+  // the same name for a joint and a loop joint
+  EXPECT_NE(errorOf(withLoop(replaced(kTipsJoined, R"X(name="link")X", R"X(name="pivot2")X"))).find("defined twice"),
+            std::string::npos);
+}
