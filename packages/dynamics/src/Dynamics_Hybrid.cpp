@@ -46,33 +46,31 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   }
   isOwned_.assign(ns, false);
   for (int s : owned_) isOwned_.at(s) = true;
-  // the subchains whose kinematics this process needs: its own and every
-  // subchain proximal to them, loop partners and point-to-point partners
-  // (with theirs), and the bases of its distal neighbours
+  // the kinematics this process needs: everything of its own subchains;
+  // poses and twists of those proximal to them (their bases' motion comes
+  // from there) and of loop and point-to-point partners; the base body of
+  // its distal neighbours (their cut geometry, eqs. 31-33)
   need_.assign(ns, 0);
-  auto markAll = [&](int s) {
-    for (; s >= 0 && need_[s] < 2;) {
-      need_[s] = 2;
+  auto markProximal = [&](int s, char what) {
+    for (; s >= 0; ) {
+      need_[s] |= what;
       const int base = cuts_.subchains()[s].baseCut;
       s = base >= 0 ? cuts_.cuts()[base].proximal : -1;
+      what = kNeedPoses;
     }
   };
-  for (int s : owned_) markAll(s);
+  for (int s : owned_) markProximal(s, kNeedAll);
   for (const model::CutJoint& c : cuts_.cuts())
     if (c.isLoop() && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
-      markAll(c.distal);
-      markAll(c.proximal);
+      markProximal(c.distal, kNeedPoses);
+      if (c.proximal >= 0) markProximal(c.proximal, kNeedPoses);
     }
-  if (!m.pointToPoint().empty())
-    for (const model::PointToPointElement& e : m.pointToPoint())
-      for (int b : {e.bodyA, e.bodyB})
-        if (b >= 0) markAll(cuts_.subchainOf(b));
+  for (const model::PointToPointElement& e : m.pointToPoint())
+    for (int b : {e.bodyA, e.bodyB})
+      if (b >= 0) markProximal(cuts_.subchainOf(b), kNeedPoses);
   for (int s : owned_)
-    for (int c : cuts_.subchains()[s].distalCuts) {
-      char& n = need_[cuts_.cuts()[c].distal];
-      n = std::max<char>(n, 1);
-    }
-  needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return n == 2; });
+    for (int c : cuts_.subchains()[s].distalCuts) need_[cuts_.cuts()[c].distal] |= kNeedBase;
+  needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
   for (int k = 0; k < m.nbody(); ++k) {
     kin_.R[k].setIdentity();
     kin_.o[k].setZero();
@@ -128,7 +126,8 @@ const BodyKinematics& HybridDynamics::kinematics() const
 {
   if (!kinComplete_) {
     for (std::size_t s = 0; s < data_.size(); ++s)
-      if (need_[s] < 2) computeKinematicsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
+      if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses))
+        computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
     kinComplete_ = true;
   }
   return kin_;
@@ -331,8 +330,15 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   };
   // kinematics of the subchains this process needs (their bases' motion
   // comes from the proximal ones, which come first)
-  for (std::size_t s = 0; s < data_.size(); ++s)
-    if (need_[s] > 0) computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, need_[s] == 2 ? -1 : 1);
+  for (std::size_t s = 0; s < data_.size(); ++s) {
+    const char n = need_[s];
+    if (n & kNeedAll) {
+      computeKinematicsBaseToTip(model_, q, v, data_[s], kin_);
+      continue;
+    }
+    if (n & kNeedPoses) computePosesAndTwistsBaseToTip(model_, q, v, data_[s], kin_);
+    if (n & kNeedBase) computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
+  }
   if (!needsAll_) {
     lastQ_.assign(q, q + model_.nq());
     lastV_.assign(v, v + model_.nv());

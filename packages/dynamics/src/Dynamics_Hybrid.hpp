@@ -110,8 +110,10 @@ private:
   mutable BodyKinematics kin_;
   AppliedLoads loads_;
   mutable std::vector<SubchainData> data_;  ///< per subchain (only owned ones are swept)
-  /// Per subchain, the kinematics this process forms in every call: 0 none,
-  /// 1 the base body alone (a distal neighbour's cut geometry), 2 all bodies.
+  /// Per subchain, the kinematics this process forms in every call: a mask of
+  /// kNeedAll (everything), kNeedPoses (poses and twists of all bodies),
+  /// kNeedBase (everything of the base body alone: a distal neighbour's cut geometry).
+  static constexpr char kNeedAll = 1, kNeedPoses = 2, kNeedBase = 4;
   std::vector<char> need_;
   bool needsAll_ = true;
   mutable bool kinComplete_ = true;

@@ -13,8 +13,14 @@ using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
 }  // namespace
 
-void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
-                                SubchainData& d, BodyKinematics& kin, int bodies)
+namespace {
+
+/// The kinematics sweep; kFull = false stops at poses and twists (what a
+/// distal subchain's base needs from the proximal bodies), skipping P, S,
+/// A_t and the start of I-hat and F-hat.
+template <bool kFull>
+void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
+                     int bodies)
 {
   const int nb = bodies < 0 ? d.nbody : std::min(bodies, d.nbody);
   // ground: at rest at the origin
@@ -70,8 +76,10 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
       o = opJ;
       dk.noalias() = R * m.comInJointFrame(k);
       const Vec3 axis = RpJ.col(2);
-      d.P[a].head<3>() = axis;
-      d.P[a].tail<3>() = axis.cross(dk);
+      if constexpr (kFull) {
+        d.P[a].head<3>() = axis;
+        d.P[a].tail<3>() = axis.cross(dk);
+      }
       wrel = axis * vk[0];
       prel.setZero();
       cang.setZero();
@@ -84,8 +92,10 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
       prel.setZero();
       for (int i = 0; i < nu; ++i) {
         const Vec3 ang = RpJ * jk.G.block<3, 1>(0, i), lin = RpJ * jk.G.block<3, 1>(3, i);
-        d.P[a + i].head<3>() = ang;
-        d.P[a + i].tail<3>() = lin + ang.cross(dk);
+        if constexpr (kFull) {
+          d.P[a + i].head<3>() = ang;
+          d.P[a + i].tail<3>() = lin + ang.cross(dk);
+        }
         wrel += ang * vk[i];
         prel += lin * vk[i];
       }
@@ -96,7 +106,7 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
     const Vec3 com = o + dk;
     kin.com[k] = com;
     const Vec3 r = com - cp;  // parent mass center to mass center, eq. (6)
-    d.S[j] = Shift(r);
+    if constexpr (kFull) d.S[j] = Shift(r);
 
     // velocities: V = S^T V_parent + P qdot, by way of the Jc origin, first
     // as a point of the parent, then of the body
@@ -107,35 +117,51 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
     kin.V[k].head<3>() = w;
     kin.V[k].tail<3>() = vc;
 
-    // A_t: the acceleration left when every qdd is zero (eqs. 4-5), the same
-    // way (wp x (vop - vp) = wp x (wp x rpo) and w x (vc - vo) = w x (w x dk))
-    const Vec3 alphap = Atp.head<3>(), ap = Atp.tail<3>();
-    Vec3 alpha = alphap + wp.cross(wrel) + cang;
-    const Vec3 ao = ap + alphap.cross(rpo) + wp.cross(vop - vp) + clin;
-    Vec3 acom = ao + alpha.cross(dk) + w.cross(vc - vo);
-    if (floating) {
-      d.kappa << alpha, acom;
-      for (int i = 0; i < nu; ++i) d.Pcut.col(i) = d.P[a + i];
-      for (int i = 0; i < 6; ++i) d.P[a + i] = Vec6::Unit(i);
-      alpha.setZero();
-      acom.setZero();
-    }
-    d.At[j].head<3>() = alpha;
-    d.At[j].tail<3>() = acom;
+    if constexpr (kFull) {
+      // A_t: the acceleration left when every qdd is zero (eqs. 4-5), the same
+      // way (wp x (vop - vp) = wp x (wp x rpo) and w x (vc - vo) = w x (w x dk))
+      const Vec3 alphap = Atp.head<3>(), ap = Atp.tail<3>();
+      Vec3 alpha = alphap + wp.cross(wrel) + cang;
+      const Vec3 ao = ap + alphap.cross(rpo) + wp.cross(vop - vp) + clin;
+      Vec3 acom = ao + alpha.cross(dk) + w.cross(vc - vo);
+      if (floating) {
+        d.kappa << alpha, acom;
+        for (int i = 0; i < nu; ++i) d.Pcut.col(i) = d.P[a + i];
+        for (int i = 0; i < 6; ++i) d.P[a + i] = Vec6::Unit(i);
+        alpha.setZero();
+        acom.setZero();
+      }
+      d.At[j].head<3>() = alpha;
+      d.At[j].tail<3>() = acom;
 
-    // the body's own inertia about its mass center and its inertia force
-    // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
-    // loads R of eq. (10) and the outboard bodies are added tip to base
-    const double mass = m.body(k).mass;
-    const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
-    Mat6& I = d.Ihat[j];
-    I.topLeftCorner<3, 3>() = Ic;
-    I.topRightCorner<3, 3>().setZero();
-    I.bottomLeftCorner<3, 3>().setZero();
-    I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
-    d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
-    d.Fhat[j].tail<3>() = -mass * acom;
+      // the body's own inertia about its mass center and its inertia force
+      // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
+      // loads R of eq. (10) and the outboard bodies are added tip to base
+      const double mass = m.body(k).mass;
+      const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
+      Mat6& I = d.Ihat[j];
+      I.topLeftCorner<3, 3>() = Ic;
+      I.topRightCorner<3, 3>().setZero();
+      I.bottomLeftCorner<3, 3>().setZero();
+      I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
+      d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
+      d.Fhat[j].tail<3>() = -mass * acom;
+    }
   }
+}
+
+}  // namespace
+
+void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
+                                SubchainData& d, BodyKinematics& kin, int bodies)
+{
+  kinematicsSweep<true>(m, q, v, d, kin, bodies);
+}
+
+void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
+                                    BodyKinematics& kin, int bodies)
+{
+  kinematicsSweep<false>(m, q, v, d, kin, bodies);
 }
 
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,

@@ -26,6 +26,13 @@ namespace catena::dynamics {
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
                                 SubchainData& d, BodyKinematics& kin, int bodies = -1);
 
+/// Only the world poses and twists of the subchain's first `bodies` bodies
+/// (-1: all), about half the cost of computeKinematicsBaseToTip: what a
+/// process needs of a proximal subchain it does not sweep, for the motion of
+/// its own subchains' bases.
+void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
+                                    BodyKinematics& kin, int bodies = -1);
+
 /// Adds the applied loads to F (eq. 10), then forms the composite inertia and
 /// force of every body and the triangularization of eq. (22), tip to base.
 /// \pre computeKinematicsBaseToTip() for this state, and no
