@@ -240,6 +240,39 @@ def serial_checks():
         check(f"{what}: one line naming {needles[1:]}", one and all(n in line for n in needles), r.stderr[-500:])
 
 
+def closed_loop_checks():
+    # a closed-loop deck: the reference is the hybrid direct solve (the uncut
+    # recursion ignores the loop), so a direct configuration is exact and CG
+    # lands within its tolerance bound; 'Reference' = 'Recursive' is refused
+    with open(os.path.join(SRC, "input-decks", "spatial-closed-chain.xml")) as f:
+        text = f.read().replace('<Parameter name="Final Time" type="double" value="10.0"/>',
+                                '<Parameter name="Final Time" type="double" value="0.2"/>')
+    compare = "\n".join([
+        '  <ParameterList name="Compare">', '    <ParameterList name="Configurations">',
+        configuration("direct-all", solver("Direct"), cuts("All")),
+        configuration("cg-all", solver("Pseudo Block CG"), preconditioner("RELAXATION", "Jacobi"), cuts("All")),
+        "    </ParameterList>", "  </ParameterList>"])
+    at = text.rstrip().rfind("</ParameterList>")
+    loop_deck = write_deck("loops.xml", text[:at] + compare + "\n</ParameterList>\n")
+    out = os.path.join(TMP, "loops.csv")
+    r = run("compare", loop_deck, "--out", out, "--no-plot")
+    check("closed-loop deck: compare runs", r.returncode == 0, r.stderr[-500:])
+    if r.returncode == 0:
+        rows = read_csv(out)
+        e_direct, e_cg = float(rows["direct-all"]["max_qdd_error"]), float(rows["cg-all"]["max_qdd_error"])
+        check(f"closed loop: direct configuration exact ({e_direct:.1e})", e_direct < 1e-12)
+        check(f"closed loop: CG within its bound ({e_cg:.1e})", e_cg < QDD_BOUND)
+    recursive = write_deck("loops-recursive.xml", text[:at] + compare.replace(
+        '  <ParameterList name="Compare">',
+        '  <ParameterList name="Compare">\n    <Parameter name="Reference" type="string" value="Recursive"/>') +
+        "\n</ParameterList>\n")
+    r = run("compare", recursive, "--out", os.path.join(TMP, "loops-recursive.csv"), "--no-plot")
+    lines = r.stderr.strip().splitlines()
+    one, line = r.returncode == 1 and len(lines) == 1, lines[-1] if lines else ""
+    check("closed loop: 'Reference' = 'Recursive' refused in one line",
+          one and "loop-closing joints" in line and "Catena/Compare" in line, r.stderr[-500:])
+
+
 def mpi_checks():
     # two ranks: the same numbers as one rank (to the solver tolerance), one
     # table, and a configuration with one subchain skipped
@@ -267,6 +300,7 @@ if MPIEXEC:
     mpi_checks()
 else:
     serial_checks()
+    closed_loop_checks()
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

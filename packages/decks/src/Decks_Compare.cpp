@@ -222,7 +222,12 @@ CompareOptions readCompare(ParameterList& compare, const DeckPath& where, const 
   if (!(o.finalTime >= 0.0)) where.fail("'Final Time' must be >= 0");
 
   const std::string reference = getChoice(compare, "Reference", {"Direct", "Recursive"}, where);
-  o.recursiveReference = reference == "Recursive" || deck.cuts.method == CutOptions::Method::None;
+  // closed loops need the hybrid method; otherwise an uncut deck is compared with the recursion
+  const bool loops = !deck.model.loopJoints().empty();
+  if (loops && reference == "Recursive")
+    where.fail("'Reference' = 'Recursive': the model has loop-closing joints, which only the hybrid method "
+               "handles; use 'Direct'");
+  o.recursiveReference = !loops && (reference == "Recursive" || deck.cuts.method == CutOptions::Method::None);
   {
     ParameterList direct("Linear Solver");
     direct.set("Solver Type", std::string("Direct"));
