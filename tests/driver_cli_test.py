@@ -198,5 +198,40 @@ with h5py.File(out, "r") as f:
 check("SIGINT stops cleanly with status 'interrupted'", proc.returncode == 130 and
       status.startswith("interrupted"), f"{proc.returncode} {status} {err}")
 
+# closed loops through the driver: the four-bar for 2 s with Baumgarte
+# alone, without stabilization, and with the projection after every step;
+# the violation norms are in the results file
+with open(deck("four-bar.xml")) as f:
+    four_bar = f.read().replace('<Parameter name="Final Time" type="double" value="10.0"/>',
+                                '<Parameter name="Final Time" type="double" value="2.0"/>')
+variants = {
+    "baumgarte": "",
+    "none": '<Parameter name="Baumgarte Alpha" type="double" value="0"/>'
+            '<Parameter name="Baumgarte Beta" type="double" value="0"/>',
+    "projection": '<Parameter name="Baumgarte Alpha" type="double" value="0"/>'
+                  '<Parameter name="Baumgarte Beta" type="double" value="0"/>'
+                  '<Parameter name="Projection" type="string" value="Positions and Velocities"/>',
+}
+violation = {}
+for name, params in variants.items():
+    text = four_bar.replace("  <ParameterList name=\"Linear Solver\">",
+                            f'  <ParameterList name="Constraint Stabilization">{params}</ParameterList>\n'
+                            '  <ParameterList name="Linear Solver">')
+    out = os.path.join(TMP, f"four-bar-{name}.h5")
+    r = run("run", write_deck(f"four-bar-{name}.xml", text), "--output", out, "--quiet")
+    check(f"four-bar, {name}: runs", r.returncode == 0, r.stderr[-300:])
+    if r.returncode == 0:
+        with h5py.File(out, "r") as f:
+            violation[name] = float(f["constraints/position_violation"][:].max())
+            energy = f["energy/total"][:]
+        check(f"four-bar, {name}: energy kept to 1e-7", abs(energy - energy[0]).max() < 1e-7 * abs(energy[0]),
+              abs(energy - energy[0]).max())
+if len(violation) == 3:
+    check(f"four-bar: projection keeps the loop within its tolerance 1e-10 ({violation['projection']:.1e})",
+          violation["projection"] < 3e-10)  # 1e-10 per component, the norm of up to 5
+    check(f"four-bar: Baumgarte keeps it closed to 1e-8 ({violation['baumgarte']:.1e})", violation["baumgarte"] < 1e-8)
+    print(f"     four-bar position violation over 2 s: none {violation['none']:.1e}, "
+          f"Baumgarte {violation['baumgarte']:.1e}, projection {violation['projection']:.1e}")
+
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
