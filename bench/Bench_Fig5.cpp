@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "Bench_Args.hpp"
 #include "Bench_Csv.hpp"
 #include "Bench_Solvers.hpp"
 #include "Bench_Systems.hpp"
@@ -143,22 +144,16 @@ int main(int argc, char** argv)
   const std::string mode = argv[1];
   Options o;
   o.out = "bench/results/fig5-" + mode + ".csv";
-  for (int i = 2; i < argc; i += 2) {
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, usage, argv[0]);
-      return 2;
-    }
-    const std::string key = argv[i], value = argv[i + 1];
+  const bool ok = bench::parseOptions(argc, argv, usage, [&o](const std::string& key, const std::string& value) {
     if (key == "--bodies") o.bodies = std::atoi(value.c_str());
     else if (key == "--max-ranks") o.maxRanks = std::atoi(value.c_str());
     else if (key == "--steps") o.steps = std::atoi(value.c_str());
     else if (key == "--out") o.out = value;
     else if (key == "--ranks-out") o.ranksOut = value;
-    else {
-      std::fprintf(stderr, "unknown option '%s'\n", key.c_str());
-      return 2;
-    }
-  }
+    else return false;
+    return true;
+  });
+  if (!ok) return 2;
   if (mode == "phases" && session.size() == 1) phases(o);
   else if (mode == "measure") measure(o, session);
   else {

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "Bench_Args.hpp"
 #include "Bench_Csv.hpp"
 #include "Bench_Solvers.hpp"
 #include "Bench_Systems.hpp"
@@ -285,12 +286,7 @@ int main(int argc, char** argv)
   const std::string mode = argv[1];
   Options o;
   o.out = "bench/results/paper-" + mode + ".csv";
-  for (int i = 2; i < argc; i += 2) {
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, usage, argv[0]);
-      return 2;
-    }
-    const std::string key = argv[i], value = argv[i + 1];
+  const bool ok = bench::parseOptions(argc, argv, usage, [&o](const std::string& key, const std::string& value) {
     if (key == "--bodies") o.bodies = std::atoi(value.c_str());
     else if (key == "--max-bodies") o.maxBodies = std::atoi(value.c_str());
     else if (key == "--steps") o.steps = std::atoi(value.c_str());
@@ -300,12 +296,10 @@ int main(int argc, char** argv)
     else if (key == "--system") o.system = value;
     else if (key == "--pattern") o.pattern = value;
     else if (key == "--out") o.out = value;
-    else {
-      std::fprintf(stderr, "unknown option '%s'\n", key.c_str());
-      std::fprintf(stderr, usage, argv[0]);
-      return 2;
-    }
-  }
+    else return false;
+    return true;
+  });
+  if (!ok) return 2;
   if (mode == "fig4") fig4(o);
   else if (mode == "iterations") iterations(o);
   else if (mode == "branched") branched(o);
