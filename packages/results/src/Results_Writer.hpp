@@ -35,8 +35,11 @@
 /// run `h5clear -s FILE` once, or use h5py.File(FILE, "r", swmr=True). The
 /// same SWMR read lets one watch a run while it is going.
 /// With swmr = false the file uses the oldest compatible format (HDF5 1.8
-/// readers) and relies on H5Fflush alone; a killed run's file opens with any
-/// tool, but HDF5 does not order the metadata writes inside one flush.
+/// readers) and relies on H5Fflush alone; a run killed between flushes leaves
+/// a file that opens with any tool, but HDF5 does not order the metadata
+/// writes inside one flush, so a kill during a flush can leave a chunk index
+/// that points past the end of the file or at stale rows. The driver
+/// therefore always writes SWMR files.
 #include <memory>
 #include <string>
 #include <vector>

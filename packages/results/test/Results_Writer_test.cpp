@@ -312,14 +312,19 @@ TEST_P(ResultsModeTest, SigkillKeepsEveryFlushedRow)
 }
 
 /// Kills at random moments (also inside flushes) while rows are streaming.
-TEST_P(ResultsModeTest, SigkillAtRandomMomentsLeavesAConsistentFile)
+/// Only SWMR promises this: without it HDF5 does not order the metadata
+/// writes inside one H5Fflush, and a kill there left, in about one run in
+/// seven, a chunk index pointing past the end of allocation or a chunk of
+/// stale rows (see Results_Writer.hpp). The flush-only mode is held to what
+/// it does promise, a kill between flushes (SigkillKeepsEveryFlushedRow).
+TEST_F(ResultsTest, SigkillAtRandomMomentsLeavesAConsistentSwmrFile)
 {
   std::mt19937 rng(12345);
   std::uniform_int_distribution<int> delayUs(500, 40000);
   long long maxRows = 0;
   for (int iter = 0; iter < 12; ++iter) {
     SCOPED_TRACE("iteration " + std::to_string(iter));
-    auto o = options("random.h5", GetParam());
+    auto o = options("random.h5", /*swmr=*/true);
     o.overwrite = true;
     o.flushInterval = 3;
     o.chunkRows = 16;
