@@ -70,9 +70,25 @@ void ranks(int n, const std::string& out, const cutjoint::ParallelSession& sessi
   dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.summer());
   // every rank runs the same number of calls: the evaluation is collective
   const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }, 21, 0.0);
+  // where each rank's time goes: the phases of 200 more calls
+  hyb.setPhaseTiming(true);
+  for (int i = 0; i < 200; ++i) hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data());
+  const dynamics::HybridPhaseTimes& ph = hyb.phaseTimes();
+  const int np = session.size(), me = session.rank();
+  std::vector<double> phases(5 * np, 0.0);
+  const double perCall = 1.0 / static_cast<double>(ph.calls);
+  phases[5 * me + 0] = ph.kinematicsNs * perCall;
+  phases[5 * me + 1] = ph.sweepNs * perCall;
+  phases[5 * me + 2] = ph.solveNs * perCall;
+  phases[5 * me + 3] = ph.backSubstitutionNs * perCall;
+  phases[5 * me + 4] = ph.gatherNs * perCall;
+  session.sum(phases);
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
+    for (int r = 0; r < np; ++r)
+      std::printf("  rank %d [ns]: kinematics %.0f, sweep %.0f, solve %.0f, back-substitution %.0f, gather %.0f\n", r,
+                  phases[5 * r], phases[5 * r + 1], phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
     FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,ns_uncut_1rank,ns_hybrid,speedup");
     std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts) %.0f ns, speedup %.2f\n", n, uncut,
                 session.size(), cs.cuts().size(), t.medianNs, uncut / t.medianNs);

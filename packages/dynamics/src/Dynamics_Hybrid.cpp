@@ -192,66 +192,82 @@ void HybridDynamics::formHandles(double t, int s)
   const SubchainData& d = data_[s];
   Handles& h = handles_[s];
   const int nh = h.nh();
-  // V^h_k along each handle's path, and W^h carried from body to parent
+  for (Mat6& L : h.Lambda) L.setZero();
+  // one pass from each handle to the base: V^h_k, and with it the diagonal
+  // compliance block and A0; W^h is carried as its transpose Y, so that
+  // V = Y P, the update of eq. (22) and the shift are all column operations
   for (int i = 0; i < nh; ++i) {
-    Mat6 W = Mat6::Identity();
+    Mat6 Y = Mat6::Identity();  // (W^h_k)^T
+    Mat6& L = h.Lambda[i * nh + i];
+    Vec6& A0 = h.A0[i];
+    A0 = d.At[h.body[i]];
     for (int j = h.body[i]; j >= 0; j = d.parent[j]) {
       const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
       Vec6* V = h.V.data() + i * d.nv + a;
-      for (int r = 0; r < nu; ++r) V[r].noalias() = W.transpose() * d.P[a + r];
+      for (int r = 0; r < nu; ++r) V[r].noalias() = Y * d.P[a + r];
+      const bool prescribed = model_.isPrescribed(k);
+      const double* Dinv = d.Dinv.data() + d.dAdr[j];
+      if (nu == 0) {
+      } else if (prescribed) {
+        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+      } else if (nu == 1) {
+        // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
+        const Vec6 VD = Dinv[0] * V[0];
+        L.noalias() += VD * V[0].transpose();
+        A0 += VD * d.u[a];
+        if (d.parent[j] < 0) break;
+        // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
+        Y.noalias() -= VD * d.U[a].transpose();
+      } else {
+        Vec6 VD[6];
+        for (int r = 0; r < nu; ++r) {
+          VD[r].setZero();
+          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
+          A0 += VD[r] * d.u[a + r];
+        }
+        for (int r = 0; r < nu; ++r) L.noalias() += VD[r] * V[r].transpose();
+        if (d.parent[j] < 0) break;
+        for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
+      }
       if (d.parent[j] < 0) break;
-      if (nu > 0 && !model_.isPrescribed(k)) {
-        // T = S (U - I-hat P M_kk^-1 P^T) (eq. 22) applied to W: W - U M_kk^-1 V, then shift
-        const double* Dinv = d.Dinv.data() + d.dAdr[j];
-        if (nu == 1) {
-          W.noalias() -= (Dinv[0] * d.U[a]) * V[0].transpose();
-        } else {
+      // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
+      // Y <- Y S^T adds r x-weighted columns 3-5 to columns 0-2
+      const Vec3& rr = d.S[j].r();
+      const double x = rr.x(), y = rr.y(), z = rr.z();
+      Y.col(0) += y * Y.col(5) - z * Y.col(4);
+      Y.col(1) += z * Y.col(3) - x * Y.col(5);
+      Y.col(2) += x * Y.col(4) - y * Y.col(3);
+    }
+  }
+  // the coupling blocks of handles whose base paths meet
+  if (nh > 1) {
+    for (int j = 0; j < d.nbody; ++j) {
+      const auto& hs = h.through[j];
+      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
+      if (hs.size() < 2 || nu == 0 || model_.isPrescribed(k)) continue;
+      const double* Dinv = d.Dinv.data() + d.dAdr[j];
+      for (std::size_t x = 0; x < hs.size(); ++x) {
+        const int i = hs[x];
+        const Vec6* Vi = h.V.data() + i * d.nv + a;
+        Vec6 VD[6];
+        for (int r = 0; r < nu; ++r) {
+          VD[r].setZero();
+          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv[r2 + r * nu];
+        }
+        for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
+          const int i2 = hs[x2];
+          const Vec6* V2 = h.V.data() + i2 * d.nv + a;
+          Mat6& L = h.Lambda[std::min(i, i2) * nh + std::max(i, i2)];
           for (int r = 0; r < nu; ++r) {
-            Vec6 DV = Vec6::Zero();
-            for (int r2 = 0; r2 < nu; ++r2) DV += Dinv[r + r2 * nu] * V[r2];
-            W.noalias() -= d.U[a + r] * DV.transpose();
+            if (i < i2) L.noalias() += VD[r] * V2[r].transpose();
+            else L.noalias() += V2[r] * VD[r].transpose();
           }
         }
       }
-      // S moves the forces to the parent's mass center: moment += r x force (eq. 7)
-      const Vec3& rr = d.S[j].r();
-      for (int col = 0; col < 6; ++col) W.block<3, 1>(0, col) += rr.cross(Vec3(W.block<3, 1>(3, col)));
     }
+    for (int i = 0; i < nh; ++i)
+      for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
   }
-  // compliance and load-free accelerations at the handles
-  for (Mat6& L : h.Lambda) L.setZero();
-  for (int i = 0; i < nh; ++i) h.A0[i] = d.At[h.body[i]];
-  for (int j = 0; j < d.nbody; ++j) {
-    const auto& hs = h.through[j];
-    if (hs.empty()) continue;
-    const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
-    if (nu == 0) continue;
-    if (model_.isPrescribed(k)) {
-      for (int i : hs)
-        for (int r = 0; r < nu; ++r)
-          h.A0[i] += h.V[i * d.nv + a + r] * model_.prescribed()[k].coordinate[r].acceleration(t);
-      continue;
-    }
-    const double* Dinv = d.Dinv.data() + d.dAdr[j];
-    for (int i : hs) {
-      const Vec6* Vi = h.V.data() + i * d.nv + a;
-      // (V^h)^T M_kk^-1: one 6-vector per speed
-      Vec6 VD[6];
-      for (int r = 0; r < nu; ++r) {
-        VD[r].setZero();
-        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv[r2 + r * nu];
-        h.A0[i] += VD[r] * d.u[a + r];
-      }
-      for (int i2 : hs) {
-        if (i2 < i) continue;
-        const Vec6* V2 = h.V.data() + i2 * d.nv + a;
-        Mat6& L = h.Lambda[i * nh + i2];
-        for (int r = 0; r < nu; ++r) L.noalias() += VD[r] * V2[r].transpose();
-      }
-    }
-  }
-  for (int i = 0; i < nh; ++i)
-    for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
 }
 
 void HybridDynamics::contribute(int s)
