@@ -144,19 +144,24 @@ Model ModelBuilder::build() const
     if (inboard[b] < 0)
       fail("body '" + bodies_[b].name + "' is not connected to ground: no joint has it as child");
 
-  // walking parents from any body must reach ground without revisiting
+  // walking parents from any body must reach ground without revisiting; each
+  // body is walked once (state 2: reaches ground), so this is O(n) on chains
+  std::vector<char> state(nb, 0);  // 0 unseen, 1 on the current walk, 2 reaches ground
   for (int b = 0; b < nb; ++b) {
     std::vector<int> path;
     int cur = b;
-    while (cur >= 0) {
-      if (std::find(path.begin(), path.end(), cur) != path.end()) {
+    while (cur >= 0 && state[cur] != 2) {
+      if (state[cur] == 1) {
         std::string names;
-        for (int x : path) names += (names.empty() ? "'" : ", '") + joints_[inboard[x]].name + "'";
+        for (auto it = std::find(path.begin(), path.end(), cur); it != path.end(); ++it)
+          names += (names.empty() ? "'" : ", '") + joints_[inboard[*it]].name + "'";
         fail("joints " + names + " form a cycle that never reaches ground");
       }
+      state[cur] = 1;
       path.push_back(cur);
       cur = joints_[inboard[cur]].parent;
     }
+    for (int x : path) state[x] = 2;
   }
 
   // depth-first order from ground: subtrees are contiguous, parents first

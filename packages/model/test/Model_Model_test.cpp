@@ -66,6 +66,22 @@ TEST(ModelBuilder, DetectsCycles)
   EXPECT_NE(e.find("'ab'"), std::string::npos) << e;
 }
 
+TEST(ModelBuilder, NamesOnlyTheJointsOfTheCycle)
+{
+  // x hangs from a cycle a -> b -> a: the walk from x enters the cycle, and
+  // the message names the cycle's joints, not x's
+  ModelBuilder b;
+  for (const char* n : {"x", "a", "b"}) b.addBody(unitBody(n));
+  b.addJoint(joint("ax", 1, 0));
+  b.addJoint(joint("ab", 1, 2));
+  b.addJoint(joint("ba", 2, 1));
+  const std::string e = buildError(b);
+  EXPECT_NE(e.find("cycle"), std::string::npos) << e;
+  EXPECT_NE(e.find("'ab'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'ba'"), std::string::npos) << e;
+  EXPECT_EQ(e.find("'ax'"), std::string::npos) << e;
+}
+
 TEST(ModelBuilder, DetectsBodiesNotConnectedToGround)
 {
   ModelBuilder b;
