@@ -51,6 +51,7 @@ int ModelBuilder::addBody(const Body& body)
   if (body.name == "ground") fail("'ground' is reserved for the inertial frame");
   if (bodyIndex(body.name) >= 0) fail("body '" + body.name + "' is defined twice");
   checkMassProperties(body);
+  body_index_.emplace(body.name, bodyCount());
   bodies_.push_back(body);
   return static_cast<int>(bodies_.size()) - 1;
 }
@@ -58,9 +59,7 @@ int ModelBuilder::addBody(const Body& body)
 Joint ModelBuilder::checkedJoint(const Joint& joint, const Vec3& axis) const
 {
   if (joint.name.empty()) fail("a joint needs a name");
-  bool taken = jointIndex(joint.name) >= 0;
-  for (const Joint& l : loop_joints_) taken = taken || l.name == joint.name;
-  if (taken) fail("joint '" + joint.name + "' is defined twice");
+  if (joint_index_.count(joint.name) > 0) fail("joint '" + joint.name + "' is defined twice");
   const int nb = bodyCount();
   if (joint.child < 0 || joint.child >= nb)
     fail("joint '" + joint.name + "': its child body does not exist");
@@ -82,6 +81,7 @@ Joint ModelBuilder::checkedJoint(const Joint& joint, const Vec3& axis) const
 int ModelBuilder::addJoint(const Joint& joint, const Vec3& axis)
 {
   joints_.push_back(checkedJoint(joint, axis));
+  joint_index_.emplace(joint.name, static_cast<int>(joints_.size()) - 1);
   joint_loads_.emplace_back();
   prescribed_.emplace_back();
   return static_cast<int>(joints_.size()) - 1;
@@ -92,6 +92,7 @@ int ModelBuilder::addLoopJoint(const Joint& joint, const Vec3& axis)
   if (joint.type == JointType::Free)
     fail("loop-closing joint '" + joint.name + "' is Free: it would constrain nothing");
   loop_joints_.push_back(checkedJoint(joint, axis));
+  joint_index_.emplace(joint.name, -1 - static_cast<int>(loop_joints_.size()));
   return static_cast<int>(loop_joints_.size()) - 1;
 }
 
@@ -113,16 +114,14 @@ void ModelBuilder::setPrescribedMotion(int joint, const PrescribedMotion& motion
 
 int ModelBuilder::bodyIndex(const std::string& name) const
 {
-  for (int i = 0; i < bodyCount(); ++i)
-    if (bodies_[i].name == name) return i;
-  return -1;
+  const auto it = body_index_.find(name);
+  return it == body_index_.end() ? -1 : it->second;
 }
 
 int ModelBuilder::jointIndex(const std::string& name) const
 {
-  for (int i = 0; i < static_cast<int>(joints_.size()); ++i)
-    if (joints_[i].name == name) return i;
-  return -1;
+  const auto it = joint_index_.find(name);
+  return it == joint_index_.end() || it->second < 0 ? -1 : it->second;
 }
 
 Model ModelBuilder::build() const

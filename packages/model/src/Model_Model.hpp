@@ -7,6 +7,7 @@
 /// subtree is a contiguous range and parent[k] < k). Body k's inboard joint is
 /// joint k. The order in which the user listed joints is kept in deckOrder.
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "Model_Joint.hpp"
@@ -171,6 +172,9 @@ private:
   std::vector<PointToPointElement> p2p_;
   std::vector<PrescribedMotion> prescribed_;
   Vec3 gravity_ = Vec3::Zero();
+  /// name -> builder index; joint names of both kinds share one map (loop
+  /// joints as -2 - index), so duplicate checks stay O(1) on large decks
+  std::unordered_map<std::string, int> body_index_, joint_index_;
 };
 
 /// Throws std::invalid_argument unless the central inertia is symmetric,
