@@ -66,8 +66,10 @@ void phases(const Options& o)
         const bench::Timing whole = run.timeSegments(3, steps);
         const dynamics::HybridPhaseTimes p = hyb.phaseTimes();
         const double calls = std::max(1.0, double(p.calls));
-        // HybridDynamics' process sum: qdd, driving forces, F_c
-        const long gatherDoubles = 2L * d.model.nv() + cs.rowCount();
+        // HybridDynamics' packets, all ranks together: qdd, F_c, each cut
+        // joint's two shares (the driving forces only with specified motion)
+        long gatherDoubles = d.model.nv() + cs.rowCount();
+        for (const model::CutJoint& c : cs.cuts()) gatherDoubles += c.isLoop() ? 0 : 2 * d.model.vNum(c.joint);
         char row[512];
         std::snprintf(row, sizeof row, "%zu,%d,%lld,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.3f,%ld", cs.cuts().size(),
                       cs.rowCount(), p.calls, whole.medianNs, p.kinematicsNs / calls, p.sweepNs / calls,
@@ -114,7 +116,7 @@ void measure(const Options& o, const cutjoint::ParallelSession& session)
     const CutSet cs = cutSetFor(method, d.model, np);
     const cutjoint::Distribution dist = cutjoint::distribute(cs, np, session.rank());
     bench::TimedCutSolver solver(cs, dist.ownerOfCut, bench::solverLists("Pseudo Block CG"));
-    dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.summer());
+    dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger());
     bench::TrajectoryRun run(d, hyb);
     run.advanceSteps(1);
     solver.clearRecord();

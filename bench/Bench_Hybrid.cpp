@@ -67,7 +67,7 @@ void ranks(int n, const std::string& out, const cutjoint::ParallelSession& sessi
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
-  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.summer());
+  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger());
   // every rank runs the same number of calls: the evaluation is collective
   const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }, 21, 0.0);
   // where each rank's time goes: the phases of 200 more calls

@@ -19,8 +19,9 @@ bodies dealt out in contiguous runs), with p over the emulated ranks:
             the one-process phases scaled by rank p's share of the bodies
     catena  as Catena runs today: every rank forms the kinematics of the
             subchains it needs, its own and the proximal ones (measured per
-            rank), and sums qdd, driving forces and F_c with one
-            MPI_Allreduce of gather_doubles: log2 N_P (alpha + 8 n beta)
+            rank), and gathers each rank's qdd, F_c and cut-joint shares
+            with one MPI_Allgatherv of gather_doubles in all:
+            log2 N_P alpha + 8 n (N_P - 1) / N_P beta
 
 alpha, beta come from the ping-pong (pingpong-fit.csv); "ideal" is the
 paper's model with alpha = beta = 0, the paper's own Fig. 5 setting.
@@ -78,7 +79,7 @@ def emulate(key, model, a, b):
         post = max(post, float(r["backsub_ns"]) + g)
     t = pre + solve_ns(ph, np_, a, b) + post
     if model == "catena" and np_ > 1:
-        t += math.log2(np_) * (a + 8 * int(ph["gather_doubles"]) * b)
+        t += math.log2(np_) * a + 8 * int(ph["gather_doubles"]) * (np_ - 1) / np_ * b
     return t
 
 

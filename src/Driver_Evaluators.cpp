@@ -50,7 +50,7 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
   }
   e.cutSolver = solver.get();
   e.solver = std::make_unique<TimedCutSolver>(std::move(solver));
-  auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.summer());
+  auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.exchanger());
   h->setBaumgarte(constraints.baumgarte);
   e.hybrid = h.get();
   e.dynamics = std::move(h);

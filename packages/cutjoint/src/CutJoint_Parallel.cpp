@@ -1,5 +1,10 @@
 #include "CutJoint_Parallel.hpp"
 
+#include <mpi.h>
+
+#include <memory>
+#include <stdexcept>
+
 #include <Teuchos_CommHelpers.hpp>
 #include <Tpetra_Core.hpp>
 
@@ -40,10 +45,37 @@ int ParallelSession::max(int value) const
   return out;
 }
 
-dynamics::HybridDynamics::ProcessSum ParallelSession::summer() const
+dynamics::HybridDynamics::ProcessExchange ParallelSession::exchanger() const
 {
   if (size() == 1) return {};
-  return [this](std::vector<double>& x) { sum(x); };
+  return worldExchange();
+}
+
+dynamics::HybridDynamics::ProcessExchange worldExchange()
+{
+  struct Layout {
+    std::vector<int> counts, displs;
+    int total = 0;
+  };
+  auto layout = std::make_shared<Layout>();
+  return [layout](const std::vector<double>& mine, std::vector<double>& all) {
+    Layout& l = *layout;
+    int size = 0, rank = 0;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    const int n = static_cast<int>(mine.size());
+    if (l.counts.empty()) {
+      l.counts.resize(size);
+      l.displs.assign(size, 0);
+      MPI_Allgather(&n, 1, MPI_INT, l.counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+      for (int r = 1; r < size; ++r) l.displs[r] = l.displs[r - 1] + l.counts[r - 1];
+      l.total = l.displs[size - 1] + l.counts[size - 1];
+    }
+    if (n != l.counts[rank]) throw std::logic_error("worldExchange: a packet changed its size");
+    all.resize(l.total);
+    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), l.counts.data(), l.displs.data(), MPI_DOUBLE,
+                   MPI_COMM_WORLD);
+  };
 }
 
 Distribution distribute(const model::CutSet& cuts, int ranks, int rank)

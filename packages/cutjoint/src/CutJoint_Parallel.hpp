@@ -23,12 +23,18 @@ public:
   std::string broadcast(const std::string& s) const;
   /// The largest value over all ranks (e.g. an error flag).
   int max(int value) const;
-  dynamics::HybridDynamics::ProcessSum summer() const;
+  /// HybridDynamics' exchange of packets over all ranks (none on one rank).
+  dynamics::HybridDynamics::ProcessExchange exchanger() const;
 
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// An MPI_Allgatherv over MPI_COMM_WORLD of one packet per rank (MPI must be
+/// running). The packet sizes are gathered on the first call and kept: each
+/// rank's packet must keep its size from call to call.
+dynamics::HybridDynamics::ProcessExchange worldExchange();
 
 /// Which rank sweeps which subchain: contiguous runs of subchains with
 /// balanced body counts; a cut's rows belong to its distal subchain's rank.

@@ -6,6 +6,7 @@
 #include <Teuchos_ParameterList.hpp>
 #include <Tpetra_Core.hpp>
 
+#include "CutJoint_Parallel.hpp"
 #include "CutJoint_Solver.hpp"
 #include "Dynamics_Integrator.hpp"
 #include "Dynamics_Recursive.hpp"
@@ -20,7 +21,7 @@ namespace {
 struct Distributed {
   std::vector<int> owned;     // subchains of this rank
   std::vector<int> cutOwner;  // rank of each cut
-  dynamics::HybridDynamics::ProcessSum sum;
+  dynamics::HybridDynamics::ProcessExchange exchange;
 };
 
 Distributed distribute(const CutSet& cuts)
@@ -35,10 +36,7 @@ Distributed distribute(const CutSet& cuts)
     if (ownerOf[s] == rank) d.owned.push_back(s);
   }
   for (const auto& c : cuts.cuts()) d.cutOwner.push_back(ownerOf[c.distal]);
-  d.sum = [comm](std::vector<double>& x) {
-    std::vector<double> in = x;
-    Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, static_cast<int>(x.size()), in.data(), x.data());
-  };
+  if (P > 1) d.exchange = cutjoint::worldExchange();
   return d;
 }
 
@@ -78,7 +76,7 @@ TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
         if (!sc.direct.empty()) ls.set("Direct Solver", sc.direct);
         if (sc.preconditioner == "RELAXATION") pc.set("relaxation: type", std::string("Jacobi"));
         cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.sum);
+        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
         hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
         // Gamma's condition number scales the error in F_c, and qdd's with it
         EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8)
@@ -112,7 +110,7 @@ TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
     pc.set("Type", std::string("RELAXATION"));
     pc.set("relaxation: type", std::string("Jacobi"));
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.sum);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
     dynamics::IntegratorOptions io;
     io.method = dynamics::IntegratorOptions::Method::RungeKutta4;
     io.timeStep = 1e-3;
@@ -145,7 +143,7 @@ TEST(TrilinosCutSolver, UnknownSolverOrPreconditionerIsNamed)
     ls.set("Solver Type", solverName);
     pc.set("Type", precName);
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.sum);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
     try {
       hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
       ADD_FAILURE() << "no error for " << expected;

@@ -32,9 +32,9 @@ struct HybridDynamics::Handles {
 };
 
 HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                               std::optional<std::vector<int>> owned, ProcessSum sum)
+                               std::optional<std::vector<int>> owned, ProcessExchange exchange)
     : model_(m), cuts_(cuts), solver_(solver), owned_(owned ? std::move(*owned) : std::vector<int>{}),
-      sum_(std::move(sum)),
+      exchange_(std::move(exchange)),
       kin_(m.nbody()),
       loads_(m.nbody(), m.nv()), cutKin_(cuts.cuts().size()), lambda_(cuts.rowCount(), 0.0),
       drive_(m.nv(), 0.0)
@@ -77,8 +77,20 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     kin_.com[k].setZero();
     kin_.V[k].setZero();
   }
-  gather_.assign(2 * m.nv() + cuts_.rowCount(), 0.0);
+  rowCuts_.assign(ns, {});
+  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) rowCuts_[cuts_.cuts()[c].distal].push_back(static_cast<int>(c));
+  shares_.resize(cuts_.cuts().size());
+  for (int k = 0; k < m.nbody(); ++k) hasPrescribed_ = hasPrescribed_ || m.isPrescribed(k);
   for (int s = 0; s < ns; ++s) data_.emplace_back(m, cuts_.subchains()[s]);
+  speedOf_.assign(ns, {});
+  contiguous_.assign(ns, 1);
+  for (int s = 0; s < ns; ++s) {
+    const SubchainData& d = data_[s];
+    for (int j = d.floatingBase ? 1 : 0; j < d.nbody; ++j)
+      for (int i = 0; i < d.vNum[j]; ++i) speedOf_[s].push_back(m.vAdr(d.body[j]) + i);
+    for (std::size_t i = 1; i < speedOf_[s].size(); ++i)
+      contiguous_[s] = contiguous_[s] && speedOf_[s][i] == speedOf_[s][i - 1] + 1;
+  }
   handles_.resize(ns);
   for (int s = 0; s < ns; ++s) {
     const model::Subchain& sc = cuts_.subchains()[s];
@@ -328,6 +340,70 @@ void HybridDynamics::backSubstitute(double t, int s)
   solveBaseToTip(model_, t, d);
 }
 
+void HybridDynamics::formCutJointShares()
+{
+  // a cut joint's qdd from A_child - kappa = S^T A_parent + P qdd: the least
+  // squares solution is linear in the two sides, so the process of the
+  // distal subchain sends the child's part and that of the proximal one the
+  // parent's (each has the cut's geometry), and the receivers add them
+  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    const CutKinematics& ck = cutKin_[c];
+    if (cut.isLoop() || ck.nu == 0) continue;  // a loop joint has no coordinates of its own
+    const bool child = isOwned_[cut.distal], parent = cut.proximal >= 0 && isOwned_[cut.proximal];
+    if (!child && !parent) continue;
+    const Mat6x P = ck.P.leftCols(ck.nu);
+    const auto ls = (P.transpose() * P).ldlt();
+    if (child) shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (data_[cut.distal].Abar[0] - ck.kappa));
+    if (parent) {
+      const SubchainData& dp = data_[cut.proximal];
+      int jp = 0;
+      while (dp.body[jp] != cut.parentBody) ++jp;
+      shares_[c].parent.head(ck.nu) = ls.solve(P.transpose() * -ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]));
+    }
+  }
+}
+
+void HybridDynamics::transferSection(int s, bool pack, const double*& cursor, double* qdd)
+{
+  auto io = [&](const double* src, double* dst, int n, bool add) {
+    if (pack) {
+      packet_.insert(packet_.end(), src, src + n);
+      return;
+    }
+    for (int i = 0; i < n; ++i) dst[i] = add ? dst[i] + cursor[i] : cursor[i];
+    cursor += n;
+  };
+  // the subchain's own speeds: one block in the packet, scattered to the model's speeds
+  const SubchainData& d = data_[s];
+  const std::vector<int>& speeds = speedOf_[s];
+  const int n = static_cast<int>(speeds.size()), first = d.nv - n;
+  auto block = [&](const std::vector<double>& local, double* model) {
+    if (pack) {
+      packet_.insert(packet_.end(), local.begin() + first, local.end());
+      return;
+    }
+    if (contiguous_[s] && n > 0)
+      std::copy(cursor, cursor + n, model + speeds[0]);
+    else
+      for (int i = 0; i < n; ++i) model[speeds[i]] = cursor[i];
+    cursor += n;
+  };
+  block(d.eta, qdd);
+  if (hasPrescribed_) block(d.drive, drive_.data());
+  for (int c : rowCuts_[s]) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    io(lambda_.data() + cut.rowAdr, lambda_.data() + cut.rowAdr, cut.rows, false);
+    if (!cut.isLoop() && model_.vNum(cut.joint) > 0)
+      io(shares_[c].child.data(), qdd + model_.vAdr(cut.joint), model_.vNum(cut.joint), true);
+  }
+  for (int c : cuts_.subchains()[s].distalCuts) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    if (!cut.isLoop() && cut.proximal >= 0 && model_.vNum(cut.joint) > 0)
+      io(shares_[c].parent.data(), qdd + model_.vAdr(cut.joint), model_.vNum(cut.joint), true);
+  }
+}
+
 void HybridDynamics::setPhaseTiming(bool on)
 {
   timePhases_ = on;
@@ -386,55 +462,26 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   phaseEnds(phaseTimes_.backSubstitutionNs);
 
   // qdd of every original joint: the subchains' own speeds, then the cut
-  // joints' from the accelerations on either side (eq. 31); what other
-  // processes computed arrives through the process sum
-  std::fill(gather_.begin(), gather_.end(), 0.0);
-  const int nv = model_.nv();
-  for (int s : owned_) {
-    const SubchainData& d = data_[s];
-    for (int j = 0; j < d.nbody; ++j) {
-      const int k = d.body[j];
-      if (j == 0 && d.floatingBase) continue;
-      for (int i = 0; i < d.vNum[j]; ++i) {
-        gather_[model_.vAdr(k) + i] = d.eta[d.vAdr[j] + i];
-        gather_[nv + model_.vAdr(k) + i] = d.drive[d.vAdr[j] + i];
-      }
-    }
+  // joints' from the accelerations on either side (eq. 31); what the other
+  // processes computed arrives in their packets
+  formCutJointShares();
+  packet_.clear();
+  packet_.push_back(static_cast<double>(owned_.size()));
+  for (int s : owned_) packet_.push_back(s);
+  const double* unused = nullptr;
+  for (int s : owned_) transferSection(s, true, unused, qdd);
+  const std::vector<double>* all = &packet_;
+  if (exchange_) {
+    exchange_(packet_, packets_);
+    all = &packets_;
   }
-  // a cut joint's qdd from A_child - kappa = S^T A_parent + P qdd: the least
-  // squares solution is linear in the two sides, so the process of the
-  // distal subchain adds the child's part and that of the proximal one
-  // subtracts the parent's (each has the cut's geometry), and the process
-  // sum adds them up
-  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
-    const model::CutJoint& cut = cuts_.cuts()[c];
-    const CutKinematics& ck = cutKin_[c];
-    if (cut.isLoop() || ck.nu == 0) continue;  // a loop joint has no coordinates of its own
-    const bool child = isOwned_[cut.distal], parent = cut.parentBody >= 0 && isOwned_[cut.proximal];
-    if (!child && !parent) continue;
-    Vec6 rel = Vec6::Zero();
-    if (child) rel = data_[cut.distal].Abar[0] - ck.kappa;
-    if (parent) {
-      const SubchainData& dp = data_[cut.proximal];
-      int jp = 0;
-      while (dp.body[jp] != cut.parentBody) ++jp;
-      rel -= ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]);
-    }
-    const Mat6x P = ck.P.leftCols(ck.nu);
-    const Eigen::VectorXd qc = (P.transpose() * P).ldlt().solve(P.transpose() * rel);
-    for (int i = 0; i < ck.nu; ++i) gather_[model_.vAdr(cut.joint) + i] += qc[i];
+  std::fill(qdd, qdd + model_.nv(), 0.0);
+  for (const double* cursor = all->data(); cursor < all->data() + all->size();) {
+    const int n = static_cast<int>(*cursor++);
+    const double* ids = cursor;
+    cursor += n;
+    for (int i = 0; i < n; ++i) transferSection(static_cast<int>(ids[i]), false, cursor, qdd);
   }
-  // F_c rows of the cuts whose rows this process's distal subchains hold
-  double* loads = gather_.data() + 2 * nv;
-  for (const model::CutJoint& cut : cuts_.cuts())
-    if (isOwned_[cut.distal])
-      std::copy(lambda_.begin() + cut.rowAdr, lambda_.begin() + cut.rowAdr + cut.rows, loads + cut.rowAdr);
-  if (sum_) {
-    sum_(gather_);
-    std::copy(loads, loads + cuts_.rowCount(), lambda_.begin());
-  }
-  std::copy(gather_.begin(), gather_.begin() + nv, qdd);
-  std::copy(gather_.begin() + nv, gather_.begin() + 2 * nv, drive_.begin());
   phaseEnds(phaseTimes_.gatherNs);
   if (timePhases_) ++phaseTimes_.calls;
 }

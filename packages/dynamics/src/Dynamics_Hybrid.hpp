@@ -52,9 +52,9 @@ struct HybridPhaseTimes {
 
 class HybridDynamics : public DynamicsEvaluator {
 public:
-  /// Sums a vector over all processes in place (MPI_Allreduce); serial runs
-  /// leave it empty.
-  using ProcessSum = std::function<void(std::vector<double>&)>;
+  /// Gathers every process's packet: `mine` in, all packets out, concatenated
+  /// in process order (MPI_Allgatherv); serial runs leave it empty.
+  using ProcessExchange = std::function<void(const std::vector<double>& mine, std::vector<double>& all)>;
 
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains). A
@@ -62,9 +62,10 @@ public:
   ///   those proximal to them (their bases' motion comes from there), the
   ///   bases of the subchains distal to them, and the subchains of loop
   ///   joints and point-to-point elements touching them. qdd and the driving
-  ///   forces come back complete on every process through `sum`.
+  ///   forces come back complete on every process through `exchange`: each
+  ///   sends what it computed (see packOwned()), half the bytes of a sum.
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                 std::optional<std::vector<int>> owned = std::nullopt, ProcessSum sum = {});
+                 std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {});
   ~HybridDynamics() override;
 
   void accelerations(double t, const double* q, const double* v, double* qdd) override;
@@ -100,12 +101,17 @@ private:
   void formHandles(double t, int s);
   void contribute(int s);
   void backSubstitute(double t, int s);
+  void formCutJointShares();
+  /// One owned subchain's section of a packet, appended to packet_ (pack) or
+  /// read from `cursor` into qdd, the driving forces and F_c (unpack): both
+  /// follow this one layout.
+  void transferSection(int s, bool pack, const double*& cursor, double* qdd);
 
   const Model& model_;
   CutSet cuts_;
   CutSystemSolver& solver_;
   std::vector<int> owned_;
-  ProcessSum sum_;
+  ProcessExchange exchange_;
   std::vector<bool> isOwned_;
   mutable BodyKinematics kin_;
   AppliedLoads loads_;
@@ -122,7 +128,21 @@ private:
   std::vector<CutKinematics> cutKin_;   ///< per cut
   CutSystemValues values_;
   std::vector<double> lambda_, drive_;
-  std::vector<double> gather_;  ///< [qdd (nv); drive (nv); F_c], summed over the processes
+  /// This process's packet: [owned subchain count, their ids; per owned
+  /// subchain: qdd of its own speeds, their driving forces (with specified
+  /// motion only), F_c rows and the child's share of qdd of its base cut,
+  /// the parent's share of qdd of each of its distal cuts]; and all packets
+  std::vector<double> packet_, packets_;
+  /// per subchain: the model speed of each of its own speeds (a floating
+  /// base's 6 left out), and whether they are one contiguous run
+  std::vector<std::vector<int>> speedOf_;
+  std::vector<char> contiguous_;
+  std::vector<std::vector<int>> rowCuts_;  ///< per subchain: the cuts whose F_c rows its process sends (distal == s)
+  struct CutShares {
+    Eigen::Matrix<double, 6, 1> child, parent;  ///< each side's part of the cut joint's qdd (eq. 31)
+  };
+  std::vector<CutShares> shares_;  ///< per cut
+  bool hasPrescribed_ = false;
   BaumgarteGains baumgarte_;
   double lastTime_ = 0.0;
   bool solvedOnce_ = false;
