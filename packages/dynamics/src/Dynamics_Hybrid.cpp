@@ -80,7 +80,10 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   rowCuts_.assign(ns, {});
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) rowCuts_[cuts_.cuts()[c].distal].push_back(static_cast<int>(c));
   shares_.resize(cuts_.cuts().size());
-  for (int k = 0; k < m.nbody(); ++k) hasPrescribed_ = hasPrescribed_ || m.isPrescribed(k);
+  for (int k = 0; k < m.nbody(); ++k) {
+    hasPrescribed_ = hasPrescribed_ || m.isPrescribed(k);
+    if (!m.jointLoads()[k].table.empty()) tabulated_.push_back(k);
+  }
   for (int s = 0; s < ns; ++s) data_.emplace_back(m, cuts_.subchains()[s]);
   speedOf_.assign(ns, {});
   contiguous_.assign(ns, 1);
@@ -451,8 +454,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   if (!cuts_.cuts().empty()) {
     // a tabulated joint force with a kink since the last solve breaks the warm start
     bool jump = false;
-    for (const model::JointLoad& l : model_.jointLoads())
-      jump = jump || (solvedOnce_ && l.table.crossesBreakpoint(lastTime_, t));
+    for (int k : tabulated_) jump = jump || (solvedOnce_ && model_.jointLoads()[k].table.crossesBreakpoint(lastTime_, t));
     solver_.solve(cuts_, values_, t, jump, lambda_);
     lastTime_ = t;
     solvedOnce_ = true;

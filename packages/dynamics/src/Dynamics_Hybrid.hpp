@@ -143,6 +143,7 @@ private:
   };
   std::vector<CutShares> shares_;  ///< per cut
   bool hasPrescribed_ = false;
+  std::vector<int> tabulated_;  ///< joints with time-tabulated forces (their kinks reset the warm start)
   BaumgarteGains baumgarte_;
   double lastTime_ = 0.0;
   bool solvedOnce_ = false;
