@@ -12,6 +12,10 @@
 namespace catena::dynamics {
 
 using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+/// A 6-vector padded to 8 and a 6x6 matrix with its columns so padded: one
+/// AVX-512 register (two AVX ones) per column, for the handle pass
+using Vec8 = Eigen::Matrix<double, 8, 1>;
+using Mat86 = Eigen::Matrix<double, 8, 6>;
 
 /// What one subchain forms at its handles.
 struct HybridDynamics::Handles {
@@ -24,10 +28,10 @@ struct HybridDynamics::Handles {
   };
   std::vector<Touch> touch;                ///< the cuts whose loads act on this subchain
   std::vector<std::vector<int>> through;   ///< per local body: handles whose base path passes it
-  std::vector<Vec6> V;       ///< V^h_k = P_k^T W^h_k as one 6-vector per speed, [h * nv + speed]
+  std::vector<Vec8> V;       ///< V^h_k = P_k^T W^h_k as one (padded) 6-vector per speed, [h * nv + speed]
   std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
   std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
-  std::vector<Vec6> f;       ///< handle loads of the solved F_c                           (nh)
+  std::vector<Vec8> f;       ///< handle loads of the solved F_c, padded                   (nh)
   int nh() const { return static_cast<int>(body.size()); }
 };
 
@@ -119,10 +123,10 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     h.through.assign(d.nbody, {});
     for (int i = 0; i < h.nh(); ++i)
       for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
-    h.V.assign(h.nh() * d.nv, Vec6::Zero());
+    h.V.assign(h.nh() * d.nv, Vec8::Zero());
     h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
     h.A0.assign(h.nh(), Vec6::Zero());
-    h.f.assign(h.nh(), Vec6::Zero());
+    h.f.assign(h.nh(), Vec8::Zero());
   }
 }
 
@@ -212,35 +216,34 @@ void HybridDynamics::formHandles(double t, int s)
   // compliance block and A0; W^h is carried as its transpose Y, so that
   // V = Y P, the update of eq. (22) and the shift are all column operations
   for (int i = 0; i < nh; ++i) {
-    Mat6 Y = Mat6::Identity();  // (W^h_k)^T
-    Mat6& L = h.Lambda[i * nh + i];
-    Vec6& A0 = h.A0[i];
-    A0 = d.At[h.body[i]];
+    Mat86 Y = Mat86::Identity();  // (W^h_k)^T, rows 6-7 zero
+    Mat86 L = Mat86::Zero();
+    Vec8 A0 = Vec8::Zero();
+    A0.head<6>() = d.At[h.body[i]];
     for (int j = h.body[i]; j >= 0; j = d.parent[j]) {
       const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
-      Vec6* V = h.V.data() + i * d.nv + a;
+      Vec8* V = h.V.data() + i * d.nv + a;
       for (int r = 0; r < nu; ++r) V[r].noalias() = Y * d.P[a + r];
-      const bool prescribed = model_.isPrescribed(k);
       const double* Dinv = d.Dinv.data() + d.dAdr[j];
       if (nu == 0) {
-      } else if (prescribed) {
+      } else if (model_.isPrescribed(k)) {
         for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
       } else if (nu == 1) {
         // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
-        const Vec6 VD = Dinv[0] * V[0];
-        L.noalias() += VD * V[0].transpose();
+        const Vec8 VD = Dinv[0] * V[0];
+        L.noalias() += VD * V[0].head<6>().transpose();
         A0 += VD * d.u[a];
         if (d.parent[j] < 0) break;
         // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
         Y.noalias() -= VD * d.U[a].transpose();
       } else {
-        Vec6 VD[6];
+        Vec8 VD[6];
         for (int r = 0; r < nu; ++r) {
           VD[r].setZero();
           for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
           A0 += VD[r] * d.u[a + r];
+          L.noalias() += VD[r] * V[r].head<6>().transpose();
         }
-        for (int r = 0; r < nu; ++r) L.noalias() += VD[r] * V[r].transpose();
         if (d.parent[j] < 0) break;
         for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
       }
@@ -253,6 +256,8 @@ void HybridDynamics::formHandles(double t, int s)
       Y.col(1) += z * Y.col(3) - x * Y.col(5);
       Y.col(2) += x * Y.col(4) - y * Y.col(3);
     }
+    h.Lambda[i * nh + i] = L.topRows<6>();
+    h.A0[i] = A0.head<6>();
   }
   // the coupling blocks of handles whose base paths meet
   if (nh > 1) {
@@ -263,19 +268,19 @@ void HybridDynamics::formHandles(double t, int s)
       const double* Dinv = d.Dinv.data() + d.dAdr[j];
       for (std::size_t x = 0; x < hs.size(); ++x) {
         const int i = hs[x];
-        const Vec6* Vi = h.V.data() + i * d.nv + a;
-        Vec6 VD[6];
+        const Vec8* Vi = h.V.data() + i * d.nv + a;
+        Vec8 VD[6];
         for (int r = 0; r < nu; ++r) {
           VD[r].setZero();
           for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv[r2 + r * nu];
         }
         for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
           const int i2 = hs[x2];
-          const Vec6* V2 = h.V.data() + i2 * d.nv + a;
+          const Vec8* V2 = h.V.data() + i2 * d.nv + a;
           Mat6& L = h.Lambda[std::min(i, i2) * nh + std::max(i, i2)];
           for (int r = 0; r < nu; ++r) {
-            if (i < i2) L.noalias() += VD[r] * V2[r].transpose();
-            else L.noalias() += V2[r] * VD[r].transpose();
+            if (i < i2) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
+            else L.noalias() += V2[r].head<6>() * VD[r].head<6>().transpose();
           }
         }
       }
@@ -331,10 +336,10 @@ void HybridDynamics::backSubstitute(double t, int s)
 {
   SubchainData& d = data_[s];
   Handles& h = handles_[s];
-  for (Vec6& f : h.f) f.setZero();
+  for (Vec8& f : h.f) f.setZero();
   for (const Handles::Touch& tc : h.touch) {
     const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
-    h.f[tc.handle] += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
+    h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
   }
   // zeta: the cut loads carried into each joint's equation (eqs. 27-30)
   for (int j = 0; j < d.nbody; ++j)
