@@ -1,7 +1,7 @@
 // The hybrid method on the paper's Fig. 4 chain.
 //
 //   catena-bench-hybrid cuts  [--bodies N] [--out FILE]   cost per evaluation vs number of cuts (one rank)
-//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--out FILE]
+//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--out FILE]
 //                         one evaluation with P subchains on P ranks vs the uncut chain on one rank
 //
 // (Iterations per solve vs hold order and preconditioner: catena-bench-paper iterations.)
@@ -54,7 +54,7 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
 }
 
 // P balanced subchains on P ranks vs the uncut chain on one rank
-void ranks(int n, const std::string& out, const cutjoint::ParallelSession& session)
+void ranks(int n, double handleCost, const std::string& out, const cutjoint::ParallelSession& session)
 {
   const decks::Deck d = bench::fig4Chain(n);
   std::vector<double> qdd(d.model.nv());
@@ -63,7 +63,7 @@ void ranks(int n, const std::string& out, const cutjoint::ParallelSession& sessi
     dynamics::RecursiveDynamics rec(d.model);
     uncut = bench::timeCall([&] { rec.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }).medianNs;
   }
-  const model::CutSet cs = model::CutSet::balanced(d.model, session.size());
+  const model::CutSet cs = model::CutSet::balanced(d.model, session.size(), handleCost);
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
@@ -89,11 +89,13 @@ void ranks(int n, const std::string& out, const cutjoint::ParallelSession& sessi
     for (int r = 0; r < np; ++r)
       std::printf("  rank %d [ns]: kinematics %.0f, sweep %.0f, solve %.0f, back-substitution %.0f, gather %.0f\n", r,
                   phases[5 * r], phases[5 * r + 1], phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
-    FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,ns_uncut_1rank,ns_hybrid,speedup");
-    std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts) %.0f ns, speedup %.2f\n", n, uncut,
-                session.size(), cs.cuts().size(), t.medianNs, uncut / t.medianNs);
-    std::fprintf(csv, "%d,%d,%zu,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(), uncut, t.medianNs,
-                 uncut / t.medianNs);
+    FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,handle_cost,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
+    const std::size_t tip = cs.subchains().back().bodies.size();
+    std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts, handle cost %.2f, %zu bodies in the tip "
+                "subchain) %.0f ns, speedup %.2f\n",
+                n, uncut, session.size(), cs.cuts().size(), handleCost, tip, t.medianNs, uncut / t.medianNs);
+    std::fprintf(csv, "%d,%d,%zu,%.2f,%zu,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(), handleCost, tip, uncut,
+                 t.medianNs, uncut / t.medianNs);
     std::fclose(csv);
   }
 }
@@ -109,13 +111,15 @@ int main(int argc, char** argv)
   }
   const std::string mode = argv[1];
   int n = 1024;
+  double handleCost = 0.2;
   std::string out = "bench/results/hybrid-" + mode + ".csv";
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bodies")) n = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--handle-cost")) handleCost = std::atof(argv[i + 1]);
   }
   if (mode == "cuts") cuts(n, out, session);
-  else if (mode == "ranks") ranks(n, out, session);
+  else if (mode == "ranks") ranks(n, handleCost, out, session);
   else {
     std::fprintf(stderr, "unknown mode '%s'\n", mode.c_str());
     return 2;

@@ -222,7 +222,7 @@ const ParameterList& validCutJoints()
     c.set("Method", std::string("None"), "None (sequential O(n)), All (full descriptor), List, or Balanced");
     c.set("Joints", Teuchos::Array<std::string>{}, "List: the names of the joints to cut");
     c.set("Subchains", 0, "Balanced: number of subchains, 0 = one per MPI rank");
-    c.set("Handle Cost", 0.4, "Balanced: extra work per body of a subchain with distal cuts");
+    c.set("Handle Cost", 0.2, "Balanced: extra work per body of a subchain with distal cuts");
     c.set("Ordering", std::string("Reverse Cuthill-McKee"), "cut joint numbering: Reverse Cuthill-McKee or Natural");
     return c;
   }();

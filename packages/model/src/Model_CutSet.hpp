@@ -48,7 +48,7 @@ public:
   /// tip-to-base sweep of subtree work. A subchain with distal cuts pays
   /// `handleCost` extra per body for its handle coefficients (bench/README.md),
   /// so it is given fewer bodies.
-  static CutSet balanced(const Model& m, int subchains, double handleCost = 0.4);
+  static CutSet balanced(const Model& m, int subchains, double handleCost = 0.2);
 
   const std::vector<Subchain>& subchains() const { return subchains_; }
   const std::vector<CutJoint>& cuts() const { return cuts_; }
