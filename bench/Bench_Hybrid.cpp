@@ -1,8 +1,9 @@
 // The hybrid method on the paper's Fig. 4 chain.
 //
 //   catena-bench-hybrid cuts  [--bodies N] [--out FILE]   cost per evaluation vs number of cuts (one rank)
-//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--out FILE]
-//                         one evaluation with P subchains on P ranks vs the uncut chain on one rank
+//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--out FILE] [--phases-out FILE]
+//                         one evaluation with P subchains on P ranks vs the uncut chain on one rank,
+//                         and where each rank's time goes (PHASES FILE)
 //
 // (Iterations per solve vs hold order and preconditioner: catena-bench-paper iterations.)
 // Each mode appends CSV rows to FILE (default bench/results/hybrid-<mode>.csv).
@@ -54,7 +55,8 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
 }
 
 // P balanced subchains on P ranks vs the uncut chain on one rank
-void ranks(int n, double handleCost, const std::string& out, const cutjoint::ParallelSession& session)
+void ranks(int n, double handleCost, const std::string& out, const std::string& phasesOut,
+           const cutjoint::ParallelSession& session)
 {
   const decks::Deck d = bench::fig4Chain(n);
   std::vector<double> qdd(d.model.nv());
@@ -86,9 +88,16 @@ void ranks(int n, double handleCost, const std::string& out, const cutjoint::Par
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
-    for (int r = 0; r < np; ++r)
+    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,rank,bodies_on_rank,kinematics_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
+    for (int r = 0; r < np; ++r) {
       std::printf("  rank %d [ns]: kinematics %.0f, sweep %.0f, solve %.0f, back-substitution %.0f, gather %.0f\n", r,
                   phases[5 * r], phases[5 * r + 1], phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
+      std::size_t mine = 0;
+      for (int s : cutjoint::distribute(cs, np, r).owned) mine += cs.subchains()[s].bodies.size();
+      std::fprintf(ph, "%d,%d,%d,%zu,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, r, mine, phases[5 * r], phases[5 * r + 1],
+                   phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
+    }
+    std::fclose(ph);
     FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,handle_cost,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
     const std::size_t tip = cs.subchains().back().bodies.size();
     std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts, handle cost %.2f, %zu bodies in the tip "
@@ -112,14 +121,15 @@ int main(int argc, char** argv)
   const std::string mode = argv[1];
   int n = 1024;
   double handleCost = 0.2;
-  std::string out = "bench/results/hybrid-" + mode + ".csv";
+  std::string out = "bench/results/hybrid-" + mode + ".csv", phasesOut = "bench/results/hybrid-ranks-phases.csv";
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bodies")) n = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
     else if (!std::strcmp(argv[i], "--handle-cost")) handleCost = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--phases-out")) phasesOut = argv[i + 1];
   }
   if (mode == "cuts") cuts(n, out, session);
-  else if (mode == "ranks") ranks(n, handleCost, out, session);
+  else if (mode == "ranks") ranks(n, handleCost, out, phasesOut, session);
   else {
     std::fprintf(stderr, "unknown mode '%s'\n", mode.c_str());
     return 2;

@@ -20,10 +20,11 @@ rm -f "$out/hybrid-cuts.csv"
 "$bin/catena-bench-hybrid" cuts --bodies 1024 --out "$out/hybrid-cuts.csv"
 
 echo "== one cut on 2 ranks vs the uncut chain on 1 rank (3 repetitions: MPI timings on 2 shared cores scatter)"
-rm -f "$out/hybrid-ranks.csv"
+rm -f "$out/hybrid-ranks.csv" "$out/hybrid-ranks-phases.csv"
 for rep in 1 2 3; do
   for n in 1024 4096; do
-    "${mpirun[@]}" -np 2 "$bin/catena-bench-hybrid" ranks --bodies "$n" --out "$out/hybrid-ranks.csv"
+    "${mpirun[@]}" -np 2 "$bin/catena-bench-hybrid" ranks --bodies "$n" --out "$out/hybrid-ranks.csv" \
+      --phases-out "$out/hybrid-ranks-phases.csv"
   done
 done
 
