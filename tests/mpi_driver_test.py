@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The catena driver under mpirun: every hybrid deck at 1, 2 and 3 ranks.
+"""The catena driver under mpirun: every hybrid deck at 1, 2, 3 and 4 ranks.
 
 usage: mpi_driver_test.py CATENA SOURCE_DIR MPIEXEC
 
@@ -42,16 +42,16 @@ for d in hybrid_decks:
     ref = subprocess.run([CATENA, "accel", deck, "--method", "recursive"], capture_output=True, text=True)
     want = values(ref.stdout)
     scale = max(1.0, np.abs(want).max())
-    for np_ in (1, 2, 3):
+    for np_ in (1, 2, 3, 4):
         r = mpirun(np_, "accel", deck)
         got = values(r.stdout) if r.returncode == 0 else np.array([])
         check(f"accel {d} on {np_} ranks == uncut recursion", got.shape == want.shape and
               np.abs(got - want).max() / scale < 1e-9, r.stderr[-300:])
 
-# a run on 2 and 3 ranks writes what 1 rank writes
+# a run on 2, 3 and 4 ranks writes what 1 rank writes
 deck = os.path.join(DECKS, "spatial-chain-32-hybrid.xml")
 runs = {}
-for np_ in (1, 2, 3):
+for np_ in (1, 2, 3, 4):
     out = os.path.join(TMP, f"hybrid-np{np_}.h5")
     r = mpirun(np_, "run", deck, "--output", out, "--quiet")
     check(f"run on {np_} ranks", r.returncode == 0, r.stderr[-400:])
@@ -59,7 +59,7 @@ for np_ in (1, 2, 3):
         with h5py.File(out, "r") as f:
             runs[np_] = {k: f[k][:] for k in ("time", "q", "v", "cuts/loads")}
             check(f"run on {np_} ranks: complete", f.attrs["status"] in ("complete", b"complete"))
-for np_ in (2, 3):
+for np_ in (2, 3, 4):
     if 1 in runs and np_ in runs:
         a, b = runs[1], runs[np_]
         same = all(a[k].shape == b[k].shape for k in a)

@@ -20,7 +20,7 @@ if(CATENA_BUILD_TESTS)
     ${Tpetra_LIBRARIES} GTest::gtest)
   target_include_directories(cutjoint_test SYSTEM PRIVATE ${Tpetra_INCLUDE_DIRS} ${Tpetra_TPL_INCLUDE_DIRS})
   gtest_discover_tests(cutjoint_test PROPERTIES LABELS unit)
-  foreach(np 2 3)
+  foreach(np 2 3 4)
     add_test(NAME cutjoint_test_np${np}
       COMMAND ${CATENA_MPIEXEC} -np ${np} $<TARGET_FILE:cutjoint_test>)
     set_tests_properties(cutjoint_test_np${np} PROPERTIES LABELS mpi PROCESSORS ${np} TIMEOUT 300)

@@ -46,7 +46,7 @@ struct HybridPhaseTimes {
   double sweepNs = 0.0;             ///< owned subchains: triangularization, handles, Gamma/Psi blocks
   double solveNs = 0.0;             ///< Gamma F_c = Psi (eq. 35)
   double backSubstitutionNs = 0.0;  ///< owned subchains: qdd with the cut loads (eqs. 23-30)
-  double gatherNs = 0.0;            ///< the cut joints' qdd (eq. 31) and the process sum
+  double gatherNs = 0.0;            ///< the cut joints' qdd shares (eq. 31) and the exchange of every process's results
   long long calls = 0;
 };
 
