@@ -114,6 +114,29 @@ model::ModelBuilder randomTreeBuilder(const RandomTreeOptions& o)
 
 model::Model randomTree(const RandomTreeOptions& o) { return randomTreeBuilder(o).build(); }
 
+model::Model withSpecifiedMotion(const model::Model& plain, int count, std::vector<int>& specified)
+{
+  // rebuilt through the builder: the joint frames already carry the axis alignment
+  model::ModelBuilder b;
+  for (int k = 0; k < plain.nbody(); ++k) b.addBody(plain.body(k));
+  for (int k = 0; k < plain.nbody(); ++k) b.addJoint(plain.joint(k));
+  b.setGravity(plain.gravity());
+  specified.clear();
+  for (int k = 1; k < plain.nbody() && static_cast<int>(specified.size()) < count; ++k)
+    if (model::hasScalarCoordinates(plain.joint(k).type)) specified.push_back(k);
+  for (int k : specified) {
+    model::PrescribedMotion pm;
+    pm.coordinate.resize(plain.qNum(k));
+    for (auto& f : pm.coordinate) {
+      f.polynomial = {0.1, 0.2, -0.3};
+      f.amplitude = 0.2;
+      f.frequency = 0.5;
+    }
+    b.setPrescribedMotion(k, pm);
+  }
+  return b.build();
+}
+
 std::vector<model::Pose> bodyFramesInWorld(const model::Model& m, const std::vector<double>& q)
 {
   // plain forward kinematics of the computational frames, then each body frame

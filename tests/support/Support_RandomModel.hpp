@@ -33,6 +33,11 @@ model::ModelBuilder randomTreeBuilder(const RandomTreeOptions& options);
 model::Model randomClosedLoops(const RandomTreeOptions& options, const std::vector<model::JointType>& loopTypes,
                                unsigned seed, std::vector<double>& q);
 
+/// `plain` with specified motion (a polynomial plus a sine per coordinate) on
+/// its first `count` joints with scalar coordinates past the first body;
+/// their model indices in `specified`.
+model::Model withSpecifiedMotion(const model::Model& plain, int count, std::vector<int>& specified);
+
 /// World poses of the body frames (not the computational frames) at q.
 std::vector<model::Pose> bodyFramesInWorld(const model::Model& m, const std::vector<double>& q);
 

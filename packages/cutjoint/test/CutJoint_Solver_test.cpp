@@ -3,6 +3,8 @@
 // recursion to the solver tolerance.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <Teuchos_ParameterList.hpp>
 #include <Tpetra_Core.hpp>
 
@@ -84,6 +86,47 @@ TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
         // TFQMR stops on a quasi-residual bound, so its true residual sits a little above the tolerance
         EXPECT_LT(solver.stats().residual, 1e-9) << solver.description();
       }
+    }
+  }
+}
+
+// Specified motion and a cut at a root joint (its parent is ground) on every
+// rank count: qdd and the driving forces (which travel between the ranks only
+// when the model has specified joints) equal the uncut recursion's.
+TEST(TrilinosCutSolver, SpecifiedMotionAndGroundCutsOnEveryRank)
+{
+  test::RandomTreeOptions o;
+  o.nbody = 24;
+  o.seed = 5;
+  o.newRoot = 0.0;
+  o.types = {model::JointType::Revolute, model::JointType::Spherical, model::JointType::Prismatic};
+  std::vector<int> specified;
+  const Model m = test::withSpecifiedMotion(test::randomTree(o), 4, specified);
+  ASSERT_EQ(specified.size(), 4u);
+  std::vector<double> q, v;
+  test::randomState(m, 9, q, v);
+  dynamics::RecursiveDynamics rec(m);
+  std::vector<double> ref(m.nv()), qdd(m.nv());
+  rec.accelerations(0.3, q.data(), v.data(), ref.data());
+  std::vector<int> ground;  // the root joint and two more, none of them specified
+  for (int k = 0; k < m.nbody() && ground.size() < 3; ++k)
+    if ((k == 0 || k % 7 == 3) && !m.isPrescribed(k)) ground.push_back(k);
+  ASSERT_EQ(m.parent(ground[0]), -1);
+  for (const CutSet& cuts : {CutSet::balanced(m, 4), CutSet::joints(m, ground)}) {
+    const Distributed dist = distribute(cuts);
+    for (const char* type : {"Direct", "Pseudo Block CG"}) {
+      Teuchos::ParameterList ls, pc;
+      ls.set("Solver Type", std::string(type));
+      ls.set("Convergence Tolerance", 1e-13);
+      pc.set("Type", std::string("NONE"));
+      cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+      dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
+      hyb.accelerations(0.3, q.data(), v.data(), qdd.data());
+      EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8) << type << ", " << cuts.cuts().size() << " cuts";
+      EXPECT_LT(test::relativeDifference(hyb.drivingForces(), rec.drivingForces()), 1e-8) << type;
+      double drive = 0.0;
+      for (int k : specified) drive += std::abs(rec.drivingForces()[m.vAdr(k)]);
+      EXPECT_GT(drive, 0.0);
     }
   }
 }

@@ -143,29 +143,9 @@ TEST(RecursiveDynamics, SpecifiedMotionMatchesMassMatrix)
     o.seed = 100 + seed;
     o.types = {JointType::Revolute, JointType::Spherical, JointType::Prismatic, JointType::Universal};
     const Model plain = test::randomTree(o);
-    // rebuild it through the builder with specified motion on two joints
-    model::ModelBuilder b;
-    for (int k = 0; k < plain.nbody(); ++k) b.addBody(plain.body(k));
-    for (int k = 0; k < plain.nbody(); ++k) {
-      model::Joint j = plain.joint(k);
-      b.addJoint(j);  // the frames already carry the axis alignment
-    }
-    b.setGravity(plain.gravity());
     std::vector<int> specified;  // two joints with scalar coordinates, past the root
-    for (int k = 1; k < plain.nbody() && specified.size() < 2; ++k)
-      if (model::hasScalarCoordinates(plain.joint(k).type)) specified.push_back(k);
+    const Model m = test::withSpecifiedMotion(plain, 2, specified);
     ASSERT_EQ(specified.size(), 2u);
-    for (int k : specified) {
-      model::PrescribedMotion pm;
-      pm.coordinate.resize(plain.qNum(k));
-      for (auto& f : pm.coordinate) {
-        f.polynomial = {0.1, 0.2, -0.3};
-        f.amplitude = 0.2;
-        f.frequency = 0.5;
-      }
-      b.setPrescribedMotion(k, pm);
-    }
-    const Model m = b.build();
     std::vector<double> q, v;
     test::randomState(m, seed, q, v);
     RecursiveDynamics rec(m);
