@@ -28,6 +28,7 @@ struct HybridDynamics::Handles {
   };
   std::vector<Touch> touch;                ///< the cuts whose loads act on this subchain
   std::vector<std::vector<int>> through;   ///< per local body: handles whose base path passes it
+  std::vector<std::vector<int>> path;      ///< per handle: the local bodies from it to the base, with speeds
   std::vector<Vec8> V;       ///< V^h_k = P_k^T W^h_k as one (padded) 6-vector per speed, [h * nv + speed]
   std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
   std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
@@ -123,6 +124,10 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     h.through.assign(d.nbody, {});
     for (int i = 0; i < h.nh(); ++i)
       for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
+    h.path.assign(h.nh(), {});
+    for (int i = 0; i < h.nh(); ++i)
+      for (int j = h.body[i]; j >= 0; j = d.parent[j])
+        if (d.vNum[j] > 0) h.path[i].push_back(j);
     h.V.assign(h.nh() * d.nv, Vec8::Zero());
     h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
     h.A0.assign(h.nh(), Vec6::Zero());
@@ -223,7 +228,13 @@ void HybridDynamics::formHandles(double t, int s)
     for (int j = h.body[i]; j >= 0; j = d.parent[j]) {
       const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
       Vec8* V = h.V.data() + i * d.nv + a;
-      for (int r = 0; r < nu; ++r) V[r].noalias() = Y * d.P[a + r];
+      // V = Y P with the columns summed in pairs: the pass is one long chain
+      // of dependent updates of Y, so its latency is what counts
+      for (int r = 0; r < nu; ++r) {
+        const Vec6& P = d.P[a + r];
+        V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
+               (Y.col(4) * P[4] + Y.col(5) * P[5]);
+      }
       const double* Dinv = d.Dinv.data() + d.dAdr[j];
       if (nu == 0) {
       } else if (model_.isPrescribed(k)) {
@@ -341,10 +352,14 @@ void HybridDynamics::backSubstitute(double t, int s)
     const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
     h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
   }
-  // zeta: the cut loads carried into each joint's equation (eqs. 27-30)
-  for (int j = 0; j < d.nbody; ++j)
-    for (int i : h.through[j])
-      for (int r = 0; r < d.vNum[j]; ++r) d.u[d.vAdr[j] + r] += h.V[i * d.nv + d.vAdr[j] + r].dot(h.f[i]);
+  // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
+  // along each handle's path
+  for (int i = 0; i < h.nh(); ++i) {
+    const Vec8 f = h.f[i];
+    const Vec8* V = h.V.data() + i * d.nv;
+    for (int j : h.path[i])
+      for (int r = 0, a = d.vAdr[j]; r < d.vNum[j]; ++r) d.u[a + r] += V[a + r].dot(f);
+  }
   solveBaseToTip(model_, t, d);
 }
 
