@@ -39,7 +39,8 @@ struct Options {
 
 CutSet cutSetFor(const std::string& method, const model::Model& m, int np)
 {
-  return method == "hybrid" ? CutSet::balanced(m, np) : CutSet::all(m);
+  // one subchain per emulated rank: the pose cost applies (CutSet::balanced)
+  return method == "hybrid" ? CutSet::balanced(m, np, CutSet::kHandleCost, np > 1 ? CutSet::kPoseCost : 0.0) : CutSet::all(m);
 }
 
 void phases(const Options& o)

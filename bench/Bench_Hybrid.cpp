@@ -1,7 +1,7 @@
 // The hybrid method on the paper's Fig. 4 chain.
 //
 //   catena-bench-hybrid cuts  [--bodies N] [--out FILE]   cost per evaluation vs number of cuts (one rank)
-//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--out FILE] [--phases-out FILE]
+//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--pose-cost P] [--out FILE] [--phases-out FILE]
 //                         one evaluation with P subchains on P ranks vs the uncut chain on one rank,
 //                         and where each rank's time goes (PHASES FILE)
 //
@@ -55,7 +55,7 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
 }
 
 // P balanced subchains on P ranks vs the uncut chain on one rank
-void ranks(int n, double handleCost, const std::string& out, const std::string& phasesOut,
+void ranks(int n, double handleCost, double poseCost, const std::string& out, const std::string& phasesOut,
            const cutjoint::ParallelSession& session)
 {
   const decks::Deck d = bench::fig4Chain(n);
@@ -65,7 +65,7 @@ void ranks(int n, double handleCost, const std::string& out, const std::string& 
     dynamics::RecursiveDynamics rec(d.model);
     uncut = bench::timeCall([&] { rec.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }).medianNs;
   }
-  const model::CutSet cs = model::CutSet::balanced(d.model, session.size(), handleCost);
+  const model::CutSet cs = model::CutSet::balanced(d.model, session.size(), handleCost, poseCost);
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
@@ -98,12 +98,13 @@ void ranks(int n, double handleCost, const std::string& out, const std::string& 
                    phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
     }
     std::fclose(ph);
-    FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,handle_cost,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
+    FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,handle_cost,pose_cost,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
     const std::size_t tip = cs.subchains().back().bodies.size();
-    std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts, handle cost %.2f, %zu bodies in the tip "
-                "subchain) %.0f ns, speedup %.2f\n",
-                n, uncut, session.size(), cs.cuts().size(), handleCost, tip, t.medianNs, uncut / t.medianNs);
-    std::fprintf(csv, "%d,%d,%zu,%.2f,%zu,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(), handleCost, tip, uncut,
+    std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts, handle cost %.2f, pose cost %.2f, %zu bodies "
+                "in the tip subchain) %.0f ns, speedup %.2f\n",
+                n, uncut, session.size(), cs.cuts().size(), handleCost, poseCost, tip, t.medianNs, uncut / t.medianNs);
+    std::fprintf(csv, "%d,%d,%zu,%.2f,%.2f,%zu,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(), handleCost,
+                 poseCost, tip, uncut,
                  t.medianNs, uncut / t.medianNs);
     std::fclose(csv);
   }
@@ -120,16 +121,17 @@ int main(int argc, char** argv)
   }
   const std::string mode = argv[1];
   int n = 1024;
-  double handleCost = 0.2;
+  double handleCost = model::CutSet::kHandleCost, poseCost = model::CutSet::kPoseCost;
   std::string out = "bench/results/hybrid-" + mode + ".csv", phasesOut = "bench/results/hybrid-ranks-phases.csv";
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bodies")) n = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
     else if (!std::strcmp(argv[i], "--handle-cost")) handleCost = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--pose-cost")) poseCost = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--phases-out")) phasesOut = argv[i + 1];
   }
   if (mode == "cuts") cuts(n, out, session);
-  else if (mode == "ranks") ranks(n, handleCost, out, phasesOut, session);
+  else if (mode == "ranks") ranks(n, handleCost, poseCost, out, phasesOut, session);
   else {
     std::fprintf(stderr, "unknown mode '%s'\n", mode.c_str());
     return 2;

@@ -222,7 +222,9 @@ const ParameterList& validCutJoints()
     c.set("Method", std::string("None"), "None (sequential O(n)), All (full descriptor), List, or Balanced");
     c.set("Joints", Teuchos::Array<std::string>{}, "List: the names of the joints to cut");
     c.set("Subchains", 0, "Balanced: number of subchains, 0 = one per MPI rank");
-    c.set("Handle Cost", 0.2, "Balanced: extra work per body of a subchain with distal cuts");
+    c.set("Handle Cost", model::CutSet::kHandleCost, "Balanced: extra work per body of a subchain with distal cuts");
+    c.set("Pose Cost", model::CutSet::kPoseCost,
+          "Balanced with Subchains = 0 (one per MPI rank): extra work per proximal body of a floating-base subchain");
     c.set("Ordering", std::string("Reverse Cuthill-McKee"), "cut joint numbering: Reverse Cuthill-McKee or Natural");
     return c;
   }();
@@ -247,6 +249,7 @@ CutOptions readCutOptions(const ParameterList& cut, const DeckPath& where, const
   c.subchains = cut.get<int>("Subchains");
   if (c.subchains < 0) where.fail("'Subchains' must be >= 0");
   c.handleCost = cut.get<double>("Handle Cost");
+  c.poseCost = cut.get<double>("Pose Cost");
   c.reverseCuthillMcKee =
       getChoice(cut, "Ordering", {"Reverse Cuthill-McKee", "Natural"}, where) == "Reverse Cuthill-McKee";
   return c;
@@ -289,7 +292,13 @@ model::CutSet CutOptions::cutSet(const model::Model& m, int ranks) const
     case Method::None: s = model::CutSet::none(m); break;
     case Method::All: s = model::CutSet::all(m); break;
     case Method::List: s = model::CutSet::joints(m, joints); break;
-    case Method::Balanced: s = model::CutSet::balanced(m, subchains > 0 ? subchains : ranks, handleCost); break;
+    case Method::Balanced: {
+      // one subchain per rank: each floating base's rank forms the proximal
+      // poses (with an explicit count the cuts stay the same on any rank count)
+      const bool perRank = subchains == 0 && ranks > 1;
+      s = model::CutSet::balanced(m, perRank ? ranks : std::max(subchains, 1), handleCost, perRank ? poseCost : 0.0);
+      break;
+    }
   }
   if (reverseCuthillMcKee) s.orderReverseCuthillMcKee();
   return s;

@@ -24,7 +24,8 @@ struct CutOptions {
   Method method = Method::None;
   std::vector<int> joints;  ///< model joint indices (List)
   int subchains = 0;        ///< Balanced: subchains wanted, 0 = one per MPI rank
-  double handleCost = 0.4;  ///< Balanced: extra work per body of a subchain with distal cuts
+  double handleCost = model::CutSet::kHandleCost;  ///< Balanced: extra work per body of a subchain with distal cuts
+  double poseCost = model::CutSet::kPoseCost;      ///< Balanced, a rank per subchain: extra work per proximal body of a floating base
   bool reverseCuthillMcKee = true;
 
   /// The cut set for this model; `ranks` stands in for Subchains = 0.

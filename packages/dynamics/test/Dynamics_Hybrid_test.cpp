@@ -4,6 +4,7 @@
 // dynamics (Newton-Euler over each cut's distal subtree).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -248,6 +249,41 @@ TEST(CutSet, NumbersRowsAndReducesBandwidthOnATree)
     EXPECT_EQ(cuts.cutAt(cuts.cuts()[c].joint), static_cast<int>(c));
     EXPECT_EQ(cuts.subchains()[cuts.cuts()[c].distal].baseCut, static_cast<int>(c));
   }
+}
+
+// The balanced partition equalizes its own work model: on a revolute chain,
+// each subchain's bodies (w = 7/6 each), times 1 + handle cost if it has a
+// distal cut, plus the pose cost per proximal body, agree to within about
+// one body; without costs the subchains have equal length.
+TEST(CutSet, BalancedEqualizesItsWorkModel)
+{
+  test::RandomTreeOptions o;
+  o.nbody = 1024;
+  o.branching = 0.0;
+  o.newRoot = 0.0;
+  o.types = {JointType::Revolute};
+  o.loads = false;
+  const Model m = test::randomTree(o);
+  struct Case {
+    int subchains;
+    double handle, pose;
+  };
+  for (const Case& c : {Case{2, 0.0, 0.0}, Case{4, 0.0, 0.0}, Case{2, 0.2, 0.0}, Case{2, 0.2, 0.25},
+                        Case{4, 0.2, 0.25}}) {
+    const CutSet cuts = CutSet::balanced(m, c.subchains, c.handle, c.pose);
+    ASSERT_EQ(cuts.subchains().size(), static_cast<std::size_t>(c.subchains));
+    std::vector<double> work;
+    for (const model::Subchain& sc : cuts.subchains()) {
+      const double own = 7.0 / 6.0 * sc.bodies.size() * (sc.distalCuts.empty() ? 1.0 : 1.0 + c.handle);
+      work.push_back(own + c.pose * sc.bodies.front());  // bodies are numbered base to tip
+    }
+    const auto [lo, hi] = std::minmax_element(work.begin(), work.end());
+    EXPECT_LT(*hi - *lo, 2.0 * (1.0 + c.handle) * 7.0 / 6.0 + c.pose)
+        << c.subchains << " subchains, handle " << c.handle << ", pose " << c.pose;
+  }
+  // the pose cost moves the cut towards the tip: the distal rank walks the proximal poses
+  EXPECT_LT(CutSet::balanced(m, 2, 0.2, 0.25).subchains().back().bodies.size(),
+            CutSet::balanced(m, 2, 0.2, 0.0).subchains().back().bodies.size());
 }
 
 TEST(CutSet, RefusesToCutASpecifiedJoint)

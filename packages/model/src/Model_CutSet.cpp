@@ -40,7 +40,7 @@ CutSet CutSet::joints(const Model& m, std::vector<int> list)
   return s;
 }
 
-CutSet CutSet::balanced(const Model& m, int subchains, double handleCost)
+CutSet CutSet::balanced(const Model& m, int subchains, double handleCost, double poseCost)
 {
   const int n = m.nbody();
   if (subchains < 1) throw std::invalid_argument("the number of subchains must be at least 1");
@@ -49,34 +49,55 @@ CutSet CutSet::balanced(const Model& m, int subchains, double handleCost)
   std::vector<double> w(n);
   double total = 0.0;
   for (int k = 0; k < n; ++k) total += (w[k] = 1.0 + m.vNum(k) / 6.0);
-  // A chain of P subchains: the tip one carries no handle and gets (1 + h)
-  // shares, the others one share each (they pay h per body for their handle),
-  // with P + h shares in all. Trees are cut greedily, tips first, with the
-  // same targets; each tree on ground that is not cut is a subchain of its own.
+  // bodies from the root to each body's parent: the poses a subchain based
+  // there needs from the proximal subchains (parents come first)
+  std::vector<double> above(n, 0.0);
+  for (int k = 0; k < n; ++k) above[k] = m.parent(k) < 0 ? 0.0 : above[m.parent(k)] + 1.0;
   int roots = 0;
   for (int k = 0; k < n; ++k) roots += m.parent(k) < 0 ? 1 : 0;
   const int wanted = std::max(0, subchains - roots);
-  const double share = total / (subchains + handleCost);
+  // The work of a subchain: its bodies' work, times (1 + handleCost) if it
+  // has distal cuts (its handle pass), plus poseCost per proximal body. A
+  // greedy tip-to-base sweep cuts a subtree off once its work reaches the
+  // goal; the goal is bisected until the subchains left at the roots carry
+  // as much as the cut ones.
   std::vector<bool> cut;
-  // on a branched tree a subtree can overshoot its share at a branch point and
-  // leave too little for the last cuts: shrink the shares until all fit
-  for (double scale = 1.0; scale > 0.3; scale -= 0.05) {
+  std::vector<double> acc;
+  std::vector<char> below;  // a cut inside the body's uncut subtree
+  auto work = [&](int k) { return acc[k] * (1.0 + (below[k] ? handleCost : 0.0)) + poseCost * above[k]; };
+  auto sweep = [&](double goal) {
     cut.assign(n, false);
-    std::vector<double> acc(w);
+    acc = w;
+    below.assign(n, 0);
     int made = 0;
-    for (int k = n - 1; k >= 0 && made < wanted; --k) {
-      // acc[k] holds the work of k's uncut subtree (its children were folded in)
-      const double goal = scale * (made == 0 ? (1.0 + handleCost) * share : share);
-      if (m.parent(k) < 0) continue;
-      if (acc[k] >= goal && !m.isPrescribed(k)) {
+    for (int k = n - 1; k >= 0; --k) {
+      const int p = m.parent(k);
+      if (p < 0) continue;
+      if (made < wanted && work(k) >= goal && !m.isPrescribed(k)) {
         cut[k] = true;
+        below[p] = 1;
         ++made;
       } else {
-        acc[m.parent(k)] += acc[k];
+        acc[p] += acc[k];
+        below[p] = below[p] || below[k];
       }
     }
-    if (made == wanted) break;
+    double rootWork = 0.0;
+    for (int k = 0; k < n; ++k)
+      if (m.parent(k) < 0) rootWork = std::max(rootWork, work(k));
+    return std::make_pair(made, rootWork);
+  };
+  double lo = 0.0, hi = total * (1.0 + handleCost) + poseCost * n;
+  for (int it = 0; it < 60 && wanted > 0; ++it) {
+    const double goal = 0.5 * (lo + hi);
+    const auto [made, rootWork] = sweep(goal);
+    // too few cuts: the goal is too large; too much left at the roots: too small
+    if (made < wanted || rootWork < goal)
+      hi = goal;
+    else
+      lo = goal;
   }
+  sweep(wanted > 0 ? lo : hi);
   CutSet s;
   s.build(m, cut);
   return s;

@@ -45,10 +45,18 @@ public:
   /// joint with specified motion, or an index out of range.
   static CutSet joints(const Model& m, std::vector<int> cut);
   /// About `subchains` subchains of balanced work, chosen by a greedy
-  /// tip-to-base sweep of subtree work. A subchain with distal cuts pays
-  /// `handleCost` extra per body for its handle coefficients (bench/README.md),
-  /// so it is given fewer bodies.
-  static CutSet balanced(const Model& m, int subchains, double handleCost = 0.2);
+  /// tip-to-base sweep of subtree work with a bisected goal. A subchain with
+  /// distal cuts pays `handleCost` extra per body for its handle
+  /// coefficients; when each subchain has an MPI rank of its own, the rank of
+  /// a floating-base subchain also forms the poses of the proximal bodies, at
+  /// `poseCost` per body (both relative to a body's sweep; bench/README.md,
+  /// "Two ranks vs one"). The costlier subchains get fewer bodies.
+  static CutSet balanced(const Model& m, int subchains, double handleCost = kHandleCost, double poseCost = 0.0);
+  /// Measured on the Fig. 4 chain (bench/README.md, "Two ranks vs one"):
+  /// the handle pass costs 12-16 ns per body on its path against a sweep of
+  /// about 90-120 ns per body, and a proximal body's poses and twists about
+  /// a fifth of that sweep (0.25 in the work units of a revolute body, 7/6)
+  static constexpr double kHandleCost = 0.15, kPoseCost = 0.25;
 
   const std::vector<Subchain>& subchains() const { return subchains_; }
   const std::vector<CutJoint>& cuts() const { return cuts_; }
