@@ -2,7 +2,13 @@
 // arbitrarily oriented revolute joints) for N = 2 ... 4096: ns per call and
 // per body, to show the cost is linear. Writes bench/results/recursion.csv.
 //
-//   catena-bench-recursion [--out FILE] [--max-bodies N] [--method recursive|mass-matrix]
+//   catena-bench-recursion [--out FILE] [--max-bodies N] [--method recursive|mass-matrix|passes]
+//
+// --method passes times the passes of the recursion one by one (full
+// kinematics, the poses-and-twists-only kinematics that a distal MPI rank
+// forms for the proximal bodies, applied loads, triangularization,
+// back-substitution): the per-body costs behind CutSet's handle and pose
+// costs (bench/README.md, "Two ranks vs one").
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -17,6 +23,50 @@
 
 using namespace catena;
 
+namespace {
+
+int passes(const std::string& out, int maxBodies)
+{
+  FILE* csv = std::fopen(out.c_str(), "w");
+  if (!csv) {
+    std::fprintf(stderr, "cannot write %s\n", out.c_str());
+    return 1;
+  }
+  std::fprintf(csv, "bodies,pass,ns_per_body_median,ns_per_body_min\n");
+  std::printf("%7s %-22s %10s %10s\n", "bodies", "pass", "ns/body", "min");
+  for (int n = 64; n <= maxBodies; n *= 4) {
+    const decks::Deck deck = bench::fig4Chain(n);
+    const model::Model& m = deck.model;
+    const double* q = deck.q0.data();
+    const double* v = deck.v0.data();
+    dynamics::SubchainData d(m, m.subchains()[0]);
+    dynamics::BodyKinematics kin(m.nbody());
+    dynamics::AppliedLoads loads(m.nbody(), m.nv());
+    dynamics::computeKinematicsBaseToTip(m, q, v, d, kin);
+    dynamics::evaluateAppliedLoads(m, 0.0, q, v, kin, loads);
+    auto row = [&](const char* name, auto&& f) {
+      const bench::Timing t = bench::timeCall(f);
+      std::printf("%7d %-22s %10.1f %10.1f\n", n, name, t.medianNs / n, t.minNs / n);
+      std::fprintf(csv, "%d,%s,%.2f,%.2f\n", n, name, t.medianNs / n, t.minNs / n);
+    };
+    row("kinematics", [&] { dynamics::computeKinematicsBaseToTip(m, q, v, d, kin); });
+    row("poses and twists", [&] { dynamics::computePosesAndTwistsBaseToTip(m, q, v, d, kin); });
+    row("applied loads", [&] { dynamics::evaluateAppliedLoads(m, 0.0, q, v, kin, loads); });
+    // the triangularization accumulates into I-hat and F-hat: each timed
+    // call starts from the kinematics' values, so both are timed together
+    row("kinematics+triangular", [&] {
+      dynamics::computeKinematicsBaseToTip(m, q, v, d, kin);
+      dynamics::triangularizeTipToBase(m, 0.0, loads, kin, d);
+    });
+    row("back-substitution", [&] { dynamics::solveBaseToTip(m, 0.0, d); });
+    std::fflush(stdout);
+  }
+  std::fclose(csv);
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv)
 {
   std::string out = "bench/results/recursion.csv", method = "recursive";
@@ -26,10 +76,11 @@ int main(int argc, char** argv)
     else if (!std::strcmp(argv[i], "--max-bodies") && i + 1 < argc) maxBodies = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--method") && i + 1 < argc) method = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--out FILE] [--max-bodies N] [--method recursive|mass-matrix]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--out FILE] [--max-bodies N] [--method recursive|mass-matrix|passes]\n", argv[0]);
       return 2;
     }
   }
+  if (method == "passes") return passes(out, maxBodies);
   FILE* csv = std::fopen(out.c_str(), "w");
   if (!csv) {
     std::fprintf(stderr, "%s: cannot write %s\n", argv[0], out.c_str());

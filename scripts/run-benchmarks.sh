@@ -14,6 +14,7 @@ date -u +"%Y-%m-%d %H:%M UTC" >> "$out/machine.txt"
 echo "== O(n) recursion on the Fig. 4 chain, N = 2..4096"
 "$bin/catena-bench-recursion" --out "$out/recursion.csv"
 "$bin/catena-bench-recursion" --method mass-matrix --max-bodies 512 --out "$out/recursion-mass-matrix.csv"
+"$bin/catena-bench-recursion" --method passes --out "$out/recursion-passes.csv"
 
 echo "== cost of one evaluation vs number of cuts (1024-body chain, one rank)"
 rm -f "$out/hybrid-cuts.csv"
