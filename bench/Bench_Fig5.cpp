@@ -39,8 +39,7 @@ struct Options {
 
 CutSet cutSetFor(const std::string& method, const model::Model& m, int np)
 {
-  // one subchain per emulated rank: the pose cost applies (CutSet::balanced)
-  return method == "hybrid" ? CutSet::balanced(m, np, CutSet::kHandleCost, np > 1 ? CutSet::kPoseCost : 0.0) : CutSet::all(m);
+  return method == "hybrid" ? CutSet::balanced(m, np) : CutSet::all(m);
 }
 
 void phases(const Options& o)

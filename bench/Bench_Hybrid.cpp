@@ -121,7 +121,7 @@ int main(int argc, char** argv)
   }
   const std::string mode = argv[1];
   int n = 1024;
-  double handleCost = model::CutSet::kHandleCost, poseCost = model::CutSet::kPoseCost;
+  double handleCost = model::CutSet::kHandleCost, poseCost = 0.0;
   std::string out = "bench/results/hybrid-" + mode + ".csv", phasesOut = "bench/results/hybrid-ranks-phases.csv";
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bodies")) n = std::atoi(argv[i + 1]);

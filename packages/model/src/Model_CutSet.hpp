@@ -52,11 +52,12 @@ public:
   /// `poseCost` per body (both relative to a body's sweep; bench/README.md,
   /// "Two ranks vs one"). The costlier subchains get fewer bodies.
   static CutSet balanced(const Model& m, int subchains, double handleCost = kHandleCost, double poseCost = 0.0);
-  /// Measured on the Fig. 4 chain (bench/README.md, "Two ranks vs one"):
-  /// the handle pass costs 12-16 ns per body on its path against a sweep of
-  /// about 90-120 ns per body, and a proximal body's poses and twists about
-  /// a fifth of that sweep (0.25 in the work units of a revolute body, 7/6)
-  static constexpr double kHandleCost = 0.15, kPoseCost = 0.25;
+  /// The handle pass costs about 14-20 ns per body on its path against a
+  /// sweep of about 90 ns per body (bench/README.md, "Two ranks vs one").
+  /// A proximal body's poses and twists cost about 0.25 of a body's sweep
+  /// in one process, but the two-rank MPI runs here were no faster with
+  /// that pose cost than without, so it is 0 unless a deck sets it.
+  static constexpr double kHandleCost = 0.2;
 
   const std::vector<Subchain>& subchains() const { return subchains_; }
   const std::vector<CutJoint>& cuts() const { return cuts_; }
