@@ -60,11 +60,17 @@ void ranks(int n, double handleCost, double poseCost, const std::string& out, co
 {
   const decks::Deck d = bench::fig4Chain(n);
   std::vector<double> qdd(d.model.nv());
+  // the uncut chain on rank 0 alone: the other ranks sleep meanwhile (a
+  // rank polling in MPI slowed this baseline by up to 30 % on 2 cores)
   double uncut = 0.0;
   if (session.rank() == 0) {
     dynamics::RecursiveDynamics rec(d.model);
-    uncut = bench::timeCall([&] { rec.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }).medianNs;
+    // the first timing of a process runs cold (clock ramp, first touches):
+    // up to 25 % slower than the second, which is the one kept
+    for (int pass = 0; pass < 2; ++pass)
+      uncut = bench::timeCall([&] { rec.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }).medianNs;
   }
+  session.quietBarrier();
   const model::CutSet cs = model::CutSet::balanced(d.model, session.size(), handleCost, poseCost);
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
@@ -88,13 +94,14 @@ void ranks(int n, double handleCost, double poseCost, const std::string& out, co
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
-    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,rank,bodies_on_rank,kinematics_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
+    FILE* ph = bench::openCsv(phasesOut,
+                              "bodies,ranks,pose_cost,rank,bodies_on_rank,kinematics_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
     for (int r = 0; r < np; ++r) {
       std::printf("  rank %d [ns]: kinematics %.0f, sweep %.0f, solve %.0f, back-substitution %.0f, gather %.0f\n", r,
                   phases[5 * r], phases[5 * r + 1], phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
       std::size_t mine = 0;
       for (int s : cutjoint::distribute(cs, np, r).owned) mine += cs.subchains()[s].bodies.size();
-      std::fprintf(ph, "%d,%d,%d,%zu,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, r, mine, phases[5 * r], phases[5 * r + 1],
+      std::fprintf(ph, "%d,%d,%.2f,%d,%zu,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, poseCost, r, mine, phases[5 * r], phases[5 * r + 1],
                    phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
     }
     std::fclose(ph);

@@ -8,6 +8,9 @@ bin="${BUILD_DIR:-build}/bench"
 out=bench/results
 mkdir -p "$out"
 mpirun=(mpirun --allow-run-as-root --oversubscribe)
+# two ranks on the two cores are not oversubscribed: without the flag Open MPI
+# binds each rank to a core, and the timings are steadier
+mpirun_bound=(mpirun --allow-run-as-root)
 lscpu | grep -E "Model name|^CPU\(s\)" > "$out/machine.txt" || true
 date -u +"%Y-%m-%d %H:%M UTC" >> "$out/machine.txt"
 
@@ -21,11 +24,14 @@ rm -f "$out/hybrid-cuts.csv"
 "$bin/catena-bench-hybrid" cuts --bodies 1024 --out "$out/hybrid-cuts.csv"
 
 echo "== one cut on 2 ranks vs the uncut chain on 1 rank (3 repetitions: MPI timings on 2 shared cores scatter)"
+# the default split and one that charges the distal rank for the proximal poses, alternately
 rm -f "$out/hybrid-ranks.csv" "$out/hybrid-ranks-phases.csv"
 for rep in 1 2 3; do
   for n in 1024 4096; do
-    "${mpirun[@]}" -np 2 "$bin/catena-bench-hybrid" ranks --bodies "$n" --out "$out/hybrid-ranks.csv" \
-      --phases-out "$out/hybrid-ranks-phases.csv"
+    for pose in 0 0.25; do
+      "${mpirun_bound[@]}" -np 2 "$bin/catena-bench-hybrid" ranks --bodies "$n" --pose-cost "$pose" \
+        --out "$out/hybrid-ranks.csv" --phases-out "$out/hybrid-ranks-phases.csv"
+    done
   done
 done
 

@@ -2,8 +2,10 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include <Teuchos_CommHelpers.hpp>
 #include <Tpetra_Core.hpp>
@@ -43,6 +45,18 @@ int ParallelSession::max(int value) const
   int out = value;
   Teuchos::reduceAll(*impl_->comm, Teuchos::REDUCE_MAX, value, Teuchos::outArg(out));
   return out;
+}
+
+void ParallelSession::quietBarrier() const
+{
+  if (size() == 1) return;
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
 }
 
 dynamics::HybridDynamics::ProcessExchange ParallelSession::exchanger() const

@@ -23,6 +23,10 @@ public:
   std::string broadcast(const std::string& s) const;
   /// The largest value over all ranks (e.g. an error flag).
   int max(int value) const;
+  /// A barrier in which the waiting ranks sleep (100 us at a time) instead
+  /// of polling: while one rank times something alone, the others then
+  /// leave the machine quiet (MPI's busy polling slows the other core).
+  void quietBarrier() const;
   /// HybridDynamics' exchange of packets over all ranks (none on one rank).
   dynamics::HybridDynamics::ProcessExchange exchanger() const;
 
