@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -18,7 +19,23 @@ struct ParallelSession::Impl {
   Impl(int* argc, char*** argv) : guard(argc, argv), comm(Tpetra::getDefaultComm()) {}
 };
 
-ParallelSession::ParallelSession(int* argc, char*** argv) : impl_(std::make_unique<Impl>(argc, argv)) {}
+namespace {
+
+/// Open MPI sends shared-memory messages up to 4 KB eagerly and larger ones by
+/// rendezvous, which cost 6-7 us more per exchange on the benchmark machine;
+/// an evaluation's exchange is a few KB to a few tens of KB per rank, so
+/// Catena raises the limit to 64 KB unless the user has set it (before
+/// MPI_Init, which reads it). bench/README.md, "Two ranks vs one".
+int raiseEagerLimit()
+{
+  ::setenv("OMPI_MCA_btl_vader_eager_limit", "65536", /*overwrite=*/0);
+  return 0;
+}
+
+}  // namespace
+
+ParallelSession::ParallelSession(int* argc, char*** argv)
+    : impl_((raiseEagerLimit(), std::make_unique<Impl>(argc, argv))) {}
 ParallelSession::~ParallelSession() = default;
 int ParallelSession::rank() const { return impl_->comm->getRank(); }
 int ParallelSession::size() const { return impl_->comm->getSize(); }
