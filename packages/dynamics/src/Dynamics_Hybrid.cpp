@@ -237,6 +237,7 @@ void HybridDynamics::formHandles(double t, int s)
       }
       const double* Dinv = d.Dinv.data() + d.dAdr[j];
       if (nu == 0) {
+        // a weld: nothing to eliminate, only the shift below
       } else if (model_.isPrescribed(k)) {
         for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
       } else if (nu == 1) {
@@ -288,11 +289,8 @@ void HybridDynamics::formHandles(double t, int s)
         for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
           const int i2 = hs[x2];
           const Vec8* V2 = h.V.data() + i2 * d.nv + a;
-          Mat6& L = h.Lambda[std::min(i, i2) * nh + std::max(i, i2)];
-          for (int r = 0; r < nu; ++r) {
-            if (i < i2) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
-            else L.noalias() += V2[r].head<6>() * VD[r].head<6>().transpose();
-          }
+          Mat6& L = h.Lambda[i * nh + i2];  // i < i2: through[j] lists handles in order
+          for (int r = 0; r < nu; ++r) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
         }
       }
     }
