@@ -75,7 +75,8 @@ void ranks(int n, double handleCost, double poseCost, const std::string& out, co
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
-  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger());
+  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger(),
+                               session.baseLink(cs, dist));
   // every rank runs the same number of calls: the evaluation is collective
   const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }, 21, 0.0);
   // where each rank's time goes: the phases of 200 more calls
@@ -83,26 +84,30 @@ void ranks(int n, double handleCost, double poseCost, const std::string& out, co
   for (int i = 0; i < 200; ++i) hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data());
   const dynamics::HybridPhaseTimes& ph = hyb.phaseTimes();
   const int np = session.size(), me = session.rank();
-  std::vector<double> phases(5 * np, 0.0);
+  constexpr int kPhases = 6;
+  std::vector<double> phases(kPhases * np, 0.0);
   const double perCall = 1.0 / static_cast<double>(ph.calls);
-  phases[5 * me + 0] = ph.kinematicsNs * perCall;
-  phases[5 * me + 1] = ph.sweepNs * perCall;
-  phases[5 * me + 2] = ph.solveNs * perCall;
-  phases[5 * me + 3] = ph.backSubstitutionNs * perCall;
-  phases[5 * me + 4] = ph.gatherNs * perCall;
+  const double mine[kPhases] = {ph.kinematicsNs, ph.baseStateNs,        ph.sweepNs,
+                                ph.solveNs,      ph.backSubstitutionNs, ph.gatherNs};
+  for (int i = 0; i < kPhases; ++i) phases[kPhases * me + i] = mine[i] * perCall;
   session.sum(phases);
+  std::vector<double> baseFrame(np, 0.0);  // subchains each rank sweeps in its base's frame
+  baseFrame[me] = hyb.baseFrameSubchains();
+  session.sum(baseFrame);
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
-    FILE* ph = bench::openCsv(phasesOut,
-                              "bodies,ranks,pose_cost,rank,bodies_on_rank,kinematics_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
+    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,pose_cost,rank,bodies_on_rank,base_frame_subchains,kinematics_ns,"
+                                         "base_state_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
     for (int r = 0; r < np; ++r) {
-      std::printf("  rank %d [ns]: kinematics %.0f, sweep %.0f, solve %.0f, back-substitution %.0f, gather %.0f\n", r,
-                  phases[5 * r], phases[5 * r + 1], phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
-      std::size_t mine = 0;
-      for (int s : cutjoint::distribute(cs, np, r).owned) mine += cs.subchains()[s].bodies.size();
-      std::fprintf(ph, "%d,%d,%.2f,%d,%zu,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, poseCost, r, mine, phases[5 * r], phases[5 * r + 1],
-                   phases[5 * r + 2], phases[5 * r + 3], phases[5 * r + 4]);
+      const double* p = phases.data() + kPhases * r;
+      std::printf("  rank %d [ns]: kinematics %.0f, base state %.0f, sweep %.0f, solve %.0f, back-substitution %.0f, "
+                  "gather %.0f\n",
+                  r, p[0], p[1], p[2], p[3], p[4], p[5]);
+      std::size_t bodies = 0;
+      for (int s : cutjoint::distribute(cs, np, r).owned) bodies += cs.subchains()[s].bodies.size();
+      std::fprintf(ph, "%d,%d,%.2f,%d,%zu,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, poseCost, r, bodies,
+                   static_cast<int>(baseFrame[r]), p[0], p[1], p[2], p[3], p[4], p[5]);
     }
     std::fclose(ph);
     FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,handle_cost,pose_cost,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");

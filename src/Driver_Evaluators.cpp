@@ -50,7 +50,8 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
   }
   e.cutSolver = solver.get();
   e.solver = std::make_unique<TimedCutSolver>(std::move(solver));
-  auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.exchanger());
+  auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.exchanger(),
+                                                      session.baseLink(*e.cuts, dist));
   h->setBaumgarte(constraints.baumgarte);
   e.hybrid = h.get();
   e.dynamics = std::move(h);

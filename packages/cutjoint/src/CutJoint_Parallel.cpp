@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <memory>
@@ -82,6 +83,13 @@ dynamics::HybridDynamics::ProcessExchange ParallelSession::exchanger() const
   return worldExchange();
 }
 
+dynamics::HybridDynamics::BaseLink ParallelSession::baseLink(const model::CutSet& cuts,
+                                                            const Distribution& dist) const
+{
+  if (size() == 1) return {};
+  return cutjoint::baseLink(cuts, dist.ownerOfSubchain);
+}
+
 dynamics::HybridDynamics::ProcessExchange worldExchange()
 {
   struct Layout {
@@ -107,6 +115,50 @@ dynamics::HybridDynamics::ProcessExchange worldExchange()
     MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), l.counts.data(), l.displs.data(), MPI_DOUBLE,
                    MPI_COMM_WORLD);
   };
+}
+
+dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain)
+{
+  constexpr int n = dynamics::HybridDynamics::kBaseStateSize;
+  struct Channels {
+    MPI_Comm comm = MPI_COMM_NULL;
+    std::vector<int> owner, source;  ///< per subchain: its rank, and that of its proximal subchain
+    /// per destination subchain: the state in flight and its request (a
+    /// buffer is reused only once its last send has completed)
+    std::vector<std::array<double, n>> out;
+    std::vector<MPI_Request> pending;
+    ~Channels()
+    {
+      int finalized = 0;
+      MPI_Finalized(&finalized);
+      if (finalized) return;
+      for (MPI_Request& r : pending)
+        if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
+      if (comm != MPI_COMM_NULL) MPI_Comm_free(&comm);
+    }
+  };
+  auto ch = std::make_shared<Channels>();
+  MPI_Comm_dup(MPI_COMM_WORLD, &ch->comm);
+  const int ns = static_cast<int>(cuts.subchains().size());
+  ch->owner = ownerOfSubchain;
+  ch->source.assign(ns, -1);
+  for (int s = 0; s < ns; ++s) {
+    const int base = cuts.subchains()[s].baseCut;
+    if (base >= 0 && cuts.cuts()[base].proximal >= 0) ch->source[s] = ownerOfSubchain.at(cuts.cuts()[base].proximal);
+  }
+  ch->out.resize(ns);
+  ch->pending.assign(ns, MPI_REQUEST_NULL);
+  dynamics::HybridDynamics::BaseLink link;
+  link.send = [ch](int to, const double* state) {
+    MPI_Request& r = ch->pending.at(to);
+    if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
+    std::copy(state, state + n, ch->out[to].begin());
+    MPI_Isend(ch->out[to].data(), n, MPI_DOUBLE, ch->owner[to], to, ch->comm, &r);
+  };
+  link.receive = [ch](int s, double* state) {
+    MPI_Recv(state, n, MPI_DOUBLE, ch->source.at(s), s, ch->comm, MPI_STATUS_IGNORE);
+  };
+  return link;
 }
 
 Distribution distribute(const model::CutSet& cuts, int ranks, int rank)

@@ -10,6 +10,8 @@
 
 namespace catena::cutjoint {
 
+struct Distribution;
+
 /// Starts MPI (and Kokkos) for the process's lifetime, as Tpetra::ScopeGuard.
 class ParallelSession {
 public:
@@ -29,6 +31,9 @@ public:
   void quietBarrier() const;
   /// HybridDynamics' exchange of packets over all ranks (none on one rank).
   dynamics::HybridDynamics::ProcessExchange exchanger() const;
+  /// HybridDynamics' link for floating bases' parent states (none on one
+  /// rank); collective.
+  dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const Distribution& dist) const;
 
 private:
   struct Impl;
@@ -39,6 +44,13 @@ private:
 /// running). The packet sizes are gathered on the first call and kept: each
 /// rank's packet must keep its size from call to call.
 dynamics::HybridDynamics::ProcessExchange worldExchange();
+
+/// HybridDynamics' link for floating bases' parent states over
+/// MPI_COMM_WORLD (MPI must be running; collective: every rank calls it):
+/// each state goes by MPI_Isend from the rank of the cut's proximal subchain
+/// to that of its distal one, on a communicator of its own, tagged with the
+/// distal subchain. \param ownerOfSubchain the rank of every subchain.
+dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain);
 
 /// Which rank sweeps which subchain: contiguous runs of subchains with
 /// balanced body counts; a cut's rows belong to its distal subchain's rank.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <Teuchos_ParameterList.hpp>
+#include <Teuchos_CommHelpers.hpp>
 #include <Tpetra_Core.hpp>
 
 #include "CutJoint_Parallel.hpp"
@@ -17,6 +18,7 @@
 using namespace catena;
 using model::CutSet;
 using model::Model;
+using spatial::Vec3;
 
 namespace {
 
@@ -24,6 +26,7 @@ struct Distributed {
   std::vector<int> owned;     // subchains of this rank
   std::vector<int> cutOwner;  // rank of each cut
   dynamics::HybridDynamics::ProcessExchange exchange;
+  dynamics::HybridDynamics::BaseLink link;
 };
 
 Distributed distribute(const CutSet& cuts)
@@ -38,7 +41,10 @@ Distributed distribute(const CutSet& cuts)
     if (ownerOf[s] == rank) d.owned.push_back(s);
   }
   for (const auto& c : cuts.cuts()) d.cutOwner.push_back(ownerOf[c.distal]);
-  if (P > 1) d.exchange = cutjoint::worldExchange();
+  if (P > 1) {
+    d.exchange = cutjoint::worldExchange();
+    d.link = cutjoint::baseLink(cuts, ownerOf);
+  }
   return d;
 }
 
@@ -78,7 +84,7 @@ TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
         if (!sc.direct.empty()) ls.set("Direct Solver", sc.direct);
         if (sc.preconditioner == "RELAXATION") pc.set("relaxation: type", std::string("Jacobi"));
         cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
+        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
         hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
         // Gamma's condition number scales the error in F_c, and qdd's with it
         EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8)
@@ -120,7 +126,7 @@ TEST(TrilinosCutSolver, SpecifiedMotionAndGroundCutsOnEveryRank)
       ls.set("Convergence Tolerance", 1e-13);
       pc.set("Type", std::string("NONE"));
       cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-      dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
+      dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
       hyb.accelerations(0.3, q.data(), v.data(), qdd.data());
       EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8) << type << ", " << cuts.cuts().size() << " cuts";
       EXPECT_LT(test::relativeDifference(hyb.drivingForces(), rec.drivingForces()), 1e-8) << type;
@@ -128,6 +134,65 @@ TEST(TrilinosCutSolver, SpecifiedMotionAndGroundCutsOnEveryRank)
       for (int k : specified) drive += std::abs(rec.drivingForces()[m.vAdr(k)]);
       EXPECT_GT(drive, 0.0);
     }
+  }
+}
+
+// Subchains whose proximal neighbour another rank sweeps are swept in their
+// base's frame (Dynamics_BaseFrame.hpp), their base's parent state coming by
+// message: qdd, the driving forces and every body's world kinematics equal
+// the uncut recursion's, for chains and trees, with and without joint loads,
+// and with a subchain that must stay in world (a body load on it).
+TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
+{
+  const int P = Tpetra::getDefaultComm()->getSize();
+  for (int variant = 0; variant < 4; ++variant) {
+    test::RandomTreeOptions o;
+    o.nbody = 40;
+    o.seed = 11 + variant;
+    o.newRoot = 0.0;
+    o.loads = false;
+    o.branching = variant == 0 ? 0.0 : 0.4;
+    if (variant == 1) o.types = {model::JointType::Revolute, model::JointType::Spherical, model::JointType::Free};
+    model::ModelBuilder b = test::randomTreeBuilder(o);
+    if (variant == 2) {
+      // joint springs and dampers: tau in the base frame's force half
+      o.types = {model::JointType::Revolute, model::JointType::Prismatic, model::JointType::Universal};
+      b = test::randomTreeBuilder(o);
+      model::JointLoad spring;
+      spring.stiffness = 0.7;
+      spring.damping = 0.2;
+      for (int k = 0; k < o.nbody; k += 3) b.setJointLoad(k, spring);
+    }
+    if (variant == 3) b.addBodyLoad({o.nbody - 1, Vec3(1.0, 2.0, 3.0), Vec3(0.1, 0.0, 0.0), Vec3(0.0, 0.5, 0.0), true});
+    const Model m = b.build();
+    std::vector<double> q, v;
+    test::randomState(m, 7 + variant, q, v);
+    dynamics::RecursiveDynamics rec(m);
+    std::vector<double> ref(m.nv()), qdd(m.nv());
+    rec.accelerations(0.2, q.data(), v.data(), ref.data());
+    const dynamics::BodyKinematics refKin = rec.kinematics();
+    const CutSet cuts = CutSet::balanced(m, std::max(P, 3));
+    const Distributed dist = distribute(cuts);
+    Teuchos::ParameterList ls, pc;
+    ls.set("Solver Type", std::string("Direct"));
+    pc.set("Type", std::string("NONE"));
+    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
+    for (int call = 0; call < 2; ++call) {  // the second call reuses every buffer
+      hyb.accelerations(0.2, q.data(), v.data(), qdd.data());
+      EXPECT_LT(test::relativeDifference(qdd, ref), 1e-10) << "variant " << variant << ", call " << call;
+    }
+    const dynamics::BodyKinematics& kin = hyb.kinematics();
+    for (int k = 0; k < m.nbody(); ++k) {
+      EXPECT_LT((kin.R[k] - refKin.R[k]).norm(), 1e-12) << "body " << k;
+      EXPECT_LT((kin.com[k] - refKin.com[k]).norm(), 1e-12) << "body " << k;
+      EXPECT_LT((kin.V[k] - refKin.V[k]).norm(), 1e-11 * (1.0 + refKin.V[k].norm())) << "body " << k;
+    }
+    int inBaseFrame = hyb.baseFrameSubchains();
+    Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &inBaseFrame, &inBaseFrame);
+    // every subchain but the root is the distal neighbour of another rank's
+    // when the ranks own one run each, unless a body load keeps it in world
+    if (P > 1 && variant != 3) EXPECT_GT(inBaseFrame, 0) << "variant " << variant;
   }
 }
 
@@ -153,7 +218,7 @@ TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
     pc.set("Type", std::string("RELAXATION"));
     pc.set("relaxation: type", std::string("Jacobi"));
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
     dynamics::IntegratorOptions io;
     io.method = dynamics::IntegratorOptions::Method::RungeKutta4;
     io.timeStep = 1e-3;
@@ -186,7 +251,7 @@ TEST(TrilinosCutSolver, UnknownSolverOrPreconditionerIsNamed)
     ls.set("Solver Type", solverName);
     pc.set("Type", precName);
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
     try {
       hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
       ADD_FAILURE() << "no error for " << expected;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "Dynamics_BaseFrame.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Spatial_Rotation.hpp"
 
@@ -37,11 +38,11 @@ struct HybridDynamics::Handles {
 };
 
 HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                               std::optional<std::vector<int>> owned, ProcessExchange exchange)
+                               std::optional<std::vector<int>> owned, ProcessExchange exchange, BaseLink link)
     : model_(m), cuts_(cuts), solver_(solver), owned_(owned ? std::move(*owned) : std::vector<int>{}),
-      exchange_(std::move(exchange)),
+      exchange_(std::move(exchange)), link_(std::move(link)),
       kin_(m.nbody()),
-      loads_(m.nbody(), m.nv()), cutKin_(cuts.cuts().size()), lambda_(cuts.rowCount(), 0.0),
+      loads_(m.nbody(), m.nv()), rel_(m.nbody()), cutKin_(cuts.cuts().size()), lambda_(cuts.rowCount(), 0.0),
       drive_(m.nv(), 0.0)
 {
   const int ns = static_cast<int>(cuts_.subchains().size());
@@ -51,37 +52,69 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   }
   isOwned_.assign(ns, false);
   for (int s : owned_) isOwned_.at(s) = true;
+  // the owned subchains whose base's parent state comes from another
+  // process (with a link, every one of them receives it, so that sender and
+  // receiver agree from the ownership alone), and those of them swept in
+  // their base's frame: not those that need world kinematics before the
+  // state arrives (loop joints, body loads, point-to-point elements, an
+  // owned distal neighbour, which is swept in world)
+  inBaseFrame_.assign(ns, 0);
+  for (int s : owned_) {
+    const model::Subchain& sc = cuts_.subchains()[s];
+    if (!link_ || sc.baseCut < 0) continue;
+    const model::CutJoint& base = cuts_.cuts()[sc.baseCut];
+    if (base.isLoop() || base.proximal < 0 || isOwned_[base.proximal]) continue;
+    remoteProximal_.push_back(s);
+    bool frame = sc.loopCuts.empty();
+    for (int c : sc.distalCuts) frame = frame && !isOwned_[cuts_.cuts()[c].distal];
+    for (const model::BodyLoad& l : m.bodyLoads()) frame = frame && cuts_.subchainOf(l.body) != s;
+    inBaseFrame_[s] = frame;
+  }
   // the kinematics this process needs: everything of its own subchains;
   // poses and twists of those proximal to them (their bases' motion comes
-  // from there) and of loop and point-to-point partners; the base body of
-  // its distal neighbours (their cut geometry, eqs. 31-33)
-  need_.assign(ns, 0);
-  auto markProximal = [&](int s, char what) {
-    for (; s >= 0; ) {
-      need_[s] |= what;
-      const int base = cuts_.subchains()[s].baseCut;
-      s = base >= 0 ? cuts_.cuts()[base].proximal : -1;
-      what = kNeedPoses;
-    }
-  };
-  for (int s : owned_) markProximal(s, kNeedAll);
-  for (const model::CutJoint& c : cuts_.cuts())
-    if (c.isLoop() && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
-      markProximal(c.distal, kNeedPoses);
-      if (c.proximal >= 0) markProximal(c.proximal, kNeedPoses);
-    }
-  for (const model::PointToPointElement& e : m.pointToPoint())
-    for (int b : {e.bodyA, e.bodyB})
-      if (b >= 0) markProximal(cuts_.subchainOf(b), kNeedPoses);
-  for (int s : owned_)
-    for (int c : cuts_.subchains()[s].distalCuts) need_[cuts_.cuts()[c].distal] |= kNeedBase;
-  needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
-  for (int k = 0; k < m.nbody(); ++k) {
-    kin_.R[k].setIdentity();
-    kin_.o[k].setZero();
-    kin_.com[k].setZero();
-    kin_.V[k].setZero();
+  // from there, unless they are swept in their base's frame) and of loop and
+  // point-to-point partners; the base body of its distal neighbours (their
+  // cut geometry, eqs. 31-33). A subchain whose poses are needed that way
+  // stays in world.
+  for (bool settled = false; !settled;) {
+    need_.assign(ns, 0);
+    auto markProximal = [&](int s, char what) {
+      for (; s >= 0;) {
+        need_[s] |= what;
+        if (inBaseFrame_[s]) return;
+        const int base = cuts_.subchains()[s].baseCut;
+        s = base >= 0 ? cuts_.cuts()[base].proximal : -1;
+        what = kNeedPoses;
+      }
+    };
+    for (int s : owned_) markProximal(s, kNeedAll);
+    for (const model::CutJoint& c : cuts_.cuts())
+      if (c.isLoop() && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
+        markProximal(c.distal, kNeedPoses);
+        if (c.proximal >= 0) markProximal(c.proximal, kNeedPoses);
+      }
+    for (const model::PointToPointElement& e : m.pointToPoint())
+      for (int b : {e.bodyA, e.bodyB})
+        if (b >= 0) markProximal(cuts_.subchainOf(b), kNeedPoses);
+    for (int s : owned_)
+      for (int c : cuts_.subchains()[s].distalCuts) need_[cuts_.cuts()[c].distal] |= kNeedBase;
+    settled = true;
+    for (int s = 0; s < ns; ++s)
+      if (inBaseFrame_[s] && (need_[s] & (kNeedPoses | kNeedBase))) {
+        inBaseFrame_[s] = 0;
+        settled = false;
+      }
   }
+  needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
+  Ic_.resize(ns);
+  baseR_.assign(ns, Mat3::Identity());
+  for (BodyKinematics* kin : {&kin_, &rel_})
+    for (int k = 0; k < m.nbody(); ++k) {
+      kin->R[k].setIdentity();
+      kin->o[k].setZero();
+      kin->com[k].setZero();
+      kin->V[k].setZero();
+    }
   rowCuts_.assign(ns, {});
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) rowCuts_[cuts_.cuts()[c].distal].push_back(static_cast<int>(c));
   shares_.resize(cuts_.cuts().size());
@@ -146,12 +179,24 @@ Vec6 HybridDynamics::cutLoad(int c) const
   return F;
 }
 
+int HybridDynamics::baseFrameSubchains() const
+{
+  return static_cast<int>(std::count(inBaseFrame_.begin(), inBaseFrame_.end(), 1));
+}
+
 const BodyKinematics& HybridDynamics::kinematics() const
 {
   if (!kinComplete_) {
-    for (std::size_t s = 0; s < data_.size(); ++s)
-      if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses))
+    // proximal subchains first: the others' bases' motion comes from there
+    for (std::size_t s = 0; s < data_.size(); ++s) {
+      const SubchainData& d = data_[s];
+      if (inBaseFrame_[s]) {
+        const Vec3 comb = kin_.com[d.body[0]];
+        for (int j = 0; j < d.nbody; ++j) baseFrameToWorld(d.body[j], rel_, baseR_[s], comb, kin_);
+      } else if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses)) {
         computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
+      }
+    }
     kinComplete_ = true;
   }
   return kin_;
@@ -211,14 +256,15 @@ void HybridDynamics::applyCutJointLoads()
   }
 }
 
-void HybridDynamics::formHandles(double t, int s)
+void HybridDynamics::formHandles(double t, int s, bool withA0)
 {
   const SubchainData& d = data_[s];
   Handles& h = handles_[s];
   const int nh = h.nh();
   for (Mat6& L : h.Lambda) L.setZero();
   // one pass from each handle to the base: V^h_k, and with it the diagonal
-  // compliance block and A0; W^h is carried as its transpose Y, so that
+  // compliance block and A0 (unless the loads u come later:
+  // formHandleAccelerations()); W^h is carried as its transpose Y, so that
   // V = Y P, the update of eq. (22) and the shift are all column operations
   for (int i = 0; i < nh; ++i) {
     Mat86 Y = Mat86::Identity();  // (W^h_k)^T, rows 6-7 zero
@@ -239,12 +285,13 @@ void HybridDynamics::formHandles(double t, int s)
       if (nu == 0) {
         // a weld: nothing to eliminate, only the shift below
       } else if (model_.isPrescribed(k)) {
-        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+        if (withA0)
+          for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
       } else if (nu == 1) {
         // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
         const Vec8 VD = Dinv[0] * V[0];
         L.noalias() += VD * V[0].head<6>().transpose();
-        A0 += VD * d.u[a];
+        if (withA0) A0 += VD * d.u[a];
         if (d.parent[j] < 0) break;
         // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
         Y.noalias() -= VD * d.U[a].transpose();
@@ -253,7 +300,7 @@ void HybridDynamics::formHandles(double t, int s)
         for (int r = 0; r < nu; ++r) {
           VD[r].setZero();
           for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
-          A0 += VD[r] * d.u[a + r];
+          if (withA0) A0 += VD[r] * d.u[a + r];
           L.noalias() += VD[r] * V[r].head<6>().transpose();
         }
         if (d.parent[j] < 0) break;
@@ -297,6 +344,41 @@ void HybridDynamics::formHandles(double t, int s)
     for (int i = 0; i < nh; ++i)
       for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
   }
+}
+
+void HybridDynamics::formHandleAccelerations(double t, int s)
+{
+  // A0 = A_t,h + sum over the handle's path of V M_kk^-1 u (eqs. 27-30), from
+  // the V^h_k that formHandles() kept
+  const SubchainData& d = data_[s];
+  Handles& h = handles_[s];
+  for (int i = 0; i < h.nh(); ++i) {
+    Vec8 A0 = Vec8::Zero();
+    A0.head<6>() = d.At[h.body[i]];
+    const Vec8* V = h.V.data() + i * d.nv;
+    for (int j : h.path[i]) {
+      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
+      const double* Dinv = d.Dinv.data() + d.dAdr[j];
+      if (model_.isPrescribed(k)) {
+        for (int r = 0; r < nu; ++r) A0 += V[a + r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+        continue;
+      }
+      for (int r = 0; r < nu; ++r) {
+        double Du = 0.0;  // (M_kk^-1 u)_r
+        for (int r2 = 0; r2 < nu; ++r2) Du += Dinv[r + r2 * nu] * d.u[a + r2];
+        A0 += V[a + r] * Du;
+      }
+    }
+    h.A0[i] = A0.head<6>();
+  }
+}
+
+void HybridDynamics::rotateHandlesToWorld(int s)
+{
+  Handles& h = handles_[s];
+  const Mat3& R = baseR_[s];
+  for (Mat6& L : h.Lambda) L = rotateBlock(R, L);
+  for (Vec6& A0 : h.A0) A0 = rotateVector(R, A0);
 }
 
 void HybridDynamics::contribute(int s)
@@ -350,6 +432,8 @@ void HybridDynamics::backSubstitute(double t, int s)
     const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
     h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
   }
+  if (inBaseFrame_[s])
+    for (Vec8& f : h.f) f.head<6>() = rotateVector(baseR_[s].transpose(), f.head<6>());
   // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
   // along each handle's path
   for (int i = 0; i < h.nh(); ++i) {
@@ -375,12 +459,17 @@ void HybridDynamics::formCutJointShares()
     if (!child && !parent) continue;
     const Mat6x P = ck.P.leftCols(ck.nu);
     const auto ls = (P.transpose() * P).ldlt();
-    if (child) shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (data_[cut.distal].Abar[0] - ck.kappa));
+    // (a subchain swept in its base's frame has its accelerations there)
+    auto world = [&](int s, const Vec6& x) { return inBaseFrame_[s] ? rotateVector(baseR_[s], x) : x; };
+    if (child)
+      shares_[c].child.head(ck.nu) =
+          ls.solve(P.transpose() * (world(cut.distal, data_[cut.distal].Abar[0]) - ck.kappa));
     if (parent) {
       const SubchainData& dp = data_[cut.proximal];
       int jp = 0;
       while (dp.body[jp] != cut.parentBody) ++jp;
-      shares_[c].parent.head(ck.nu) = ls.solve(P.transpose() * -ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]));
+      shares_[c].parent.head(ck.nu) =
+          ls.solve(P.transpose() * -ck.S.shiftMotion(world(cut.proximal, dp.At[jp] + dp.Abar[jp])));
     }
   }
 }
@@ -425,6 +514,51 @@ void HybridDynamics::transferSection(int s, bool pack, const double*& cursor, do
   }
 }
 
+void HybridDynamics::sendBaseState(int to, int parentBody)
+{
+  double state[kBaseStateSize];
+  std::copy(kin_.R[parentBody].data(), kin_.R[parentBody].data() + 9, state);
+  std::copy(kin_.o[parentBody].data(), kin_.o[parentBody].data() + 3, state + 9);
+  std::copy(kin_.com[parentBody].data(), kin_.com[parentBody].data() + 3, state + 12);
+  std::copy(kin_.V[parentBody].data(), kin_.V[parentBody].data() + 6, state + 15);
+  link_.send(to, state);
+}
+
+void HybridDynamics::receiveBaseStates(const double* q, const double* v)
+{
+  // in subchain order, proximal first: a state received here may go on at
+  // once to a subchain further out, with O(1) work
+  for (int s : remoteProximal_) {
+    double state[kBaseStateSize];
+    link_.receive(s, state);
+    if (!inBaseFrame_[s]) continue;  // formed in world from the proximal poses
+    SubchainData& d = data_[s];
+    const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
+    kin_.R[parentBody] = Eigen::Map<const Mat3>(state);
+    kin_.o[parentBody] = Eigen::Map<const Vec3>(state + 9);
+    kin_.com[parentBody] = Eigen::Map<const Vec3>(state + 12);
+    kin_.V[parentBody] = Eigen::Map<const Vec6>(state + 15);
+    // the base's world pose and twist, and its cut joint's geometry
+    computeCutJointGeometry(model_, q, v, d, kin_);
+    const int base = d.body[0];
+    baseR_[s] = kin_.R[base];
+    const Mat3 toLocal = baseR_[s].transpose();
+    const Vec3 wb = toLocal * kin_.V[base].head<3>(), vb = toLocal * kin_.V[base].tail<3>();
+    // the world state of the parents of its distal cuts, for their processes
+    // and for the cut geometry here
+    for (int c : cuts_.subchains()[s].distalCuts) {
+      const model::CutJoint& cut = cuts_.cuts()[c];
+      const int k = cut.parentBody;
+      const Vec6 Vrel = rel_.V[k];
+      rel_.V[k] = absoluteTwist(Vrel, rel_.com[k], wb, vb);
+      baseFrameToWorld(k, rel_, baseR_[s], kin_.com[base], kin_);
+      rel_.V[k] = Vrel;  // the motion stage starts from the relative twist
+      if (!isOwned_[cut.distal]) sendBaseState(cut.distal, k);
+      if (need_[cut.distal] & kNeedBase) computeKinematicsBaseToTip(model_, q, v, data_[cut.distal], kin_, 1);
+    }
+  }
+}
+
 void HybridDynamics::setPhaseTiming(bool on)
 {
   timePhases_ = on;
@@ -441,31 +575,59 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     sumNs += std::chrono::duration<double, std::nano>(now - mark).count();
     mark = now;
   };
-  // kinematics of the subchains this process needs (their bases' motion
-  // comes from the proximal ones, which come first)
+  // world kinematics of the subchains this process needs (their bases'
+  // motion comes from the proximal ones, which come first), then their
+  // parent states to the processes of their distal neighbours, before
+  // anything else: those wait for them
+  auto proximalInBaseFrame = [&](int s) {
+    const int base = cuts_.subchains()[s].baseCut;
+    return base >= 0 && cuts_.cuts()[base].proximal >= 0 && inBaseFrame_[cuts_.cuts()[base].proximal];
+  };
   for (std::size_t s = 0; s < data_.size(); ++s) {
     const char n = need_[s];
+    if (inBaseFrame_[s]) continue;
     if (n & kNeedAll) {
       computeKinematicsBaseToTip(model_, q, v, data_[s], kin_);
       continue;
     }
     if (n & kNeedPoses) computePosesAndTwistsBaseToTip(model_, q, v, data_[s], kin_);
-    if (n & kNeedBase) computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
+    if ((n & kNeedBase) && !proximalInBaseFrame(static_cast<int>(s)))
+      computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
   }
+  if (link_)
+    for (int s : owned_)
+      if (!inBaseFrame_[s])
+        for (int c : cuts_.subchains()[s].distalCuts)
+          if (!isOwned_[cuts_.cuts()[c].distal]) sendBaseState(cuts_.cuts()[c].distal, cuts_.cuts()[c].parentBody);
+  // the subchains swept in their base's frame: all that does not wait for it
+  for (int s : owned_)
+    if (inBaseFrame_[s]) {
+      sweepBaseFrameGeometry(model_, q, v, data_[s], rel_, Ic_[s]);
+      formHandles(t, s, /*withA0=*/false);
+    }
   if (!needsAll_) {
     lastQ_.assign(q, q + model_.nq());
     lastV_.assign(v, v + model_.nv());
     kinComplete_ = false;
   }
+  phaseEnds(phaseTimes_.kinematicsNs);
+  receiveBaseStates(q, v);
+  phaseEnds(phaseTimes_.baseStateNs);
   evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
   formCutKinematics();
   applyCutJointLoads();
   values_.gamma.clear();
   values_.psi.clear();
-  phaseEnds(phaseTimes_.kinematicsNs);
   for (int s : owned_) {
-    triangularizeTipToBase(model_, t, loads_, kin_, data_[s]);
-    formHandles(t, s);
+    if (inBaseFrame_[s]) {
+      const SubchainData& d = data_[s];
+      sweepBaseFrameMotion(model_, t, loads_, baseR_[s], kin_.V[d.body[0]], Ic_[s], data_[s], rel_);
+      formHandleAccelerations(t, s);
+      rotateHandlesToWorld(s);
+    } else {
+      triangularizeTipToBase(model_, t, loads_, kin_, data_[s]);
+      formHandles(t, s, /*withA0=*/true);
+    }
     contribute(s);
   }
   phaseEnds(phaseTimes_.sweepNs);

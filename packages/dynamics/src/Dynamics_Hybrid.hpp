@@ -46,6 +46,7 @@ struct HybridPhaseTimes {
   double sweepNs = 0.0;             ///< owned subchains: triangularization, handles, Gamma/Psi blocks
   double solveNs = 0.0;             ///< Gamma F_c = Psi (eq. 35)
   double backSubstitutionNs = 0.0;  ///< owned subchains: qdd with the cut loads (eqs. 23-30)
+  double baseStateNs = 0.0;         ///< waiting for (and forwarding) floating bases' parent states
   double gatherNs = 0.0;            ///< the cut joints' qdd shares (eq. 31) and the exchange of every process's results
   long long calls = 0;
 };
@@ -56,6 +57,16 @@ public:
   /// in process order (MPI_Allgatherv); serial runs leave it empty.
   using ProcessExchange = std::function<void(const std::vector<double>& mine, std::vector<double>& all)>;
 
+  /// World pose and twist of a cut joint's parent body, as kBaseStateSize
+  /// doubles (R column by column, o, com, V), between the process that sweeps
+  /// the cut's proximal subchain and the one that sweeps its distal one.
+  static constexpr int kBaseStateSize = 21;
+  struct BaseLink {
+    std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
+    std::function<void(int s, double* state)> receive;      ///< subchain s's, from its proximal one's process (blocking)
+    explicit operator bool() const { return send && receive; }
+  };
+
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains). A
   ///   process forms the kinematics only of the subchains it needs: its own,
@@ -63,9 +74,21 @@ public:
   ///   bases of the subchains distal to them, and the subchains of loop
   ///   joints and point-to-point elements touching them. qdd and the driving
   ///   forces come back complete on every process through `exchange`: each
-  ///   sends what it computed (see packOwned()), half the bytes of a sum.
+  ///   sends what it computed (see transferSection()), half the bytes of a sum.
+  /// \param link given (on every process, each subchain owned by exactly one),
+  ///   a process that sweeps a floating-base subchain whose proximal
+  ///   neighbour it does not own forms it in the base's own frame
+  ///   (Dynamics_BaseFrame.hpp) instead of forming the proximal subchains'
+  ///   poses itself: the bulk of the sweep first, the rest once the base's
+  ///   parent state arrives. Each process sends that state to the processes
+  ///   of its subchains' distal neighbours as soon as it has it: along a
+  ///   chain, one small message per hop with O(1) work (bench/README.md,
+  ///   "Two ranks vs one"). Subchains with loop joints, point-to-point
+  ///   elements or body loads, or with a distal neighbour on the same
+  ///   process, stay in world (they need world kinematics early).
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                 std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {});
+                 std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {},
+                 BaseLink link = {});
   ~HybridDynamics() override;
 
   void accelerations(double t, const double* q, const double* v, double* qdd) override;
@@ -81,6 +104,8 @@ public:
   /// The constraint load on the child of cut c, world, about its mass center: chi^T lambda_c.
   Vec6 cutLoad(int c) const;
   const CutSystemValues& systemValues() const { return values_; }
+  /// How many of this process's subchains are swept in their base's frame.
+  int baseFrameSubchains() const;
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
   /// Starts (or stops) summing phaseTimes() from zero; off by default, as
   /// it reads the clock five times per call.
@@ -98,7 +123,11 @@ private:
   struct Handles;
   void formCutKinematics();
   void applyCutJointLoads();
-  void formHandles(double t, int s);
+  void formHandles(double t, int s, bool withA0);
+  void formHandleAccelerations(double t, int s);
+  void rotateHandlesToWorld(int s);
+  void receiveBaseStates(const double* q, const double* v);
+  void sendBaseState(int to, int parentBody);
   void contribute(int s);
   void backSubstitute(double t, int s);
   void formCutJointShares();
@@ -112,6 +141,7 @@ private:
   CutSystemSolver& solver_;
   std::vector<int> owned_;
   ProcessExchange exchange_;
+  BaseLink link_;
   std::vector<bool> isOwned_;
   mutable BodyKinematics kin_;
   AppliedLoads loads_;
@@ -122,6 +152,14 @@ private:
   static constexpr char kNeedAll = 1, kNeedPoses = 2, kNeedBase = 4;
   std::vector<char> need_;
   bool needsAll_ = true;
+  /// per subchain: swept in its base's frame (see the constructor); their
+  /// base-frame kinematics, their bodies' own inertias and the base's world
+  /// orientation; the owned subchains whose proximal one another process sweeps
+  std::vector<char> inBaseFrame_;
+  mutable BodyKinematics rel_;
+  std::vector<std::vector<Mat3>> Ic_;
+  std::vector<Mat3> baseR_;
+  std::vector<int> remoteProximal_;
   mutable bool kinComplete_ = true;
   std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)
   std::vector<Handles> handles_;        ///< per subchain

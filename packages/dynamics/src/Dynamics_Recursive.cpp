@@ -5,6 +5,15 @@
 
 namespace catena::dynamics {
 
+// the sweeps inline all their small 6x6 kernels: left to itself, GCC stops
+// inlining Eigen's loops once the unit holds several instantiations of the
+// sweeps (20-40 % slower)
+#if defined(__GNUC__)
+#define CATENA_FLATTEN __attribute__((flatten))
+#else
+#define CATENA_FLATTEN
+#endif
+
 namespace {
 
 using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
@@ -15,12 +24,14 @@ using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
 namespace {
 
-/// The kinematics sweep; kFull = false stops at poses and twists (what a
-/// distal subchain's base needs from the proximal bodies), skipping P, S,
-/// A_t and the start of I-hat and F-hat.
-template <bool kFull>
-void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
-                     int bodies)
+/// The kinematics sweep of bodies [first, bodies); kFull = false stops at
+/// poses and twists (what a distal subchain's base needs from the proximal
+/// bodies), skipping P, S, A_t and the start of I-hat and F-hat;
+/// kBodyTerms = false keeps everything but that start (a floating base's cut
+/// joint geometry, when the subchain's I-hat is formed in the base's frame).
+template <bool kFull, bool kBodyTerms = kFull>
+CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
+                     int bodies, int first = 0)
 {
   const int nb = bodies < 0 ? d.nbody : std::min(bodies, d.nbody);
   // ground: at rest at the origin
@@ -28,7 +39,7 @@ void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainD
   static const Vec3 kZero3 = Vec3::Zero();
   static const Vec6 kZero6 = Vec6::Zero();
   model::JointKinematics jk;
-  for (int j = 0; j < nb; ++j) {
+  for (int j = first; j < nb; ++j) {
     const int k = d.body[j];
     const int p = m.parent(k);
     // a floating base (the child of a cut joint) sweeps with its own 6 speeds;
@@ -133,19 +144,20 @@ void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainD
       }
       d.At[j].head<3>() = alpha;
       d.At[j].tail<3>() = acom;
-
-      // the body's own inertia about its mass center and its inertia force
-      // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
-      // loads R of eq. (10) and the outboard bodies are added tip to base
-      const double mass = m.body(k).mass;
-      const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
-      Mat6& I = d.Ihat[j];
-      I.topLeftCorner<3, 3>() = Ic;
-      I.topRightCorner<3, 3>().setZero();
-      I.bottomLeftCorner<3, 3>().setZero();
-      I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
-      d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
-      d.Fhat[j].tail<3>() = -mass * acom;
+      if constexpr (kBodyTerms) {
+        // the body's own inertia about its mass center and its inertia force
+        // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
+        // loads R of eq. (10) and the outboard bodies are added tip to base
+        const double mass = m.body(k).mass;
+        const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
+        Mat6& I = d.Ihat[j];
+        I.topLeftCorner<3, 3>() = Ic;
+        I.topRightCorner<3, 3>().setZero();
+        I.bottomLeftCorner<3, 3>().setZero();
+        I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
+        d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
+        d.Fhat[j].tail<3>() = -mass * acom;
+      }
     }
   }
 }
@@ -153,9 +165,15 @@ void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainD
 }  // namespace
 
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
-                                SubchainData& d, BodyKinematics& kin, int bodies)
+                                SubchainData& d, BodyKinematics& kin, int bodies, int first)
 {
-  kinematicsSweep<true>(m, q, v, d, kin, bodies);
+  kinematicsSweep<true>(m, q, v, d, kin, bodies, first);
+}
+
+void computeCutJointGeometry(const Model& m, const double* q, const double* v, SubchainData& d,
+                             BodyKinematics& kin)
+{
+  kinematicsSweep<true, false>(m, q, v, d, kin, 1);
 }
 
 void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
@@ -164,8 +182,14 @@ void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const doubl
   kinematicsSweep<false>(m, q, v, d, kin, bodies);
 }
 
-void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
-                            const BodyKinematics& kin, SubchainData& d)
+namespace {
+
+/// The tip-to-base sweep of eqs. (14-22): kInertia forms I-hat, U and
+/// M_kk^-1, kForces F-hat and u; both at once in the plain recursion, in two
+/// passes when a floating base's motion arrives between them (the forces
+/// pass then turns the world loads into the subchain's frame by toLocal).
+template <bool kInertia, bool kForces>
+CATENA_FLATTEN void triangularize(const Model& m, double t, const AppliedLoads* loads, const Mat3* toLocal, SubchainData& d)
 {
   for (int j = d.nbody - 1; j >= 0; --j) {
     const int k = d.body[j];
@@ -173,65 +197,107 @@ void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
     const int jp = d.parent[j];
     const Mat6& I = d.Ihat[j];
     Vec6& F = d.Fhat[j];
-    F += loads.R[k];  // completes F of eq. (10) (eq. 19)
+    if constexpr (kForces) {
+      // completes F of eq. (10) (eq. 19)
+      if constexpr (kInertia) {
+        F += loads->R[k];
+      } else {
+        F.head<3>() += *toLocal * loads->R[k].head<3>();
+        F.tail<3>() += *toLocal * loads->R[k].tail<3>();
+      }
+    }
     // a floating base has no joint forces of its own: the cut joint's act as loads
     static const double kNoForces[6] = {0, 0, 0, 0, 0, 0};
-    const double* tau = (j == 0 && d.floatingBase) ? kNoForces : loads.tau.data() + m.vAdr(k);
+    const double* tau = !kForces || (j == 0 && d.floatingBase) ? kNoForces : loads->tau.data() + m.vAdr(k);
 
     Mat6 Ia;  // what body j passes to its parent: T^{ik} I-hat (S^{ik})^T before the shift
     Vec6 Fa;
     if (d.specified[j]) {
       // a specified joint transmits everything; its known qdd loads the parent
-      Ia = I;
-      Fa = F;
+      if constexpr (kInertia) Ia = I;
+      if constexpr (kForces) Fa = F;
       for (int i = 0; i < nu; ++i) {
-        d.U[a + i] = I * d.P[a + i];
-        d.u[a + i] = tau[i] + d.P[a + i].dot(F);
-        Fa -= d.U[a + i] * m.prescribed()[k].coordinate[i].acceleration(t);
+        if constexpr (kInertia) d.U[a + i] = I * d.P[a + i];
+        if constexpr (kForces) {
+          d.u[a + i] = tau[i] + d.P[a + i].dot(F);
+          Fa -= d.U[a + i] * m.prescribed()[k].coordinate[i].acceleration(t);
+        }
       }
     } else if (nu == 1) {
-      // I-hat P with the columns summed in pairs: a shorter dependency chain
       const Vec6& P = d.P[a];
-      const Vec6 U = (I.col(0) * P[0] + I.col(1) * P[1]) + (I.col(2) * P[2] + I.col(3) * P[3]) +
-                     (I.col(4) * P[4] + I.col(5) * P[5]);
-      const double Dinv = 1.0 / P.dot(U);  // 1 / M_kk
-      const double u = tau[0] + P.dot(F);
-      d.U[a] = U;
-      d.Dinv[d.dAdr[j]] = Dinv;
-      d.u[a] = u;
+      double Dinv, u;
+      Vec6 U;
+      if constexpr (kInertia) {
+        // I-hat P with the columns summed in pairs: a shorter dependency chain
+        U = (I.col(0) * P[0] + I.col(1) * P[1]) + (I.col(2) * P[2] + I.col(3) * P[3]) +
+            (I.col(4) * P[4] + I.col(5) * P[5]);
+        Dinv = 1.0 / P.dot(U);  // 1 / M_kk
+        d.U[a] = U;
+        d.Dinv[d.dAdr[j]] = Dinv;
+      } else {
+        U = d.U[a];
+        Dinv = d.Dinv[d.dAdr[j]];
+      }
+      if constexpr (kForces) {
+        u = tau[0] + P.dot(F);
+        d.u[a] = u;
+      }
       if (jp < 0) continue;
       // T = S (U - I-hat P P^T / M_kk) (eq. 22) applied to I-hat and F-hat:
       // the parent gets S (I-hat - U U^T / M_kk) S^T and S (F-hat - U u / M_kk)
       const Shift& S = d.S[j];
-      S.addShiftedInertia(I, d.Ihat[jp], U, Dinv);
-      d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
+      if constexpr (kInertia) S.addShiftedInertia(I, d.Ihat[jp], U, Dinv);
+      if constexpr (kForces) d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
       continue;
     } else if (nu > 1) {
       Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
       Eigen::Map<Mat6x> U(d.U[a].data(), 6, nu);
-      U.noalias() = I * P;
-      const MatX D = P.transpose() * U;  // M_kk
       Eigen::Map<MatX> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
-      Dinv = D.inverse();
+      if constexpr (kInertia) {
+        U.noalias() = I * P;
+        const MatX D = P.transpose() * U;  // M_kk
+        Dinv = D.inverse();
+      }
       Eigen::Map<VecX> u(d.u.data() + a, nu);
-      u = P.transpose() * F;
-      for (int i = 0; i < nu; ++i) u[i] += tau[i];
+      if constexpr (kForces) {
+        u = P.transpose() * F;
+        for (int i = 0; i < nu; ++i) u[i] += tau[i];
+      }
       if (jp < 0) continue;
       const Mat6x UD = U * Dinv;
-      Ia.noalias() = I - UD * U.transpose();
-      Fa.noalias() = F - UD * u;
+      if constexpr (kInertia) Ia.noalias() = I - UD * U.transpose();
+      if constexpr (kForces) Fa.noalias() = F - UD * u;
     } else {  // weld: nothing to eliminate
-      Ia = I;
-      Fa = F;
+      if constexpr (kInertia) Ia = I;
+      if constexpr (kForces) Fa = F;
     }
     if (jp < 0) continue;
     // accumulate into the parent (eqs. 14-15)
-    d.S[j].addShiftedInertia(Ia, d.Ihat[jp]);
-    d.Fhat[jp] += d.S[j].shiftForce(Fa);
+    if constexpr (kInertia) d.S[j].addShiftedInertia(Ia, d.Ihat[jp]);
+    if constexpr (kForces) d.Fhat[jp] += d.S[j].shiftForce(Fa);
   }
 }
 
-void solveBaseToTip(const Model& m, double t, SubchainData& d)
+}  // namespace
+
+void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
+                            const BodyKinematics& /*kin*/, SubchainData& d)
+{
+  triangularize<true, true>(m, t, &loads, nullptr, d);
+}
+
+void triangularizeInertiaTipToBase(const Model& m, SubchainData& d)
+{
+  triangularize<true, false>(m, 0.0, nullptr, nullptr, d);
+}
+
+void triangularizeForcesTipToBase(const Model& m, double t, const AppliedLoads& loads, const Mat3& toLocal,
+                                  SubchainData& d)
+{
+  triangularize<false, true>(m, t, &loads, &toLocal, d);
+}
+
+CATENA_FLATTEN void solveBaseToTip(const Model& m, double t, SubchainData& d)
 {
   static const Vec6 kZero6 = Vec6::Zero();
   for (int j = 0; j < d.nbody; ++j) {

@@ -23,8 +23,14 @@ namespace catena::dynamics {
 ///   subchain are read from it, the subchain's bodies are written to it.
 /// \param bodies how many of the subchain's bodies, from its base (-1: all);
 ///   1 gives a floating base's cut joint geometry (Pcut, kappa) alone.
+/// \param first the first body swept (the earlier ones are read from d and kin).
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
-                                SubchainData& d, BodyKinematics& kin, int bodies = -1);
+                                SubchainData& d, BodyKinematics& kin, int bodies = -1, int first = 0);
+
+/// A floating base's world pose and twist (into kin) and its cut joint's
+/// geometry (d.Pcut, d.kappa), leaving the base's I-hat and F-hat as they are.
+void computeCutJointGeometry(const Model& m, const double* q, const double* v, SubchainData& d,
+                             BodyKinematics& kin);
 
 /// Only the world poses and twists of the subchain's first `bodies` bodies
 /// (-1: all), about half the cost of computeKinematicsBaseToTip: what a
@@ -39,6 +45,15 @@ void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const doubl
 ///   triangularizeTipToBase() since (it accumulates into I-hat and F-hat).
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
                             const BodyKinematics& kin, SubchainData& d);
+
+/// The two halves of triangularizeTipToBase(), for a subchain whose I-hat is
+/// formed before its base's motion is known (Dynamics_BaseFrame.hpp): the
+/// inertia half (I-hat, U = I-hat P, M_kk^-1) needs only the poses; the force
+/// half (F-hat, u) then adds the loads, turned by toLocal from world into the
+/// frame the subchain was swept in.
+void triangularizeInertiaTipToBase(const Model& m, SubchainData& d);
+void triangularizeForcesTipToBase(const Model& m, double t, const AppliedLoads& loads, const Mat3& toLocal,
+                                  SubchainData& d);
 
 /// eta and eta-bar (eqs. 24-26), base to tip: d.eta holds qdd when no
 /// cut-joint loads act. Specified joints take their specified qdd and get
