@@ -7,8 +7,9 @@
 // --method passes times the passes of the recursion one by one (full
 // kinematics, the poses-and-twists-only kinematics that a distal MPI rank
 // forms for the proximal bodies, applied loads, triangularization,
-// back-substitution): the per-body costs behind CutSet's handle and pose
-// costs (bench/README.md, "Two ranks vs one").
+// back-substitution, and the two stages of a subchain swept in its base's
+// frame): the per-body costs behind CutSet's handle and pose costs
+// (bench/README.md, "Two ranks vs one").
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "Bench_Systems.hpp"
 #include "Bench_Timing.hpp"
 #include "Decks_Deck.hpp"
+#include "Dynamics_BaseFrame.hpp"
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 
@@ -59,6 +61,15 @@ int passes(const std::string& out, int maxBodies)
       dynamics::triangularizeTipToBase(m, 0.0, loads, kin, d);
     });
     row("back-substitution", [&] { dynamics::solveBaseToTip(m, 0.0, d); });
+    // the two stages of a floating-base subchain swept in its base's frame
+    // (all bodies but the first, cut off at joint 1)
+    const model::CutSet cut = model::CutSet::joints(m, {1});
+    dynamics::SubchainData f(m, cut.subchains()[1]);
+    dynamics::BodyKinematics rel(m.nbody());
+    dynamics::BaseFrameTerms terms;
+    const spatial::Vec3 wb = kin.R[1].transpose() * kin.V[1].head<3>();
+    row("base-frame sweep", [&] { dynamics::sweepBaseFrame(m, 0.0, q, v, loads.tau.data(), f, rel, terms); });
+    row("base-frame completion", [&] { dynamics::completeBaseFrame(wb, terms, f); });
     std::fflush(stdout);
   }
   std::fclose(csv);

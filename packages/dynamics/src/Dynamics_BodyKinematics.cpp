@@ -49,39 +49,47 @@ void addForceAtPoint(const BodyKinematics& kin, int k, const Vec3& f, const Vec3
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
                           const BodyKinematics& kin, AppliedLoads& out)
 {
+  evaluateBodyLoads(m, kin, out.R);
+  evaluateJointLoads(m, t, q, v, out.tau);
+}
+
+void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R)
+{
   const int nb = m.nbody();
   // gravity acts through each mass center (eq. 11)
   const Vec3 g = m.gravity();
   for (int k = 0; k < nb; ++k) {
-    out.R[k].setZero();
-    out.R[k].tail<3>() = m.body(k).mass * g;
+    R[k].setZero();
+    R[k].tail<3>() = m.body(k).mass * g;
   }
   for (const model::BodyLoad& l : m.bodyLoads()) {
     const Mat3 Rb = l.inWorldFrame ? Mat3::Identity() : kin.bodyRotation(m, l.body);
     const Vec3 x = kin.pointPosition(m, l.body, l.point);
-    addForceAtPoint(kin, l.body, Rb * l.force, x, out.R[l.body]);
-    out.R[l.body].head<3>() += Rb * l.torque;
+    addForceAtPoint(kin, l.body, Rb * l.force, x, R[l.body]);
+    R[l.body].head<3>() += Rb * l.torque;
   }
   for (const model::PointToPointElement& e : m.pointToPoint()) {
     const ElementState s = evaluateElement(m, e, kin);
     if (s.length == 0.0) continue;  // no direction: the element carries no load
     const Vec3 fA = (s.xB - s.xA) * (s.tension / s.length);  // pulls A toward B
-    if (e.bodyA >= 0) addForceAtPoint(kin, e.bodyA, fA, s.xA, out.R[e.bodyA]);
-    if (e.bodyB >= 0) addForceAtPoint(kin, e.bodyB, -fA, s.xB, out.R[e.bodyB]);
+    if (e.bodyA >= 0) addForceAtPoint(kin, e.bodyA, fA, s.xA, R[e.bodyA]);
+    if (e.bodyB >= 0) addForceAtPoint(kin, e.bodyB, -fA, s.xB, R[e.bodyB]);
   }
+}
 
-  std::fill(out.tau.begin(), out.tau.end(), 0.0);
-  for (int k = 0; k < nb; ++k) {
+void evaluateJointLoads(const Model& m, double t, const double* q, const double* v, std::vector<double>& tau)
+{
+  std::fill(tau.begin(), tau.end(), 0.0);
+  for (int k = 0; k < m.nbody(); ++k) {
     const model::JointLoad& l = m.jointLoads()[k];
     if (!l.active()) continue;
     const int qa = m.qAdr(k), va = m.vAdr(k), n = m.vNum(k);
-    double* tau = out.tau.data() + va;
+    double* f = tau.data() + va;
     if (l.stiffness != 0.0)
-      for (int i = 0; i < n; ++i)
-        tau[i] -= l.stiffness * (q[qa + i] - (l.restPosition.empty() ? 0.0 : l.restPosition[i]));
-    for (int i = 0; i < n; ++i) tau[i] -= l.damping * v[va + i];
-    for (std::size_t i = 0; i < l.constant.size(); ++i) tau[i] += l.constant[i];
-    l.table.addInterpolated(t, tau);
+      for (int i = 0; i < n; ++i) f[i] -= l.stiffness * (q[qa + i] - (l.restPosition.empty() ? 0.0 : l.restPosition[i]));
+    for (int i = 0; i < n; ++i) f[i] -= l.damping * v[va + i];
+    for (std::size_t i = 0; i < l.constant.size(); ++i) f[i] += l.constant[i];
+    l.table.addInterpolated(t, f);
   }
 }
 

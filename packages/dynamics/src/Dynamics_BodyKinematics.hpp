@@ -46,6 +46,11 @@ struct AppliedLoads {
 /// \param[in] kin world kinematics of all bodies at (q, v)
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
                           const BodyKinematics& kin, AppliedLoads& out);
+/// Its two halves: the loads on the bodies (R: gravity, body loads,
+/// point-to-point elements), which need the kinematics, and the joints'
+/// own generalized forces (tau), which need only (q, v).
+void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R);
+void evaluateJointLoads(const Model& m, double t, const double* q, const double* v, std::vector<double>& tau);
 
 /// Tension [N] and length [m] of a point-to-point element (positive tension pulls the ends together).
 struct ElementState {

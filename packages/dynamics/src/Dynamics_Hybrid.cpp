@@ -6,7 +6,6 @@
 
 #include <Eigen/Cholesky>
 
-#include "Dynamics_BaseFrame.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Spatial_Rotation.hpp"
 
@@ -34,6 +33,9 @@ struct HybridDynamics::Handles {
   std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
   std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
   std::vector<Vec8> f;       ///< handle loads of the solved F_c, padded                   (nh)
+  /// swept in the base's frame: the applied loads on the handles other than
+  /// gravity (base frame), which enter as the cut loads do               (nh)
+  std::vector<Vec6> fApplied;
   int nh() const { return static_cast<int>(body.size()); }
 };
 
@@ -106,8 +108,9 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       }
   }
   needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
-  Ic_.resize(ns);
+  terms_.resize(ns);
   baseR_.assign(ns, Mat3::Identity());
+  baseV_.assign(ns, Vec6::Zero());
   for (BodyKinematics* kin : {&kin_, &rel_})
     for (int k = 0; k < m.nbody(); ++k) {
       kin->R[k].setIdentity();
@@ -165,6 +168,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
     h.A0.assign(h.nh(), Vec6::Zero());
     h.f.assign(h.nh(), Vec8::Zero());
+    h.fApplied.assign(h.nh(), Vec6::Zero());
   }
 }
 
@@ -191,8 +195,8 @@ const BodyKinematics& HybridDynamics::kinematics() const
     for (std::size_t s = 0; s < data_.size(); ++s) {
       const SubchainData& d = data_[s];
       if (inBaseFrame_[s]) {
-        const Vec3 comb = kin_.com[d.body[0]];
-        for (int j = 0; j < d.nbody; ++j) baseFrameToWorld(d.body[j], rel_, baseR_[s], comb, kin_);
+        const Vec3 comb = kin_.com[d.body[0]], wb = baseV_[s].head<3>(), vb = baseV_[s].tail<3>();
+        for (int j = 0; j < d.nbody; ++j) baseFrameToWorld(d.body[j], rel_, baseR_[s], comb, wb, vb, kin_);
       } else if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses)) {
         computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
       }
@@ -373,10 +377,30 @@ void HybridDynamics::formHandleAccelerations(double t, int s)
   }
 }
 
-void HybridDynamics::rotateHandlesToWorld(int s)
+void HybridDynamics::completeInBaseFrame(double t, int s)
 {
+  // stage 2 (Dynamics_BaseFrame.hpp): u for the base's motion, A_t of the handles
+  SubchainData& d = data_[s];
   Handles& h = handles_[s];
   const Mat3& R = baseR_[s];
+  const Vec3 wb = baseV_[s].head<3>();
+  completeBaseFrame(wb, terms_[s], d);
+  for (int i = 0; i < h.nh(); ++i) d.At[h.body[i]] = baseFrameAcceleration(h.body[i], d, rel_, wb);
+  formHandleAccelerations(t, s);
+  // gravity accelerates the free subchain as a whole; the other applied
+  // loads on the handles (a cut joint's own forces, applyCutJointLoads())
+  // act as the cut loads do: A0 += Lambda f
+  const int nh = h.nh();
+  const Vec3 gb = R.transpose() * model_.gravity();
+  for (Vec6& A0 : h.A0) A0.tail<3>() += gb;
+  for (int i = 0; i < nh; ++i) {
+    const int k = d.body[h.body[i]];
+    Vec6 f = loads_.R[k];
+    f.tail<3>() -= model_.body(k).mass * model_.gravity();
+    h.fApplied[i] = rotateVector(R.transpose(), f);
+  }
+  for (int i = 0; i < nh; ++i)
+    for (int i2 = 0; i2 < nh; ++i2) h.A0[i] += h.Lambda[i * nh + i2] * h.fApplied[i2];
   for (Mat6& L : h.Lambda) L = rotateBlock(R, L);
   for (Vec6& A0 : h.A0) A0 = rotateVector(R, A0);
 }
@@ -433,7 +457,8 @@ void HybridDynamics::backSubstitute(double t, int s)
     h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
   }
   if (inBaseFrame_[s])
-    for (Vec8& f : h.f) f.head<6>() = rotateVector(baseR_[s].transpose(), f.head<6>());
+    for (int i = 0; i < h.nh(); ++i)
+      h.f[i].head<6>() = rotateVector(baseR_[s].transpose(), h.f[i].head<6>()) + h.fApplied[i];
   // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
   // along each handle's path
   for (int i = 0; i < h.nh(); ++i) {
@@ -459,8 +484,14 @@ void HybridDynamics::formCutJointShares()
     if (!child && !parent) continue;
     const Mat6x P = ck.P.leftCols(ck.nu);
     const auto ls = (P.transpose() * P).ldlt();
-    // (a subchain swept in its base's frame has its accelerations there)
-    auto world = [&](int s, const Vec6& x) { return inBaseFrame_[s] ? rotateVector(baseR_[s], x) : x; };
+    // (a subchain swept in its base's frame has its accelerations there,
+    // without gravity's: Dynamics_BaseFrame.hpp)
+    auto world = [&](int s, const Vec6& x) {
+      if (!inBaseFrame_[s]) return x;
+      Vec6 y = rotateVector(baseR_[s], x);
+      y.tail<3>() += model_.gravity();
+      return y;
+    };
     if (child)
       shares_[c].child.head(ck.nu) =
           ls.solve(P.transpose() * (world(cut.distal, data_[cut.distal].Abar[0]) - ck.kappa));
@@ -542,17 +573,14 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
     computeCutJointGeometry(model_, q, v, d, kin_);
     const int base = d.body[0];
     baseR_[s] = kin_.R[base];
-    const Mat3 toLocal = baseR_[s].transpose();
-    const Vec3 wb = toLocal * kin_.V[base].head<3>(), vb = toLocal * kin_.V[base].tail<3>();
+    baseV_[s] = rotateVector(baseR_[s].transpose(), kin_.V[base]);
+    const Vec3 wb = baseV_[s].head<3>(), vb = baseV_[s].tail<3>();
     // the world state of the parents of its distal cuts, for their processes
     // and for the cut geometry here
     for (int c : cuts_.subchains()[s].distalCuts) {
       const model::CutJoint& cut = cuts_.cuts()[c];
       const int k = cut.parentBody;
-      const Vec6 Vrel = rel_.V[k];
-      rel_.V[k] = absoluteTwist(Vrel, rel_.com[k], wb, vb);
-      baseFrameToWorld(k, rel_, baseR_[s], kin_.com[base], kin_);
-      rel_.V[k] = Vrel;  // the motion stage starts from the relative twist
+      baseFrameToWorld(k, rel_, baseR_[s], kin_.com[base], wb, vb, kin_);
       if (!isOwned_[cut.distal]) sendBaseState(cut.distal, k);
       if (need_[cut.distal] & kNeedBase) computeKinematicsBaseToTip(model_, q, v, data_[cut.distal], kin_, 1);
     }
@@ -600,9 +628,10 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
         for (int c : cuts_.subchains()[s].distalCuts)
           if (!isOwned_[cuts_.cuts()[c].distal]) sendBaseState(cuts_.cuts()[c].distal, cuts_.cuts()[c].parentBody);
   // the subchains swept in their base's frame: all that does not wait for it
+  evaluateJointLoads(model_, t, q, v, loads_.tau);
   for (int s : owned_)
     if (inBaseFrame_[s]) {
-      sweepBaseFrameGeometry(model_, q, v, data_[s], rel_, Ic_[s]);
+      sweepBaseFrame(model_, t, q, v, loads_.tau.data(), data_[s], rel_, terms_[s]);
       formHandles(t, s, /*withA0=*/false);
     }
   if (!needsAll_) {
@@ -613,17 +642,14 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   phaseEnds(phaseTimes_.kinematicsNs);
   receiveBaseStates(q, v);
   phaseEnds(phaseTimes_.baseStateNs);
-  evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
+  evaluateBodyLoads(model_, kin_, loads_.R);
   formCutKinematics();
   applyCutJointLoads();
   values_.gamma.clear();
   values_.psi.clear();
   for (int s : owned_) {
     if (inBaseFrame_[s]) {
-      const SubchainData& d = data_[s];
-      sweepBaseFrameMotion(model_, t, loads_, baseR_[s], kin_.V[d.body[0]], Ic_[s], data_[s], rel_);
-      formHandleAccelerations(t, s);
-      rotateHandlesToWorld(s);
+      completeInBaseFrame(t, s);
     } else {
       triangularizeTipToBase(model_, t, loads_, kin_, data_[s]);
       formHandles(t, s, /*withA0=*/true);

@@ -28,6 +28,7 @@
 #include <optional>
 #include <vector>
 
+#include "Dynamics_BaseFrame.hpp"
 #include "Dynamics_CutSystem.hpp"
 #include "Dynamics_Evaluator.hpp"
 #include "Dynamics_LoopJoint.hpp"
@@ -125,7 +126,7 @@ private:
   void applyCutJointLoads();
   void formHandles(double t, int s, bool withA0);
   void formHandleAccelerations(double t, int s);
-  void rotateHandlesToWorld(int s);
+  void completeInBaseFrame(double t, int s);
   void receiveBaseStates(const double* q, const double* v);
   void sendBaseState(int to, int parentBody);
   void contribute(int s);
@@ -153,12 +154,14 @@ private:
   std::vector<char> need_;
   bool needsAll_ = true;
   /// per subchain: swept in its base's frame (see the constructor); their
-  /// base-frame kinematics, their bodies' own inertias and the base's world
-  /// orientation; the owned subchains whose proximal one another process sweeps
+  /// base-frame kinematics, what their first stage leaves for the second,
+  /// the base's world orientation and its twist in its own frame; the owned
+  /// subchains whose proximal one another process sweeps
   std::vector<char> inBaseFrame_;
   mutable BodyKinematics rel_;
-  std::vector<std::vector<Mat3>> Ic_;
+  std::vector<BaseFrameTerms> terms_;
   std::vector<Mat3> baseR_;
+  std::vector<Vec6> baseV_;
   std::vector<int> remoteProximal_;
   mutable bool kinComplete_ = true;
   std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)

@@ -182,14 +182,14 @@ void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const doubl
   kinematicsSweep<false>(m, q, v, d, kin, bodies);
 }
 
-namespace {
+void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
+                            const BodyKinematics& /*kin*/, SubchainData& d)
+{
+  triangularizeTipToBase(m, t, loads.R.data(), loads.tau.data(), d);
+}
 
-/// The tip-to-base sweep of eqs. (14-22): kInertia forms I-hat, U and
-/// M_kk^-1, kForces F-hat and u; both at once in the plain recursion, in two
-/// passes when a floating base's motion arrives between them (the forces
-/// pass then turns the world loads into the subchain's frame by toLocal).
-template <bool kInertia, bool kForces>
-CATENA_FLATTEN void triangularize(const Model& m, double t, const AppliedLoads* loads, const Mat3* toLocal, SubchainData& d)
+CATENA_FLATTEN void triangularizeTipToBase(const Model& m, double t, const Vec6* R, const double* tau0,
+                                           SubchainData& d)
 {
   for (int j = d.nbody - 1; j >= 0; --j) {
     const int k = d.body[j];
@@ -197,104 +197,62 @@ CATENA_FLATTEN void triangularize(const Model& m, double t, const AppliedLoads* 
     const int jp = d.parent[j];
     const Mat6& I = d.Ihat[j];
     Vec6& F = d.Fhat[j];
-    if constexpr (kForces) {
-      // completes F of eq. (10) (eq. 19)
-      if constexpr (kInertia) {
-        F += loads->R[k];
-      } else {
-        F.head<3>() += *toLocal * loads->R[k].head<3>();
-        F.tail<3>() += *toLocal * loads->R[k].tail<3>();
-      }
-    }
+    if (R) F += R[k];  // completes F of eq. (10) (eq. 19)
     // a floating base has no joint forces of its own: the cut joint's act as loads
     static const double kNoForces[6] = {0, 0, 0, 0, 0, 0};
-    const double* tau = !kForces || (j == 0 && d.floatingBase) ? kNoForces : loads->tau.data() + m.vAdr(k);
+    const double* tau = (j == 0 && d.floatingBase) ? kNoForces : tau0 + m.vAdr(k);
 
     Mat6 Ia;  // what body j passes to its parent: T^{ik} I-hat (S^{ik})^T before the shift
     Vec6 Fa;
     if (d.specified[j]) {
       // a specified joint transmits everything; its known qdd loads the parent
-      if constexpr (kInertia) Ia = I;
-      if constexpr (kForces) Fa = F;
+      Ia = I;
+      Fa = F;
       for (int i = 0; i < nu; ++i) {
-        if constexpr (kInertia) d.U[a + i] = I * d.P[a + i];
-        if constexpr (kForces) {
-          d.u[a + i] = tau[i] + d.P[a + i].dot(F);
-          Fa -= d.U[a + i] * m.prescribed()[k].coordinate[i].acceleration(t);
-        }
+        d.U[a + i] = I * d.P[a + i];
+        d.u[a + i] = tau[i] + d.P[a + i].dot(F);
+        Fa -= d.U[a + i] * m.prescribed()[k].coordinate[i].acceleration(t);
       }
     } else if (nu == 1) {
+      // I-hat P with the columns summed in pairs: a shorter dependency chain
       const Vec6& P = d.P[a];
-      double Dinv, u;
-      Vec6 U;
-      if constexpr (kInertia) {
-        // I-hat P with the columns summed in pairs: a shorter dependency chain
-        U = (I.col(0) * P[0] + I.col(1) * P[1]) + (I.col(2) * P[2] + I.col(3) * P[3]) +
-            (I.col(4) * P[4] + I.col(5) * P[5]);
-        Dinv = 1.0 / P.dot(U);  // 1 / M_kk
-        d.U[a] = U;
-        d.Dinv[d.dAdr[j]] = Dinv;
-      } else {
-        U = d.U[a];
-        Dinv = d.Dinv[d.dAdr[j]];
-      }
-      if constexpr (kForces) {
-        u = tau[0] + P.dot(F);
-        d.u[a] = u;
-      }
+      const Vec6 U = (I.col(0) * P[0] + I.col(1) * P[1]) + (I.col(2) * P[2] + I.col(3) * P[3]) +
+                     (I.col(4) * P[4] + I.col(5) * P[5]);
+      const double Dinv = 1.0 / P.dot(U);  // 1 / M_kk
+      const double u = tau[0] + P.dot(F);
+      d.U[a] = U;
+      d.Dinv[d.dAdr[j]] = Dinv;
+      d.u[a] = u;
       if (jp < 0) continue;
       // T = S (U - I-hat P P^T / M_kk) (eq. 22) applied to I-hat and F-hat:
       // the parent gets S (I-hat - U U^T / M_kk) S^T and S (F-hat - U u / M_kk)
       const Shift& S = d.S[j];
-      if constexpr (kInertia) S.addShiftedInertia(I, d.Ihat[jp], U, Dinv);
-      if constexpr (kForces) d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
+      S.addShiftedInertia(I, d.Ihat[jp], U, Dinv);
+      d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
       continue;
     } else if (nu > 1) {
       Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
       Eigen::Map<Mat6x> U(d.U[a].data(), 6, nu);
+      U.noalias() = I * P;
+      const MatX D = P.transpose() * U;  // M_kk
       Eigen::Map<MatX> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
-      if constexpr (kInertia) {
-        U.noalias() = I * P;
-        const MatX D = P.transpose() * U;  // M_kk
-        Dinv = D.inverse();
-      }
+      Dinv = D.inverse();
       Eigen::Map<VecX> u(d.u.data() + a, nu);
-      if constexpr (kForces) {
-        u = P.transpose() * F;
-        for (int i = 0; i < nu; ++i) u[i] += tau[i];
-      }
+      u = P.transpose() * F;
+      for (int i = 0; i < nu; ++i) u[i] += tau[i];
       if (jp < 0) continue;
       const Mat6x UD = U * Dinv;
-      if constexpr (kInertia) Ia.noalias() = I - UD * U.transpose();
-      if constexpr (kForces) Fa.noalias() = F - UD * u;
+      Ia.noalias() = I - UD * U.transpose();
+      Fa.noalias() = F - UD * u;
     } else {  // weld: nothing to eliminate
-      if constexpr (kInertia) Ia = I;
-      if constexpr (kForces) Fa = F;
+      Ia = I;
+      Fa = F;
     }
     if (jp < 0) continue;
     // accumulate into the parent (eqs. 14-15)
-    if constexpr (kInertia) d.S[j].addShiftedInertia(Ia, d.Ihat[jp]);
-    if constexpr (kForces) d.Fhat[jp] += d.S[j].shiftForce(Fa);
+    d.S[j].addShiftedInertia(Ia, d.Ihat[jp]);
+    d.Fhat[jp] += d.S[j].shiftForce(Fa);
   }
-}
-
-}  // namespace
-
-void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
-                            const BodyKinematics& /*kin*/, SubchainData& d)
-{
-  triangularize<true, true>(m, t, &loads, nullptr, d);
-}
-
-void triangularizeInertiaTipToBase(const Model& m, SubchainData& d)
-{
-  triangularize<true, false>(m, 0.0, nullptr, nullptr, d);
-}
-
-void triangularizeForcesTipToBase(const Model& m, double t, const AppliedLoads& loads, const Mat3& toLocal,
-                                  SubchainData& d)
-{
-  triangularize<false, true>(m, t, &loads, &toLocal, d);
 }
 
 CATENA_FLATTEN void solveBaseToTip(const Model& m, double t, SubchainData& d)

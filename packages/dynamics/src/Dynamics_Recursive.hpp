@@ -46,14 +46,10 @@ void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const doubl
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
                             const BodyKinematics& kin, SubchainData& d);
 
-/// The two halves of triangularizeTipToBase(), for a subchain whose I-hat is
-/// formed before its base's motion is known (Dynamics_BaseFrame.hpp): the
-/// inertia half (I-hat, U = I-hat P, M_kk^-1) needs only the poses; the force
-/// half (F-hat, u) then adds the loads, turned by toLocal from world into the
-/// frame the subchain was swept in.
-void triangularizeInertiaTipToBase(const Model& m, SubchainData& d);
-void triangularizeForcesTipToBase(const Model& m, double t, const AppliedLoads& loads, const Mat3& toLocal,
-                                  SubchainData& d);
+/// The same with the body loads R (null: none) and the joint forces tau
+/// (model-indexed) given apart: a subchain swept in its base's frame
+/// (Dynamics_BaseFrame.hpp) takes its gravity and base motion terms apart.
+void triangularizeTipToBase(const Model& m, double t, const Vec6* R, const double* tau, SubchainData& d);
 
 /// eta and eta-bar (eqs. 24-26), base to tip: d.eta holds qdd when no
 /// cut-joint loads act. Specified joints take their specified qdd and get
