@@ -1,9 +1,11 @@
 // The hybrid method on the paper's Fig. 4 chain.
 //
 //   catena-bench-hybrid cuts  [--bodies N] [--out FILE]   cost per evaluation vs number of cuts (one rank)
-//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--pose-cost P] [--out FILE] [--phases-out FILE]
+//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--pose-cost P] [--base-frame 0|1]
+//                                          [--out FILE] [--phases-out FILE]
 //                         one evaluation with P subchains on P ranks vs the uncut chain on one rank,
-//                         and where each rank's time goes (PHASES FILE)
+//                         and where each rank's time goes (PHASES FILE); --base-frame 1 sweeps every
+//                         subchain it can in its base's frame (default: where HybridDynamics' costs say)
 //
 // (Iterations per solve vs hold order and preconditioner: catena-bench-paper iterations.)
 // Each mode appends CSV rows to FILE (default bench/results/hybrid-<mode>.csv).
@@ -55,7 +57,7 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
 }
 
 // P balanced subchains on P ranks vs the uncut chain on one rank
-void ranks(int n, double handleCost, double poseCost, const std::string& out, const std::string& phasesOut,
+void ranks(int n, double handleCost, double poseCost, bool baseFrame, const std::string& out, const std::string& phasesOut,
            const cutjoint::ParallelSession& session)
 {
   const decks::Deck d = bench::fig4Chain(n);
@@ -75,8 +77,9 @@ void ranks(int n, double handleCost, double poseCost, const std::string& out, co
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
-  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger(),
-                               session.baseLink(cs, dist));
+  dynamics::HybridDynamics::BaseLink link = session.baseLink(cs, dist);
+  link.alwaysBaseFrame = baseFrame;
+  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger(), link);
   // every rank runs the same number of calls: the evaluation is collective
   const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }, 21, 0.0);
   // where each rank's time goes: the phases of 200 more calls
@@ -91,9 +94,9 @@ void ranks(int n, double handleCost, double poseCost, const std::string& out, co
                                 ph.solveNs,      ph.backSubstitutionNs, ph.gatherNs};
   for (int i = 0; i < kPhases; ++i) phases[kPhases * me + i] = mine[i] * perCall;
   session.sum(phases);
-  std::vector<double> baseFrame(np, 0.0);  // subchains each rank sweeps in its base's frame
-  baseFrame[me] = hyb.baseFrameSubchains();
-  session.sum(baseFrame);
+  std::vector<double> framed(np, 0.0);  // subchains each rank sweeps in its base's frame
+  framed[me] = hyb.baseFrameSubchains();
+  session.sum(framed);
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
@@ -107,7 +110,7 @@ void ranks(int n, double handleCost, double poseCost, const std::string& out, co
       std::size_t bodies = 0;
       for (int s : cutjoint::distribute(cs, np, r).owned) bodies += cs.subchains()[s].bodies.size();
       std::fprintf(ph, "%d,%d,%.2f,%d,%zu,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, poseCost, r, bodies,
-                   static_cast<int>(baseFrame[r]), p[0], p[1], p[2], p[3], p[4], p[5]);
+                   static_cast<int>(framed[r]), p[0], p[1], p[2], p[3], p[4], p[5]);
     }
     std::fclose(ph);
     FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,handle_cost,pose_cost,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
@@ -134,16 +137,18 @@ int main(int argc, char** argv)
   const std::string mode = argv[1];
   int n = 1024;
   double handleCost = model::CutSet::kHandleCost, poseCost = 0.0;
+  bool baseFrame = false;
   std::string out = "bench/results/hybrid-" + mode + ".csv", phasesOut = "bench/results/hybrid-ranks-phases.csv";
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bodies")) n = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
     else if (!std::strcmp(argv[i], "--handle-cost")) handleCost = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--pose-cost")) poseCost = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--base-frame")) baseFrame = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--phases-out")) phasesOut = argv[i + 1];
   }
   if (mode == "cuts") cuts(n, out, session);
-  else if (mode == "ranks") ranks(n, handleCost, poseCost, out, phasesOut, session);
+  else if (mode == "ranks") ranks(n, handleCost, poseCost, baseFrame, out, phasesOut, session);
   else {
     std::fprintf(stderr, "unknown mode '%s'\n", mode.c_str());
     return 2;

@@ -177,7 +177,9 @@ TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
     ls.set("Solver Type", std::string("Direct"));
     pc.set("Type", std::string("NONE"));
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
+    dynamics::HybridDynamics::BaseLink link = dist.link;
+    link.alwaysBaseFrame = true;
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
     for (int call = 0; call < 2; ++call) {  // the second call reuses every buffer
       hyb.accelerations(0.2, q.data(), v.data(), qdd.data());
       EXPECT_LT(test::relativeDifference(qdd, ref), 1e-10) << "variant " << variant << ", call " << call;

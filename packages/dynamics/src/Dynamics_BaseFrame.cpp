@@ -1,14 +1,8 @@
 #include "Dynamics_BaseFrame.hpp"
 
 #include "Dynamics_Recursive.hpp"
+#include "Dynamics_Triangularize.hpp"
 #include "Spatial_Rotation.hpp"
-
-// as in Dynamics_Recursive.cpp: GCC otherwise leaves Eigen's small loops uninlined
-#if defined(__GNUC__)
-#define CATENA_FLATTEN __attribute__((flatten))
-#else
-#define CATENA_FLATTEN
-#endif
 
 namespace catena::dynamics {
 
@@ -38,13 +32,15 @@ void ownTerms(double m, const Mat3& I, const Vec3& r, const Vec3& w, const Vec3&
       I(1, 2), -I(0, 2), 0.0, rx, ry, 0.0,           //
       -I(2, 0), I(2, 1), I(0, 0) - I(1, 1), -ry, -rx, 0.0,  //
       I(1, 0), I(2, 2) - I(0, 0), -I(1, 2), -rz, 0.0, -rx,  //
-      I(1, 1) - I(2, 2), -I(0, 1), I(0, 2), 0.0, -rz, -ry;
+      I(1, 1) - I(2, 2), -I(0, 1), I(0, 2), 0.0, -rz, -ry,  //
+      Eigen::Matrix<double, BaseFrameTerms::kTerms - 9, 6>::Zero();
 }
 
 }  // namespace
 
-CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, const double* v, const double* tau, SubchainData& d,
-                    BodyKinematics& rel, BaseFrameTerms& terms)
+CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, const double* v, const double* tau,
+                                   SubchainData& d, BodyKinematics& rel, BaseFrameTerms& terms,
+                                   const std::function<void(int)>& after)
 {
   // the base is the frame: at its origin, unturned, held still; its six
   // speeds are its own angular and mass-center accelerations (eq. 31)
@@ -70,13 +66,10 @@ CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, co
     ownTerms(m.body(k).mass, d.Ihat[j].topLeftCorner<3, 3>(), rel.com[k], rel.V[k].head<3>(), rel.V[k].tail<3>(),
              terms.F[j]);
   }
-  // the relative motion with the joints' own forces: I-hat, U, M_kk^-1, u_0
-  triangularizeTipToBase(m, t, nullptr, tau, d);
-  terms.u0 = d.u;
-
-  // the terms through the force half of eqs. (14-22), tip to base:
+  // the relative motion with the joints' own forces (I-hat, U, M_kk^-1,
+  // u_0), and beside it the terms through the force half of eqs. (14-22):
   // u = P^T F, and the parent gets S (F - U M_kk^-1 u)
-  for (int j = d.nbody - 1; j >= 0; --j) {
+  triangularizeTipToBase(m, t, nullptr, tau, d, [&](int j) CATENA_LAMBDA_ALWAYS_INLINE {
     BaseFrameTerms::Forces& F = terms.F[j];
     const int nu = d.vNum[j], a = d.vAdr[j], jp = d.parent[j];
     if (nu == 1 && !d.specified[j]) {
@@ -84,14 +77,14 @@ CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, co
       const BaseFrameTerms::Coefficients c =
           (F.col(0) * P[0] + F.col(1) * P[1]) + (F.col(2) * P[2] + F.col(3) * P[3]) + (F.col(4) * P[4] + F.col(5) * P[5]);
       terms.C[a] = c;
-      if (jp < 0) continue;
+      if (jp < 0) return;
       const Vec6 DU = d.Dinv[d.dAdr[j]] * d.U[a];
       for (int col = 0; col < 6; ++col) F.col(col) -= c * DU[col];
     } else if (nu > 0) {
       Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
       const TermsX c = F * P;
       for (int i = 0; i < nu; ++i) terms.C[a + i] = c.col(i);
-      if (jp < 0) continue;
+      if (jp < 0) return;
       // a specified joint transmits everything (its qdd is known)
       if (!d.specified[j]) {
         Eigen::Map<const Mat6x> U(d.U[a].data(), 6, nu);
@@ -99,7 +92,8 @@ CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, co
         F.noalias() -= c * (U * Dinv).transpose();
       }
     }
-    if (jp < 0) continue;
+    if (after) after(j);
+    if (jp < 0) return;
     // S moves each force to the parent's mass center: torque += r x force
     BaseFrameTerms::Forces& Fp = terms.F[jp];
     const Vec3& r = d.S[j].r();
@@ -109,13 +103,15 @@ CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, co
     Fp.col(3) += F.col(3);
     Fp.col(4) += F.col(4);
     Fp.col(5) += F.col(5);
-  }
+  });
+  terms.u0 = d.u;
 }
 
 void completeBaseFrame(const Vec3& wb, const BaseFrameTerms& terms, SubchainData& d)
 {
   BaseFrameTerms::Coefficients z;
-  z << wb, wb.x() * wb.x(), wb.y() * wb.y(), wb.z() * wb.z(), wb.x() * wb.y(), wb.x() * wb.z(),
+  z.setZero();
+  z.head<9>() << wb, wb.x() * wb.x(), wb.y() * wb.y(), wb.z() * wb.z(), wb.x() * wb.y(), wb.x() * wb.z(),
       wb.y() * wb.z();
   for (int i = 0; i < d.nv; ++i) d.u[i] = terms.u0[i] + terms.C[i].dot(z);
 }

@@ -34,6 +34,7 @@
 /// others the caller applies at handles, as the cut loads (HybridDynamics).
 /// qdd (eta) is the same in any frame; I-hat, U, P, A_t and A-bar are in the
 /// base frame, and turn into world by the base's orientation.
+#include <functional>
 #include <vector>
 
 #include "Dynamics_BodyKinematics.hpp"
@@ -43,9 +44,11 @@ namespace catena::dynamics {
 
 /// What stage 1 leaves for stage 2.
 struct BaseFrameTerms {
-  static constexpr int kTerms = 9;  ///< the entries of z
-  /// 9 forces [torque; force] as the rows of one matrix, so that each
-  /// operation of the recursion is one on columns of 9 terms
+  /// the entries of z, padded with zeros to 12: columns of 12 are three
+  /// whole AVX registers, columns of 9 went by pairs
+  static constexpr int kTerms = 12;
+  /// a force [torque; force] per term as the rows of one matrix, so that
+  /// each operation of the recursion is one on columns of terms
   using Forces = Eigen::Matrix<double, kTerms, 6>;
   using Coefficients = Eigen::Matrix<double, kTerms, 1>;
   std::vector<Forces> F;        ///< per local body: the composite force per term
@@ -55,9 +58,10 @@ struct BaseFrameTerms {
 
 /// Stage 1. \param tau the joints' own generalized forces (model-indexed);
 /// \param[out] rel base-frame poses of the subchain's bodies and their twists
-///   relative to the base (model-indexed).
+///   relative to the base (model-indexed); \param after called for each body
+///   within the triangularization (Dynamics_Triangularize.hpp).
 void sweepBaseFrame(const Model& m, double t, const double* q, const double* v, const double* tau, SubchainData& d,
-                    BodyKinematics& rel, BaseFrameTerms& terms);
+                    BodyKinematics& rel, BaseFrameTerms& terms, const std::function<void(int)>& after = {});
 
 /// Stage 2: d.u for the base's angular velocity wb (base-frame components),
 /// without gravity. \pre sweepBaseFrame() for this state.

@@ -67,7 +67,15 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     const model::CutJoint& base = cuts_.cuts()[sc.baseCut];
     if (base.isLoop() || base.proximal < 0 || isOwned_[base.proximal]) continue;
     remoteProximal_.push_back(s);
-    bool frame = sc.loopCuts.empty();
+    long proximalBodies = 0;
+    for (int p = base.proximal; p >= 0;) {
+      proximalBodies += static_cast<long>(cuts_.subchains()[p].bodies.size());
+      const int pc = cuts_.subchains()[p].baseCut;
+      p = pc >= 0 ? cuts_.cuts()[pc].proximal : -1;
+    }
+    bool frame = sc.loopCuts.empty() &&
+                 (link_.alwaysBaseFrame ||
+                  kBaseFrameCost * static_cast<double>(sc.bodies.size()) < kProximalPoseCost * proximalBodies);
     for (int c : sc.distalCuts) frame = frame && !isOwned_[cuts_.cuts()[c].distal];
     for (const model::BodyLoad& l : m.bodyLoads()) frame = frame && cuts_.subchainOf(l.body) != s;
     inBaseFrame_[s] = frame;

@@ -52,21 +52,36 @@ struct HybridPhaseTimes {
   long long calls = 0;
 };
 
+/// World pose and twist of a cut joint's parent body, as kStateSize doubles
+/// (R column by column, o, com, V), between the process that sweeps the
+/// cut's proximal subchain and the one that sweeps its distal one
+/// (HybridDynamics' constructor).
+struct HybridBaseLink {
+  static constexpr int kStateSize = 21;
+  std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
+  std::function<void(int s, double* state)> receive;      ///< subchain s's, from its proximal one's process (blocking)
+  /// sweep every subchain that can be in its base's frame so, whatever
+  /// HybridDynamics' costs say (tests, benchmarks)
+  bool alwaysBaseFrame = false;
+  explicit operator bool() const { return send && receive; }
+};
+
 class HybridDynamics : public DynamicsEvaluator {
 public:
   /// Gathers every process's packet: `mine` in, all packets out, concatenated
   /// in process order (MPI_Allgatherv); serial runs leave it empty.
   using ProcessExchange = std::function<void(const std::vector<double>& mine, std::vector<double>& all)>;
 
-  /// World pose and twist of a cut joint's parent body, as kBaseStateSize
-  /// doubles (R column by column, o, com, V), between the process that sweeps
-  /// the cut's proximal subchain and the one that sweeps its distal one.
-  static constexpr int kBaseStateSize = 21;
-  struct BaseLink {
-    std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
-    std::function<void(int s, double* state)> receive;      ///< subchain s's, from its proximal one's process (blocking)
-    explicit operator bool() const { return send && receive; }
-  };
+  static constexpr int kBaseStateSize = HybridBaseLink::kStateSize;
+  using BaseLink = HybridBaseLink;
+  /// The costs that choose between the two ways of sweeping a subchain whose
+  /// proximal neighbour another process sweeps, per body, in units of a
+  /// body's plain sweep (bench/results/recursion-passes.csv): in its base's
+  /// frame it costs this much more per body of its own (the base's motion
+  /// terms, Dynamics_BaseFrame.hpp); in world, the poses and twists of every
+  /// proximal body. With one subchain per rank the first wins from about
+  /// five ranks on.
+  static constexpr double kBaseFrameCost = 0.7, kProximalPoseCost = 0.23;
 
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains). A
@@ -78,15 +93,16 @@ public:
   ///   sends what it computed (see transferSection()), half the bytes of a sum.
   /// \param link given (on every process, each subchain owned by exactly one),
   ///   a process that sweeps a floating-base subchain whose proximal
-  ///   neighbour it does not own forms it in the base's own frame
+  ///   neighbour it does not own may form it in the base's own frame
   ///   (Dynamics_BaseFrame.hpp) instead of forming the proximal subchains'
-  ///   poses itself: the bulk of the sweep first, the rest once the base's
-  ///   parent state arrives. Each process sends that state to the processes
-  ///   of its subchains' distal neighbours as soon as it has it: along a
-  ///   chain, one small message per hop with O(1) work (bench/README.md,
-  ///   "Two ranks vs one"). Subchains with loop joints, point-to-point
-  ///   elements or body loads, or with a distal neighbour on the same
-  ///   process, stay in world (they need world kinematics early).
+  ///   poses itself, where kBaseFrameCost says that is cheaper: the bulk of
+  ///   the sweep first, the rest once the base's parent state arrives. Each
+  ///   process sends that state to the processes of its subchains' distal
+  ///   neighbours as soon as it has it: along a chain, one small message per
+  ///   hop with O(1) work (bench/README.md, "Two ranks vs one"). Subchains
+  ///   with loop joints, point-to-point elements or body loads, or with a
+  ///   distal neighbour on the same process, stay in world (they need world
+  ///   kinematics early).
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                  std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {},
                  BaseLink link = {});

@@ -1,18 +1,11 @@
 #include "Dynamics_Recursive.hpp"
 
+#include "Dynamics_Triangularize.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace catena::dynamics {
-
-// the sweeps inline all their small 6x6 kernels: left to itself, GCC stops
-// inlining Eigen's loops once the unit holds several instantiations of the
-// sweeps (20-40 % slower)
-#if defined(__GNUC__)
-#define CATENA_FLATTEN __attribute__((flatten))
-#else
-#define CATENA_FLATTEN
-#endif
 
 namespace {
 
@@ -188,71 +181,10 @@ void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
   triangularizeTipToBase(m, t, loads.R.data(), loads.tau.data(), d);
 }
 
-CATENA_FLATTEN void triangularizeTipToBase(const Model& m, double t, const Vec6* R, const double* tau0,
+CATENA_FLATTEN void triangularizeTipToBase(const Model& m, double t, const Vec6* R, const double* tau,
                                            SubchainData& d)
 {
-  for (int j = d.nbody - 1; j >= 0; --j) {
-    const int k = d.body[j];
-    const int nu = d.vNum[j], a = d.vAdr[j];
-    const int jp = d.parent[j];
-    const Mat6& I = d.Ihat[j];
-    Vec6& F = d.Fhat[j];
-    if (R) F += R[k];  // completes F of eq. (10) (eq. 19)
-    // a floating base has no joint forces of its own: the cut joint's act as loads
-    static const double kNoForces[6] = {0, 0, 0, 0, 0, 0};
-    const double* tau = (j == 0 && d.floatingBase) ? kNoForces : tau0 + m.vAdr(k);
-
-    Mat6 Ia;  // what body j passes to its parent: T^{ik} I-hat (S^{ik})^T before the shift
-    Vec6 Fa;
-    if (d.specified[j]) {
-      // a specified joint transmits everything; its known qdd loads the parent
-      Ia = I;
-      Fa = F;
-      for (int i = 0; i < nu; ++i) {
-        d.U[a + i] = I * d.P[a + i];
-        d.u[a + i] = tau[i] + d.P[a + i].dot(F);
-        Fa -= d.U[a + i] * m.prescribed()[k].coordinate[i].acceleration(t);
-      }
-    } else if (nu == 1) {
-      // I-hat P with the columns summed in pairs: a shorter dependency chain
-      const Vec6& P = d.P[a];
-      const Vec6 U = (I.col(0) * P[0] + I.col(1) * P[1]) + (I.col(2) * P[2] + I.col(3) * P[3]) +
-                     (I.col(4) * P[4] + I.col(5) * P[5]);
-      const double Dinv = 1.0 / P.dot(U);  // 1 / M_kk
-      const double u = tau[0] + P.dot(F);
-      d.U[a] = U;
-      d.Dinv[d.dAdr[j]] = Dinv;
-      d.u[a] = u;
-      if (jp < 0) continue;
-      // T = S (U - I-hat P P^T / M_kk) (eq. 22) applied to I-hat and F-hat:
-      // the parent gets S (I-hat - U U^T / M_kk) S^T and S (F-hat - U u / M_kk)
-      const Shift& S = d.S[j];
-      S.addShiftedInertia(I, d.Ihat[jp], U, Dinv);
-      d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
-      continue;
-    } else if (nu > 1) {
-      Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
-      Eigen::Map<Mat6x> U(d.U[a].data(), 6, nu);
-      U.noalias() = I * P;
-      const MatX D = P.transpose() * U;  // M_kk
-      Eigen::Map<MatX> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
-      Dinv = D.inverse();
-      Eigen::Map<VecX> u(d.u.data() + a, nu);
-      u = P.transpose() * F;
-      for (int i = 0; i < nu; ++i) u[i] += tau[i];
-      if (jp < 0) continue;
-      const Mat6x UD = U * Dinv;
-      Ia.noalias() = I - UD * U.transpose();
-      Fa.noalias() = F - UD * u;
-    } else {  // weld: nothing to eliminate
-      Ia = I;
-      Fa = F;
-    }
-    if (jp < 0) continue;
-    // accumulate into the parent (eqs. 14-15)
-    d.S[j].addShiftedInertia(Ia, d.Ihat[jp]);
-    d.Fhat[jp] += d.S[j].shiftForce(Fa);
-  }
+  triangularizeTipToBase(m, t, R, tau, d, [](int) {});
 }
 
 CATENA_FLATTEN void solveBaseToTip(const Model& m, double t, SubchainData& d)

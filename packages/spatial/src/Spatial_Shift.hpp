@@ -4,12 +4,6 @@
 /// point in one common basis.
 #include "Spatial_Types.hpp"
 
-#if defined(__GNUC__)
-#define CATENA_LAMBDA_ALWAYS_INLINE __attribute__((always_inline))
-#else
-#define CATENA_LAMBDA_ALWAYS_INLINE
-#endif
-
 namespace catena::spatial {
 
 /// S^{ik} = [U  r x; 0  U] with r the vector from the proximal point (body
@@ -76,8 +70,7 @@ public:
     X1 << -z, 0.0, x, 0.0, 0.0, 0.0;
     X2 << y, -x, 0.0, 0.0, 0.0, 0.0;
     const Vec3 w = u.head<3>() + r_.cross(u.tail<3>());  // upper half of S u
-    // forced inline too: left to itself, GCC stops inlining the lambda once a
-    // translation unit instantiates this in several sweeps (20 % slower)
+    // forced inline (Spatial_Types.hpp)
     const auto add = [&](int c, const Vec6& Mc, double wc) CATENA_LAMBDA_ALWAYS_INLINE {
       const Vec6 K = Mc - (s * wc) * u;
       out.col(c) += K + K[3] * X0 + K[4] * X1 + K[5] * X2;

@@ -12,6 +12,18 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+// Inlining hints for the O(n) sweeps and their small kernels. Left to
+// itself, GCC stops inlining Eigen's small loops (and lambdas inside the
+// kernels) once a translation unit instantiates several sweeps: 20-40 %
+// slower. CATENA_FLATTEN inlines everything a sweep calls.
+#if defined(__GNUC__)
+#define CATENA_FLATTEN __attribute__((flatten))
+#define CATENA_LAMBDA_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define CATENA_FLATTEN
+#define CATENA_LAMBDA_ALWAYS_INLINE
+#endif
+
 namespace catena::spatial {
 
 using Vec3 = Eigen::Vector3d;
