@@ -70,6 +70,7 @@ CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, co
   // u_0), and beside it the terms through the force half of eqs. (14-22):
   // u = P^T F, and the parent gets S (F - U M_kk^-1 u)
   triangularizeTipToBase(m, t, nullptr, tau, d, [&](int j) CATENA_LAMBDA_ALWAYS_INLINE {
+    if (after) after(j);
     BaseFrameTerms::Forces& F = terms.F[j];
     const int nu = d.vNum[j], a = d.vAdr[j], jp = d.parent[j];
     if (nu == 1 && !d.specified[j]) {
@@ -92,7 +93,6 @@ CATENA_FLATTEN void sweepBaseFrame(const Model& m, double t, const double* q, co
         F.noalias() -= c * (U * Dinv).transpose();
       }
     }
-    if (after) after(j);
     if (jp < 0) return;
     // S moves each force to the parent's mass center: torque += r x force
     BaseFrameTerms::Forces& Fp = terms.F[jp];

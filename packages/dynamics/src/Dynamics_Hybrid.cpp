@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "Dynamics_Recursive.hpp"
+#include "Dynamics_Triangularize.hpp"
 #include "Spatial_Rotation.hpp"
 
 namespace catena::dynamics {
@@ -33,6 +34,12 @@ struct HybridDynamics::Handles {
   std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
   std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
   std::vector<Vec8> f;       ///< handle loads of the solved F_c, padded                   (nh)
+  /// per handle, its pass to the base so far (HybridDynamics::handleStep())
+  struct Walk {
+    Mat86 Y, L;  ///< (W^h_k)^T and the diagonal Lambda block, columns padded
+    Vec8 A0;
+  };
+  std::vector<Walk> walk;
   /// swept in the base's frame: the applied loads on the handles other than
   /// gravity (base frame), which enter as the cut loads do               (nh)
   std::vector<Vec6> fApplied;
@@ -176,6 +183,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
     h.A0.assign(h.nh(), Vec6::Zero());
     h.f.assign(h.nh(), Vec8::Zero());
+    h.walk.resize(h.nh());
     h.fApplied.assign(h.nh(), Vec6::Zero());
   }
 }
@@ -268,69 +276,86 @@ void HybridDynamics::applyCutJointLoads()
   }
 }
 
-void HybridDynamics::formHandles(double t, int s, bool withA0)
+void HybridDynamics::handleStep(double t, int s, int j, bool withA0)
 {
+  // one body of each handle's pass to the base: V^h_k, and with it the
+  // diagonal compliance block and A0 (unless the loads u come later:
+  // formHandleAccelerations()); W^h is carried as its transpose Y, so that
+  // V = Y P, the update of eq. (22) and the shift are all column operations.
+  // It runs inside the triangularization, just after body j's U, M_kk^-1 and
+  // u: its chain of dependent updates of Y then overlaps the sweep's own.
   const SubchainData& d = data_[s];
   Handles& h = handles_[s];
   const int nh = h.nh();
-  for (Mat6& L : h.Lambda) L.setZero();
-  // one pass from each handle to the base: V^h_k, and with it the diagonal
-  // compliance block and A0 (unless the loads u come later:
-  // formHandleAccelerations()); W^h is carried as its transpose Y, so that
-  // V = Y P, the update of eq. (22) and the shift are all column operations
-  for (int i = 0; i < nh; ++i) {
-    Mat86 Y = Mat86::Identity();  // (W^h_k)^T, rows 6-7 zero
-    Mat86 L = Mat86::Zero();
-    Vec8 A0 = Vec8::Zero();
-    A0.head<6>() = d.At[h.body[i]];
-    for (int j = h.body[i]; j >= 0; j = d.parent[j]) {
-      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
-      Vec8* V = h.V.data() + i * d.nv + a;
-      // V = Y P with the columns summed in pairs: the pass is one long chain
-      // of dependent updates of Y, so its latency is what counts
-      for (int r = 0; r < nu; ++r) {
-        const Vec6& P = d.P[a + r];
-        V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
-               (Y.col(4) * P[4] + Y.col(5) * P[5]);
-      }
-      const double* Dinv = d.Dinv.data() + d.dAdr[j];
-      if (nu == 0) {
-        // a weld: nothing to eliminate, only the shift below
-      } else if (model_.isPrescribed(k)) {
-        if (withA0)
-          for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
-      } else if (nu == 1) {
-        // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
-        const Vec8 VD = Dinv[0] * V[0];
-        L.noalias() += VD * V[0].head<6>().transpose();
-        if (withA0) A0 += VD * d.u[a];
-        if (d.parent[j] < 0) break;
-        // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
-        Y.noalias() -= VD * d.U[a].transpose();
-      } else {
-        Vec8 VD[6];
-        for (int r = 0; r < nu; ++r) {
-          VD[r].setZero();
-          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
-          if (withA0) A0 += VD[r] * d.u[a + r];
-          L.noalias() += VD[r] * V[r].head<6>().transpose();
-        }
-        if (d.parent[j] < 0) break;
-        for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
-      }
-      if (d.parent[j] < 0) break;
-      // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
-      // Y <- Y S^T adds r x-weighted columns 3-5 to columns 0-2
-      const Vec3& rr = d.S[j].r();
-      const double x = rr.x(), y = rr.y(), z = rr.z();
-      Y.col(0) += y * Y.col(5) - z * Y.col(4);
-      Y.col(1) += z * Y.col(3) - x * Y.col(5);
-      Y.col(2) += x * Y.col(4) - y * Y.col(3);
+  const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j], jp = d.parent[j];
+  const double* Dinv = d.Dinv.data() + d.dAdr[j];
+  for (int i : h.through[j]) {
+    Handles::Walk& w = h.walk[i];
+    Mat86& Y = w.Y;  // (W^h_k)^T, rows 6-7 zero
+    Mat86& L = w.L;
+    Vec8& A0 = w.A0;
+    if (j == h.body[i]) {
+      Y.setIdentity();
+      L.setZero();
+      A0.setZero();
+      if (withA0) A0.head<6>() = d.At[j];
     }
-    h.Lambda[i * nh + i] = L.topRows<6>();
-    h.A0[i] = A0.head<6>();
+    Vec8* V = h.V.data() + i * d.nv + a;
+    // V = Y P with the columns summed in pairs: the pass is one long chain
+    // of dependent updates of Y, so its latency is what counts
+    for (int r = 0; r < nu; ++r) {
+      const Vec6& P = d.P[a + r];
+      V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
+             (Y.col(4) * P[4] + Y.col(5) * P[5]);
+    }
+    if (nu == 0) {
+      // a weld: nothing to eliminate, only the shift below
+    } else if (model_.isPrescribed(k)) {
+      if (withA0)
+        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+    } else if (nu == 1) {
+      // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
+      const Vec8 VD = Dinv[0] * V[0];
+      L.noalias() += VD * V[0].head<6>().transpose();
+      if (withA0) A0 += VD * d.u[a];
+      // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
+      if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
+    } else {
+      Vec8 VD[6];
+      for (int r = 0; r < nu; ++r) {
+        VD[r].setZero();
+        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
+        if (withA0) A0 += VD[r] * d.u[a + r];
+        L.noalias() += VD[r] * V[r].head<6>().transpose();
+      }
+      if (jp >= 0)
+        for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
+    }
+    if (jp < 0) {
+      h.Lambda[i * nh + i] = L.topRows<6>();
+      if (withA0) h.A0[i] = A0.head<6>();
+      continue;
+    }
+    // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
+    // Y <- Y S^T adds r x-weighted columns 3-5 to columns 0-2
+    const Vec3& rr = d.S[j].r();
+    const double x = rr.x(), y = rr.y(), z = rr.z();
+    Y.col(0) += y * Y.col(5) - z * Y.col(4);
+    Y.col(1) += z * Y.col(3) - x * Y.col(5);
+    Y.col(2) += x * Y.col(4) - y * Y.col(3);
   }
-  // the coupling blocks of handles whose base paths meet
+}
+
+void HybridDynamics::formHandleCouplings(int s)
+{
+  // the coupling blocks of handles whose base paths meet, from the V that
+  // handleStep() kept
+  const SubchainData& d = data_[s];
+  Handles& h = handles_[s];
+  const int nh = h.nh();
+  for (int i = 0; i < nh; ++i)
+    for (int i2 = 0; i2 < nh; ++i2)
+      if (i != i2) h.Lambda[i * nh + i2].setZero();
   if (nh > 1) {
     for (int j = 0; j < d.nbody; ++j) {
       const auto& hs = h.through[j];
@@ -356,6 +381,14 @@ void HybridDynamics::formHandles(double t, int s, bool withA0)
     for (int i = 0; i < nh; ++i)
       for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
   }
+}
+
+CATENA_FLATTEN void HybridDynamics::sweepInWorld(double t, int s)
+{
+  // the triangularization with the handles' passes riding along
+  triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), data_[s],
+                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep(t, s, j, /*withA0=*/true); });
+  formHandleCouplings(s);
 }
 
 void HybridDynamics::formHandleAccelerations(double t, int s)
@@ -639,8 +672,9 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   evaluateJointLoads(model_, t, q, v, loads_.tau);
   for (int s : owned_)
     if (inBaseFrame_[s]) {
-      sweepBaseFrame(model_, t, q, v, loads_.tau.data(), data_[s], rel_, terms_[s]);
-      formHandles(t, s, /*withA0=*/false);
+      sweepBaseFrame(model_, t, q, v, loads_.tau.data(), data_[s], rel_, terms_[s],
+                     [&](int j) { handleStep(t, s, j, /*withA0=*/false); });
+      formHandleCouplings(s);
     }
   if (!needsAll_) {
     lastQ_.assign(q, q + model_.nq());
@@ -659,8 +693,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     if (inBaseFrame_[s]) {
       completeInBaseFrame(t, s);
     } else {
-      triangularizeTipToBase(model_, t, loads_, kin_, data_[s]);
-      formHandles(t, s, /*withA0=*/true);
+      sweepInWorld(t, s);
     }
     contribute(s);
   }

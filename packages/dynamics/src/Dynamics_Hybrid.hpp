@@ -140,7 +140,9 @@ private:
   struct Handles;
   void formCutKinematics();
   void applyCutJointLoads();
-  void formHandles(double t, int s, bool withA0);
+  void sweepInWorld(double t, int s);
+  void handleStep(double t, int s, int j, bool withA0);
+  void formHandleCouplings(int s);
   void formHandleAccelerations(double t, int s);
   void completeInBaseFrame(double t, int s);
   void receiveBaseStates(const double* q, const double* v);
