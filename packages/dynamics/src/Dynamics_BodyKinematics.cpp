@@ -53,14 +53,18 @@ void evaluateAppliedLoads(const Model& m, double t, const double* q, const doubl
   evaluateJointLoads(m, t, q, v, out.tau);
 }
 
-void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R)
+void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R, const std::vector<int>* bodies)
 {
-  const int nb = m.nbody();
   // gravity acts through each mass center (eq. 11)
   const Vec3 g = m.gravity();
-  for (int k = 0; k < nb; ++k) {
+  auto weigh = [&](int k) {
     R[k].setZero();
     R[k].tail<3>() = m.body(k).mass * g;
+  };
+  if (bodies) {
+    for (int k : *bodies) weigh(k);
+  } else {
+    for (int k = 0; k < m.nbody(); ++k) weigh(k);
   }
   for (const model::BodyLoad& l : m.bodyLoads()) {
     const Mat3 Rb = l.inWorldFrame ? Mat3::Identity() : kin.bodyRotation(m, l.body);

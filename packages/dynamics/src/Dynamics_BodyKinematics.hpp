@@ -48,8 +48,11 @@ void evaluateAppliedLoads(const Model& m, double t, const double* q, const doubl
                           const BodyKinematics& kin, AppliedLoads& out);
 /// Its two halves: the loads on the bodies (R: gravity, body loads,
 /// point-to-point elements), which need the kinematics, and the joints'
-/// own generalized forces (tau), which need only (q, v).
-void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R);
+/// own generalized forces (tau), which need only (q, v). \param bodies the
+/// bodies whose R is wanted (null: all); they must include those of every
+/// body load and point-to-point element, whose kinematics kin must hold.
+void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R,
+                       const std::vector<int>* bodies = nullptr);
 void evaluateJointLoads(const Model& m, double t, const double* q, const double* v, std::vector<double>& tau);
 
 /// Tension [N] and length [m] of a point-to-point element (positive tension pulls the ends together).

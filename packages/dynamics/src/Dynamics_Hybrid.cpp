@@ -123,6 +123,26 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       }
   }
   needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
+  // the bodies whose applied loads this process reads: those of its
+  // subchains swept in world, the handles of those swept in their base's
+  // frame, the bodies of cut joints (applyCutJointLoads()), and every body
+  // of a body load or point-to-point element (their kinematics are there:
+  // need_), which evaluateBodyLoads() adds to
+  {
+    std::vector<char> wanted(m.nbody(), 0);
+    for (int s : owned_)
+      for (int k : cuts_.subchains()[s].bodies) wanted[k] = 1;
+    for (const model::CutJoint& c : cuts_.cuts()) {
+      if (c.child >= 0) wanted[c.child] = 1;
+      if (c.parentBody >= 0) wanted[c.parentBody] = 1;
+    }
+    for (const model::BodyLoad& l : m.bodyLoads()) wanted[l.body] = 1;
+    for (const model::PointToPointElement& e : m.pointToPoint())
+      for (int b : {e.bodyA, e.bodyB})
+        if (b >= 0) wanted[b] = 1;
+    for (int k = 0; k < m.nbody(); ++k)
+      if (wanted[k]) loadBodies_.push_back(k);
+  }
   terms_.resize(ns);
   baseR_.assign(ns, Mat3::Identity());
   baseV_.assign(ns, Vec6::Zero());
@@ -684,7 +704,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   phaseEnds(phaseTimes_.kinematicsNs);
   receiveBaseStates(q, v);
   phaseEnds(phaseTimes_.baseStateNs);
-  evaluateBodyLoads(model_, kin_, loads_.R);
+  evaluateBodyLoads(model_, kin_, loads_.R, &loadBodies_);
   formCutKinematics();
   applyCutJointLoads();
   values_.gamma.clear();

@@ -181,6 +181,7 @@ private:
   std::vector<Mat3> baseR_;
   std::vector<Vec6> baseV_;
   std::vector<int> remoteProximal_;
+  std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms
   mutable bool kinComplete_ = true;
   std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)
   std::vector<Handles> handles_;        ///< per subchain
