@@ -1,11 +1,12 @@
 // The hybrid method on the paper's Fig. 4 chain.
 //
 //   catena-bench-hybrid cuts  [--bodies N] [--out FILE]   cost per evaluation vs number of cuts (one rank)
-//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--pose-cost P] [--base-frame 0|1]
+//   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--pose-cost P] [--relative-poses 0|1]
 //                                          [--out FILE] [--phases-out FILE]
 //                         one evaluation with P subchains on P ranks vs the uncut chain on one rank,
-//                         and where each rank's time goes (PHASES FILE); --base-frame 1 sweeps every
-//                         subchain it can in its base's frame (default: where HybridDynamics' costs say)
+//                         and where each rank's time goes (PHASES FILE); --relative-poses 1 forms the poses
+//                         of every subchain it can relative to its base (default: where HybridDynamics'
+//                         costs say)
 //
 // (Iterations per solve vs hold order and preconditioner: catena-bench-paper iterations.)
 // Each mode appends CSV rows to FILE (default bench/results/hybrid-<mode>.csv).
@@ -57,7 +58,7 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
 }
 
 // P balanced subchains on P ranks vs the uncut chain on one rank
-void ranks(int n, double handleCost, double poseCost, bool baseFrame, const std::string& out, const std::string& phasesOut,
+void ranks(int n, double handleCost, double poseCost, bool relative, const std::string& out, const std::string& phasesOut,
            const cutjoint::ParallelSession& session)
 {
   const decks::Deck d = bench::fig4Chain(n);
@@ -78,7 +79,7 @@ void ranks(int n, double handleCost, double poseCost, bool baseFrame, const std:
   const bench::SolverLists s = bench::solverLists("Direct");
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
   dynamics::HybridDynamics::BaseLink link = session.baseLink(cs, dist);
-  link.alwaysBaseFrame = baseFrame;
+  link.alwaysRelativePoses = relative;
   dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger(), link);
   // every rank runs the same number of calls: the evaluation is collective
   const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }, 21, 0.0);
@@ -94,13 +95,13 @@ void ranks(int n, double handleCost, double poseCost, bool baseFrame, const std:
                                 ph.solveNs,      ph.backSubstitutionNs, ph.gatherNs};
   for (int i = 0; i < kPhases; ++i) phases[kPhases * me + i] = mine[i] * perCall;
   session.sum(phases);
-  std::vector<double> framed(np, 0.0);  // subchains each rank sweeps in its base's frame
-  framed[me] = hyb.baseFrameSubchains();
+  std::vector<double> framed(np, 0.0);  // subchains whose poses each rank forms relative to their base
+  framed[me] = hyb.relativePoseSubchains();
   session.sum(framed);
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
-    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,pose_cost,rank,bodies_on_rank,base_frame_subchains,kinematics_ns,"
+    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,pose_cost,rank,bodies_on_rank,relative_pose_subchains,kinematics_ns,"
                                          "base_state_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
     for (int r = 0; r < np; ++r) {
       const double* p = phases.data() + kPhases * r;
@@ -137,18 +138,18 @@ int main(int argc, char** argv)
   const std::string mode = argv[1];
   int n = 1024;
   double handleCost = model::CutSet::kHandleCost, poseCost = 0.0;
-  bool baseFrame = false;
+  bool relative = false;
   std::string out = "bench/results/hybrid-" + mode + ".csv", phasesOut = "bench/results/hybrid-ranks-phases.csv";
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bodies")) n = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
     else if (!std::strcmp(argv[i], "--handle-cost")) handleCost = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--pose-cost")) poseCost = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--base-frame")) baseFrame = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--relative-poses")) relative = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--phases-out")) phasesOut = argv[i + 1];
   }
   if (mode == "cuts") cuts(n, out, session);
-  else if (mode == "ranks") ranks(n, handleCost, poseCost, baseFrame, out, phasesOut, session);
+  else if (mode == "ranks") ranks(n, handleCost, poseCost, relative, out, phasesOut, session);
   else {
     std::fprintf(stderr, "unknown mode '%s'\n", mode.c_str());
     return 2;

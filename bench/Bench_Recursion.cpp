@@ -7,8 +7,9 @@
 // --method passes times the passes of the recursion one by one (full
 // kinematics, the poses-and-twists-only kinematics that a distal MPI rank
 // forms for the proximal bodies, applied loads, triangularization,
-// back-substitution, and the two stages of a subchain swept in its base's
-// frame): the per-body costs behind CutSet's handle and pose costs
+// back-substitution, the poses relative to a floating base and the rest of
+// the kinematics from given poses): the per-body costs behind CutSet's handle
+// and pose costs and HybridDynamics' choice of relative poses
 // (bench/README.md, "Two ranks vs one").
 #include <cstdio>
 #include <cstring>
@@ -61,15 +62,14 @@ int passes(const std::string& out, int maxBodies)
       dynamics::triangularizeTipToBase(m, 0.0, loads, kin, d);
     });
     row("back-substitution", [&] { dynamics::solveBaseToTip(m, 0.0, d); });
-    // the two stages of a floating-base subchain swept in its base's frame
-    // (all bodies but the first, cut off at joint 1)
+    // a floating-base subchain's poses relative to its base, and the rest
+    // of its kinematics in world from the poses (all bodies but the first,
+    // cut off at joint 1)
     const model::CutSet cut = model::CutSet::joints(m, {1});
     dynamics::SubchainData f(m, cut.subchains()[1]);
     dynamics::BodyKinematics rel(m.nbody());
-    dynamics::BaseFrameTerms terms;
-    const spatial::Vec3 wb = kin.R[1].transpose() * kin.V[1].head<3>();
-    row("base-frame sweep", [&] { dynamics::sweepBaseFrame(m, 0.0, q, v, loads.tau.data(), f, rel, terms); });
-    row("base-frame completion", [&] { dynamics::completeBaseFrame(wb, terms, f); });
+    row("relative poses", [&] { dynamics::computeRelativePoses(m, q, v, f, rel); });
+    row("kinematics given poses", [&] { dynamics::computeKinematicsGivenPoses(m, q, v, d, kin); });
     std::fflush(stdout);
   }
   std::fclose(csv);

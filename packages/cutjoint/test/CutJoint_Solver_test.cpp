@@ -178,7 +178,7 @@ TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
     pc.set("Type", std::string("NONE"));
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
     dynamics::HybridDynamics::BaseLink link = dist.link;
-    link.alwaysBaseFrame = true;
+    link.alwaysRelativePoses = true;
     dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
     for (int call = 0; call < 2; ++call) {  // the second call reuses every buffer
       hyb.accelerations(0.2, q.data(), v.data(), qdd.data());
@@ -190,7 +190,7 @@ TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
       EXPECT_LT((kin.com[k] - refKin.com[k]).norm(), 1e-12) << "body " << k;
       EXPECT_LT((kin.V[k] - refKin.V[k]).norm(), 1e-11 * (1.0 + refKin.V[k].norm())) << "body " << k;
     }
-    int inBaseFrame = hyb.baseFrameSubchains();
+    int inBaseFrame = hyb.relativePoseSubchains();
     Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &inBaseFrame, &inBaseFrame);
     // every subchain but the root is the distal neighbour of another rank's
     // when the ranks own one run each, unless a body load keeps it in world

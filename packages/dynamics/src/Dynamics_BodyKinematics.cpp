@@ -47,14 +47,9 @@ void addForceAtPoint(const BodyKinematics& kin, int k, const Vec3& f, const Vec3
 }  // namespace
 
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
-                          const BodyKinematics& kin, AppliedLoads& out)
+                          const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies)
 {
-  evaluateBodyLoads(m, kin, out.R);
-  evaluateJointLoads(m, t, q, v, out.tau);
-}
-
-void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R, const std::vector<int>* bodies)
-{
+  std::vector<Vec6>& R = out.R;
   // gravity acts through each mass center (eq. 11)
   const Vec3 g = m.gravity();
   auto weigh = [&](int k) {
@@ -79,10 +74,8 @@ void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Ve
     if (e.bodyA >= 0) addForceAtPoint(kin, e.bodyA, fA, s.xA, R[e.bodyA]);
     if (e.bodyB >= 0) addForceAtPoint(kin, e.bodyB, -fA, s.xB, R[e.bodyB]);
   }
-}
 
-void evaluateJointLoads(const Model& m, double t, const double* q, const double* v, std::vector<double>& tau)
-{
+  std::vector<double>& tau = out.tau;
   std::fill(tau.begin(), tau.end(), 0.0);
   for (int k = 0; k < m.nbody(); ++k) {
     const model::JointLoad& l = m.jointLoads()[k];

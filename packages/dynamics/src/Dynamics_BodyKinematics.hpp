@@ -44,16 +44,10 @@ struct AppliedLoads {
 
 /// Evaluates gravity, body loads, point-to-point elements and joint loads.
 /// \param[in] kin world kinematics of all bodies at (q, v)
+/// \param bodies the bodies whose R is wanted (null: all); they must include
+///   those of every body load and point-to-point element.
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
-                          const BodyKinematics& kin, AppliedLoads& out);
-/// Its two halves: the loads on the bodies (R: gravity, body loads,
-/// point-to-point elements), which need the kinematics, and the joints'
-/// own generalized forces (tau), which need only (q, v). \param bodies the
-/// bodies whose R is wanted (null: all); they must include those of every
-/// body load and point-to-point element, whose kinematics kin must hold.
-void evaluateBodyLoads(const Model& m, const BodyKinematics& kin, std::vector<Vec6>& R,
-                       const std::vector<int>* bodies = nullptr);
-void evaluateJointLoads(const Model& m, double t, const double* q, const double* v, std::vector<double>& tau);
+                          const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies = nullptr);
 
 /// Tension [N] and length [m] of a point-to-point element (positive tension pulls the ends together).
 struct ElementState {

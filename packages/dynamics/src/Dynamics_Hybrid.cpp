@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "Dynamics_BaseFrame.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_Triangularize.hpp"
 #include "Spatial_Rotation.hpp"
@@ -40,9 +41,6 @@ struct HybridDynamics::Handles {
     Vec8 A0;
   };
   std::vector<Walk> walk;
-  /// swept in the base's frame: the applied loads on the handles other than
-  /// gravity (base frame), which enter as the cut loads do               (nh)
-  std::vector<Vec6> fApplied;
   int nh() const { return static_cast<int>(body.size()); }
 };
 
@@ -63,11 +61,12 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   for (int s : owned_) isOwned_.at(s) = true;
   // the owned subchains whose base's parent state comes from another
   // process (with a link, every one of them receives it, so that sender and
-  // receiver agree from the ownership alone), and those of them swept in
-  // their base's frame: not those that need world kinematics before the
+  // receiver agree from the ownership alone), and those of them whose poses
+  // are formed relative to their base meanwhile, where that costs less than
+  // the proximal poses: not those that need world kinematics before the
   // state arrives (loop joints, body loads, point-to-point elements, an
-  // owned distal neighbour, which is swept in world)
-  inBaseFrame_.assign(ns, 0);
+  // owned distal neighbour)
+  relativePoses_.assign(ns, 0);
   for (int s : owned_) {
     const model::Subchain& sc = cuts_.subchains()[s];
     if (!link_ || sc.baseCut < 0) continue;
@@ -80,12 +79,12 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       const int pc = cuts_.subchains()[p].baseCut;
       p = pc >= 0 ? cuts_.cuts()[pc].proximal : -1;
     }
-    bool frame = sc.loopCuts.empty() &&
-                 (link_.alwaysBaseFrame ||
-                  kBaseFrameCost * static_cast<double>(sc.bodies.size()) < kProximalPoseCost * proximalBodies);
-    for (int c : sc.distalCuts) frame = frame && !isOwned_[cuts_.cuts()[c].distal];
-    for (const model::BodyLoad& l : m.bodyLoads()) frame = frame && cuts_.subchainOf(l.body) != s;
-    inBaseFrame_[s] = frame;
+    bool relative = sc.loopCuts.empty() &&
+                    (link_.alwaysRelativePoses ||
+                     kRelativePoseCost * static_cast<double>(sc.bodies.size()) < kProximalPoseCost * proximalBodies);
+    for (int c : sc.distalCuts) relative = relative && !isOwned_[cuts_.cuts()[c].distal];
+    for (const model::BodyLoad& l : m.bodyLoads()) relative = relative && cuts_.subchainOf(l.body) != s;
+    relativePoses_[s] = relative;
   }
   // the kinematics this process needs: everything of its own subchains;
   // poses and twists of those proximal to them (their bases' motion comes
@@ -98,7 +97,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     auto markProximal = [&](int s, char what) {
       for (; s >= 0;) {
         need_[s] |= what;
-        if (inBaseFrame_[s]) return;
+        if (relativePoses_[s]) return;
         const int base = cuts_.subchains()[s].baseCut;
         s = base >= 0 ? cuts_.cuts()[base].proximal : -1;
         what = kNeedPoses;
@@ -117,8 +116,8 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       for (int c : cuts_.subchains()[s].distalCuts) need_[cuts_.cuts()[c].distal] |= kNeedBase;
     settled = true;
     for (int s = 0; s < ns; ++s)
-      if (inBaseFrame_[s] && (need_[s] & (kNeedPoses | kNeedBase))) {
-        inBaseFrame_[s] = 0;
+      if (relativePoses_[s] && (need_[s] & (kNeedPoses | kNeedBase))) {
+        relativePoses_[s] = 0;
         settled = false;
       }
   }
@@ -143,9 +142,6 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     for (int k = 0; k < m.nbody(); ++k)
       if (wanted[k]) loadBodies_.push_back(k);
   }
-  terms_.resize(ns);
-  baseR_.assign(ns, Mat3::Identity());
-  baseV_.assign(ns, Vec6::Zero());
   for (BodyKinematics* kin : {&kin_, &rel_})
     for (int k = 0; k < m.nbody(); ++k) {
       kin->R[k].setIdentity();
@@ -204,7 +200,6 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     h.A0.assign(h.nh(), Vec6::Zero());
     h.f.assign(h.nh(), Vec8::Zero());
     h.walk.resize(h.nh());
-    h.fApplied.assign(h.nh(), Vec6::Zero());
   }
 }
 
@@ -219,9 +214,9 @@ Vec6 HybridDynamics::cutLoad(int c) const
   return F;
 }
 
-int HybridDynamics::baseFrameSubchains() const
+int HybridDynamics::relativePoseSubchains() const
 {
-  return static_cast<int>(std::count(inBaseFrame_.begin(), inBaseFrame_.end(), 1));
+  return static_cast<int>(std::count(relativePoses_.begin(), relativePoses_.end(), 1));
 }
 
 const BodyKinematics& HybridDynamics::kinematics() const
@@ -230,10 +225,7 @@ const BodyKinematics& HybridDynamics::kinematics() const
     // proximal subchains first: the others' bases' motion comes from there
     for (std::size_t s = 0; s < data_.size(); ++s) {
       const SubchainData& d = data_[s];
-      if (inBaseFrame_[s]) {
-        const Vec3 comb = kin_.com[d.body[0]], wb = baseV_[s].head<3>(), vb = baseV_[s].tail<3>();
-        for (int j = 0; j < d.nbody; ++j) baseFrameToWorld(d.body[j], rel_, baseR_[s], comb, wb, vb, kin_);
-      } else if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses)) {
+      if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses)) {
         computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
       }
     }
@@ -296,11 +288,10 @@ void HybridDynamics::applyCutJointLoads()
   }
 }
 
-void HybridDynamics::handleStep(double t, int s, int j, bool withA0)
+void HybridDynamics::handleStep(double t, int s, int j)
 {
   // one body of each handle's pass to the base: V^h_k, and with it the
-  // diagonal compliance block and A0 (unless the loads u come later:
-  // formHandleAccelerations()); W^h is carried as its transpose Y, so that
+  // diagonal compliance block and A0; W^h is carried as its transpose Y, so that
   // V = Y P, the update of eq. (22) and the shift are all column operations.
   // It runs inside the triangularization, just after body j's U, M_kk^-1 and
   // u: its chain of dependent updates of Y then overlaps the sweep's own.
@@ -318,7 +309,7 @@ void HybridDynamics::handleStep(double t, int s, int j, bool withA0)
       Y.setIdentity();
       L.setZero();
       A0.setZero();
-      if (withA0) A0.head<6>() = d.At[j];
+      A0.head<6>() = d.At[j];
     }
     Vec8* V = h.V.data() + i * d.nv + a;
     // V = Y P with the columns summed in pairs: the pass is one long chain
@@ -331,13 +322,12 @@ void HybridDynamics::handleStep(double t, int s, int j, bool withA0)
     if (nu == 0) {
       // a weld: nothing to eliminate, only the shift below
     } else if (model_.isPrescribed(k)) {
-      if (withA0)
-        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+      for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
     } else if (nu == 1) {
       // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
       const Vec8 VD = Dinv[0] * V[0];
       L.noalias() += VD * V[0].head<6>().transpose();
-      if (withA0) A0 += VD * d.u[a];
+      A0 += VD * d.u[a];
       // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
       if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
     } else {
@@ -345,7 +335,7 @@ void HybridDynamics::handleStep(double t, int s, int j, bool withA0)
       for (int r = 0; r < nu; ++r) {
         VD[r].setZero();
         for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
-        if (withA0) A0 += VD[r] * d.u[a + r];
+        A0 += VD[r] * d.u[a + r];
         L.noalias() += VD[r] * V[r].head<6>().transpose();
       }
       if (jp >= 0)
@@ -353,7 +343,7 @@ void HybridDynamics::handleStep(double t, int s, int j, bool withA0)
     }
     if (jp < 0) {
       h.Lambda[i * nh + i] = L.topRows<6>();
-      if (withA0) h.A0[i] = A0.head<6>();
+      h.A0[i] = A0.head<6>();
       continue;
     }
     // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
@@ -407,63 +397,8 @@ CATENA_FLATTEN void HybridDynamics::sweepInWorld(double t, int s)
 {
   // the triangularization with the handles' passes riding along
   triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), data_[s],
-                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep(t, s, j, /*withA0=*/true); });
+                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep(t, s, j); });
   formHandleCouplings(s);
-}
-
-void HybridDynamics::formHandleAccelerations(double t, int s)
-{
-  // A0 = A_t,h + sum over the handle's path of V M_kk^-1 u (eqs. 27-30), from
-  // the V^h_k that formHandles() kept
-  const SubchainData& d = data_[s];
-  Handles& h = handles_[s];
-  for (int i = 0; i < h.nh(); ++i) {
-    Vec8 A0 = Vec8::Zero();
-    A0.head<6>() = d.At[h.body[i]];
-    const Vec8* V = h.V.data() + i * d.nv;
-    for (int j : h.path[i]) {
-      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
-      const double* Dinv = d.Dinv.data() + d.dAdr[j];
-      if (model_.isPrescribed(k)) {
-        for (int r = 0; r < nu; ++r) A0 += V[a + r] * model_.prescribed()[k].coordinate[r].acceleration(t);
-        continue;
-      }
-      for (int r = 0; r < nu; ++r) {
-        double Du = 0.0;  // (M_kk^-1 u)_r
-        for (int r2 = 0; r2 < nu; ++r2) Du += Dinv[r + r2 * nu] * d.u[a + r2];
-        A0 += V[a + r] * Du;
-      }
-    }
-    h.A0[i] = A0.head<6>();
-  }
-}
-
-void HybridDynamics::completeInBaseFrame(double t, int s)
-{
-  // stage 2 (Dynamics_BaseFrame.hpp): u for the base's motion, A_t of the handles
-  SubchainData& d = data_[s];
-  Handles& h = handles_[s];
-  const Mat3& R = baseR_[s];
-  const Vec3 wb = baseV_[s].head<3>();
-  completeBaseFrame(wb, terms_[s], d);
-  for (int i = 0; i < h.nh(); ++i) d.At[h.body[i]] = baseFrameAcceleration(h.body[i], d, rel_, wb);
-  formHandleAccelerations(t, s);
-  // gravity accelerates the free subchain as a whole; the other applied
-  // loads on the handles (a cut joint's own forces, applyCutJointLoads())
-  // act as the cut loads do: A0 += Lambda f
-  const int nh = h.nh();
-  const Vec3 gb = R.transpose() * model_.gravity();
-  for (Vec6& A0 : h.A0) A0.tail<3>() += gb;
-  for (int i = 0; i < nh; ++i) {
-    const int k = d.body[h.body[i]];
-    Vec6 f = loads_.R[k];
-    f.tail<3>() -= model_.body(k).mass * model_.gravity();
-    h.fApplied[i] = rotateVector(R.transpose(), f);
-  }
-  for (int i = 0; i < nh; ++i)
-    for (int i2 = 0; i2 < nh; ++i2) h.A0[i] += h.Lambda[i * nh + i2] * h.fApplied[i2];
-  for (Mat6& L : h.Lambda) L = rotateBlock(R, L);
-  for (Vec6& A0 : h.A0) A0 = rotateVector(R, A0);
 }
 
 void HybridDynamics::contribute(int s)
@@ -517,9 +452,6 @@ void HybridDynamics::backSubstitute(double t, int s)
     const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
     h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
   }
-  if (inBaseFrame_[s])
-    for (int i = 0; i < h.nh(); ++i)
-      h.f[i].head<6>() = rotateVector(baseR_[s].transpose(), h.f[i].head<6>()) + h.fApplied[i];
   // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
   // along each handle's path
   for (int i = 0; i < h.nh(); ++i) {
@@ -545,23 +477,12 @@ void HybridDynamics::formCutJointShares()
     if (!child && !parent) continue;
     const Mat6x P = ck.P.leftCols(ck.nu);
     const auto ls = (P.transpose() * P).ldlt();
-    // (a subchain swept in its base's frame has its accelerations there,
-    // without gravity's: Dynamics_BaseFrame.hpp)
-    auto world = [&](int s, const Vec6& x) {
-      if (!inBaseFrame_[s]) return x;
-      Vec6 y = rotateVector(baseR_[s], x);
-      y.tail<3>() += model_.gravity();
-      return y;
-    };
-    if (child)
-      shares_[c].child.head(ck.nu) =
-          ls.solve(P.transpose() * (world(cut.distal, data_[cut.distal].Abar[0]) - ck.kappa));
+    if (child) shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (data_[cut.distal].Abar[0] - ck.kappa));
     if (parent) {
       const SubchainData& dp = data_[cut.proximal];
       int jp = 0;
       while (dp.body[jp] != cut.parentBody) ++jp;
-      shares_[c].parent.head(ck.nu) =
-          ls.solve(P.transpose() * -ck.S.shiftMotion(world(cut.proximal, dp.At[jp] + dp.Abar[jp])));
+      shares_[c].parent.head(ck.nu) = ls.solve(P.transpose() * -ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]));
     }
   }
 }
@@ -618,33 +539,37 @@ void HybridDynamics::sendBaseState(int to, int parentBody)
 
 void HybridDynamics::receiveBaseStates(const double* q, const double* v)
 {
-  // in subchain order, proximal first: a state received here may go on at
+  // in subchain order, proximal first: a state received here goes on at
   // once to a subchain further out, with O(1) work
   for (int s : remoteProximal_) {
     double state[kBaseStateSize];
     link_.receive(s, state);
-    if (!inBaseFrame_[s]) continue;  // formed in world from the proximal poses
+    if (!relativePoses_[s]) continue;  // formed in world from the proximal poses
     SubchainData& d = data_[s];
     const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
     kin_.R[parentBody] = Eigen::Map<const Mat3>(state);
     kin_.o[parentBody] = Eigen::Map<const Vec3>(state + 9);
     kin_.com[parentBody] = Eigen::Map<const Vec3>(state + 12);
     kin_.V[parentBody] = Eigen::Map<const Vec6>(state + 15);
-    // the base's world pose and twist, and its cut joint's geometry
-    computeCutJointGeometry(model_, q, v, d, kin_);
+    // the base in world, with its cut joint's geometry
+    computeKinematicsBaseToTip(model_, q, v, d, kin_, 1);
     const int base = d.body[0];
-    baseR_[s] = kin_.R[base];
-    baseV_[s] = rotateVector(baseR_[s].transpose(), kin_.V[base]);
-    const Vec3 wb = baseV_[s].head<3>(), vb = baseV_[s].tail<3>();
+    const Mat3 Rb = kin_.R[base];
+    const Vec3 comb = kin_.com[base];
+    const Vec3 wb = Rb.transpose() * kin_.V[base].head<3>(), vb = Rb.transpose() * kin_.V[base].tail<3>();
     // the world state of the parents of its distal cuts, for their processes
     // and for the cut geometry here
     for (int c : cuts_.subchains()[s].distalCuts) {
       const model::CutJoint& cut = cuts_.cuts()[c];
-      const int k = cut.parentBody;
-      baseFrameToWorld(k, rel_, baseR_[s], kin_.com[base], wb, vb, kin_);
-      if (!isOwned_[cut.distal]) sendBaseState(cut.distal, k);
-      if (need_[cut.distal] & kNeedBase) computeKinematicsBaseToTip(model_, q, v, data_[cut.distal], kin_, 1);
+      relativeToWorld(cut.parentBody, rel_, Rb, comb, wb, vb, kin_);
+      if (!isOwned_[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
     }
+    // the other bodies' world poses, and the rest of the kinematics from them
+    relativePosesToWorld(d, rel_, Rb, comb, kin_);
+    computeKinematicsGivenPoses(model_, q, v, d, kin_, 1);
+    for (int c : cuts_.subchains()[s].distalCuts)
+      if (need_[cuts_.cuts()[c].distal] & kNeedBase)
+        computeKinematicsBaseToTip(model_, q, v, data_[cuts_.cuts()[c].distal], kin_, 1);
   }
 }
 
@@ -668,34 +593,30 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   // motion comes from the proximal ones, which come first), then their
   // parent states to the processes of their distal neighbours, before
   // anything else: those wait for them
-  auto proximalInBaseFrame = [&](int s) {
+  auto proximalRelative = [&](int s) {
     const int base = cuts_.subchains()[s].baseCut;
-    return base >= 0 && cuts_.cuts()[base].proximal >= 0 && inBaseFrame_[cuts_.cuts()[base].proximal];
+    return base >= 0 && cuts_.cuts()[base].proximal >= 0 && relativePoses_[cuts_.cuts()[base].proximal];
+  };
+  auto sendParents = [&](int s) {
+    for (int c : cuts_.subchains()[s].distalCuts)
+      if (!isOwned_[cuts_.cuts()[c].distal]) sendBaseState(cuts_.cuts()[c].distal, cuts_.cuts()[c].parentBody);
   };
   for (std::size_t s = 0; s < data_.size(); ++s) {
     const char n = need_[s];
-    if (inBaseFrame_[s]) continue;
+    if (relativePoses_[s]) continue;
     if (n & kNeedAll) {
       computeKinematicsBaseToTip(model_, q, v, data_[s], kin_);
+      if (link_ && isOwned_[s]) sendParents(static_cast<int>(s));
       continue;
     }
     if (n & kNeedPoses) computePosesAndTwistsBaseToTip(model_, q, v, data_[s], kin_);
-    if ((n & kNeedBase) && !proximalInBaseFrame(static_cast<int>(s)))
+    if ((n & kNeedBase) && !proximalRelative(static_cast<int>(s)))
       computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
   }
-  if (link_)
-    for (int s : owned_)
-      if (!inBaseFrame_[s])
-        for (int c : cuts_.subchains()[s].distalCuts)
-          if (!isOwned_[cuts_.cuts()[c].distal]) sendBaseState(cuts_.cuts()[c].distal, cuts_.cuts()[c].parentBody);
-  // the subchains swept in their base's frame: all that does not wait for it
-  evaluateJointLoads(model_, t, q, v, loads_.tau);
+  // the subchains whose base's state comes by message: their poses relative
+  // to the base meanwhile
   for (int s : owned_)
-    if (inBaseFrame_[s]) {
-      sweepBaseFrame(model_, t, q, v, loads_.tau.data(), data_[s], rel_, terms_[s],
-                     [&](int j) { handleStep(t, s, j, /*withA0=*/false); });
-      formHandleCouplings(s);
-    }
+    if (relativePoses_[s]) computeRelativePoses(model_, q, v, data_[s], rel_);
   if (!needsAll_) {
     lastQ_.assign(q, q + model_.nq());
     lastV_.assign(v, v + model_.nv());
@@ -704,17 +625,13 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   phaseEnds(phaseTimes_.kinematicsNs);
   receiveBaseStates(q, v);
   phaseEnds(phaseTimes_.baseStateNs);
-  evaluateBodyLoads(model_, kin_, loads_.R, &loadBodies_);
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &loadBodies_);
   formCutKinematics();
   applyCutJointLoads();
   values_.gamma.clear();
   values_.psi.clear();
   for (int s : owned_) {
-    if (inBaseFrame_[s]) {
-      completeInBaseFrame(t, s);
-    } else {
-      sweepInWorld(t, s);
-    }
+    sweepInWorld(t, s);
     contribute(s);
   }
   phaseEnds(phaseTimes_.sweepNs);

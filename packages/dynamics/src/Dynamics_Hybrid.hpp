@@ -28,7 +28,6 @@
 #include <optional>
 #include <vector>
 
-#include "Dynamics_BaseFrame.hpp"
 #include "Dynamics_CutSystem.hpp"
 #include "Dynamics_Evaluator.hpp"
 #include "Dynamics_LoopJoint.hpp"
@@ -60,9 +59,9 @@ struct HybridBaseLink {
   static constexpr int kStateSize = 21;
   std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
   std::function<void(int s, double* state)> receive;      ///< subchain s's, from its proximal one's process (blocking)
-  /// sweep every subchain that can be in its base's frame so, whatever
-  /// HybridDynamics' costs say (tests, benchmarks)
-  bool alwaysBaseFrame = false;
+  /// form the poses of every subchain that can relative to its base,
+  /// whatever HybridDynamics' costs say (tests, benchmarks)
+  bool alwaysRelativePoses = false;
   explicit operator bool() const { return send && receive; }
 };
 
@@ -74,14 +73,15 @@ public:
 
   static constexpr int kBaseStateSize = HybridBaseLink::kStateSize;
   using BaseLink = HybridBaseLink;
-  /// The costs that choose between the two ways of sweeping a subchain whose
-  /// proximal neighbour another process sweeps, per body, in units of a
-  /// body's plain sweep (bench/results/recursion-passes.csv): in its base's
-  /// frame it costs this much more per body of its own (the base's motion
-  /// terms, Dynamics_BaseFrame.hpp); in world, the poses and twists of every
-  /// proximal body. With one subchain per rank the first wins from about
-  /// five ranks on.
-  static constexpr double kBaseFrameCost = 0.7, kProximalPoseCost = 0.23;
+  /// The costs that choose between the two ways of forming the kinematics of
+  /// a subchain whose proximal neighbour another process sweeps, per body, in
+  /// units of a body's plain sweep (bench/results/recursion-passes.csv):
+  /// relative to its base (Dynamics_BaseFrame.hpp), the sweep in two passes
+  /// plus the turn into world (0.15) and the wait for the proximal process's
+  /// kinematics beyond the relative poses (0.2), per body of its own; or the
+  /// poses and twists of every proximal body. With one subchain per rank on
+  /// a chain the first wins for the last rank from three ranks on.
+  static constexpr double kRelativePoseCost = 0.35, kProximalPoseCost = 0.23;
 
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains). A
@@ -93,16 +93,16 @@ public:
   ///   sends what it computed (see transferSection()), half the bytes of a sum.
   /// \param link given (on every process, each subchain owned by exactly one),
   ///   a process that sweeps a floating-base subchain whose proximal
-  ///   neighbour it does not own may form it in the base's own frame
+  ///   neighbour it does not own forms its poses relative to the base
   ///   (Dynamics_BaseFrame.hpp) instead of forming the proximal subchains'
-  ///   poses itself, where kBaseFrameCost says that is cheaper: the bulk of
-  ///   the sweep first, the rest once the base's parent state arrives. Each
-  ///   process sends that state to the processes of its subchains' distal
-  ///   neighbours as soon as it has it: along a chain, one small message per
-  ///   hop with O(1) work (bench/README.md, "Two ranks vs one"). Subchains
-  ///   with loop joints, point-to-point elements or body loads, or with a
-  ///   distal neighbour on the same process, stay in world (they need world
-  ///   kinematics early).
+  ///   poses itself, where kRelativePoseCost says that is cheaper, and turns
+  ///   them into world once the base's parent state arrives. Each process
+  ///   sends that state to the processes of its subchains' distal neighbours
+  ///   as soon as it has it: after a world subchain's kinematics, or at once
+  ///   on receiving its own base's state (one small message per hop with O(1)
+  ///   work, bench/README.md, "Two ranks vs one"). Subchains with loop joints,
+  ///   point-to-point elements or body loads, or with a distal neighbour on
+  ///   the same process, stay as they were (they need world kinematics early).
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                  std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {},
                  BaseLink link = {});
@@ -121,8 +121,8 @@ public:
   /// The constraint load on the child of cut c, world, about its mass center: chi^T lambda_c.
   Vec6 cutLoad(int c) const;
   const CutSystemValues& systemValues() const { return values_; }
-  /// How many of this process's subchains are swept in their base's frame.
-  int baseFrameSubchains() const;
+  /// How many of this process's subchains have their poses formed relative to their base.
+  int relativePoseSubchains() const;
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
   /// Starts (or stops) summing phaseTimes() from zero; off by default, as
   /// it reads the clock five times per call.
@@ -141,10 +141,8 @@ private:
   void formCutKinematics();
   void applyCutJointLoads();
   void sweepInWorld(double t, int s);
-  void handleStep(double t, int s, int j, bool withA0);
+  void handleStep(double t, int s, int j);
   void formHandleCouplings(int s);
-  void formHandleAccelerations(double t, int s);
-  void completeInBaseFrame(double t, int s);
   void receiveBaseStates(const double* q, const double* v);
   void sendBaseState(int to, int parentBody);
   void contribute(int s);
@@ -171,15 +169,11 @@ private:
   static constexpr char kNeedAll = 1, kNeedPoses = 2, kNeedBase = 4;
   std::vector<char> need_;
   bool needsAll_ = true;
-  /// per subchain: swept in its base's frame (see the constructor); their
-  /// base-frame kinematics, what their first stage leaves for the second,
-  /// the base's world orientation and its twist in its own frame; the owned
-  /// subchains whose proximal one another process sweeps
-  std::vector<char> inBaseFrame_;
+  /// per subchain: its poses formed relative to its base (see the
+  /// constructor); the relative kinematics; the owned subchains whose
+  /// proximal one another process sweeps
+  std::vector<char> relativePoses_;
   mutable BodyKinematics rel_;
-  std::vector<BaseFrameTerms> terms_;
-  std::vector<Mat3> baseR_;
-  std::vector<Vec6> baseV_;
   std::vector<int> remoteProximal_;
   std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms
   mutable bool kinComplete_ = true;

@@ -21,8 +21,9 @@ namespace {
 /// poses and twists (what a distal subchain's base needs from the proximal
 /// bodies), skipping P, S, A_t and the start of I-hat and F-hat;
 /// kBodyTerms = false keeps everything but that start (a floating base's cut
-/// joint geometry, when the subchain's I-hat is formed in the base's frame).
-template <bool kFull, bool kBodyTerms = kFull>
+/// joint geometry alone); kPosesKnown reads the bodies' poses from kin
+/// instead of forming them (no sines and cosines, no rotation products).
+template <bool kFull, bool kBodyTerms = kFull, bool kPosesKnown = false>
 CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
                      int bodies, int first = 0)
 {
@@ -47,8 +48,10 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
     const bool revolute = d.joint[j] == model::JointType::Revolute;
     double c = 1.0, s = 0.0;
     if (revolute) {
-      c = std::cos(qk[0]);
-      s = std::sin(qk[0]);
+      if constexpr (!kPosesKnown) {
+        c = std::cos(qk[0]);
+        s = std::sin(qk[0]);
+      }
     } else {
       model::evaluateJoint(d.joint[j], qk, vk, jk);
     }
@@ -74,11 +77,15 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
     Vec3 wrel, prel, cang, clin;
     if (revolute) {
       // about the z axis that Jp and Jc share (column 2 of RpJ), no offset
-      R.col(0) = c * RpJ.col(0) + s * RpJ.col(1);
-      R.col(1) = c * RpJ.col(1) - s * RpJ.col(0);
-      R.col(2) = RpJ.col(2);
-      o = opJ;
-      dk.noalias() = R * m.comInJointFrame(k);
+      if constexpr (kPosesKnown) {
+        dk = kin.com[k] - o;
+      } else {
+        R.col(0) = c * RpJ.col(0) + s * RpJ.col(1);
+        R.col(1) = c * RpJ.col(1) - s * RpJ.col(0);
+        R.col(2) = RpJ.col(2);
+        o = opJ;
+        dk.noalias() = R * m.comInJointFrame(k);
+      }
       const Vec3 axis = RpJ.col(2);
       if constexpr (kFull) {
         d.P[a].head<3>() = axis;
@@ -89,9 +96,13 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
       cang.setZero();
       clin.setZero();
     } else {
-      R.noalias() = RpJ * jk.R;
-      o = opJ + RpJ * jk.p;
-      dk.noalias() = R * m.comInJointFrame(k);
+      if constexpr (kPosesKnown) {
+        dk = kin.com[k] - o;
+      } else {
+        R.noalias() = RpJ * jk.R;
+        o = opJ + RpJ * jk.p;
+        dk.noalias() = R * m.comInJointFrame(k);
+      }
       wrel.setZero();
       prel.setZero();
       for (int i = 0; i < nu; ++i) {
@@ -108,7 +119,7 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
       clin += 2.0 * wp.cross(prel);  // Coriolis: Jc slides along the turning parent
     }
     const Vec3 com = o + dk;
-    kin.com[k] = com;
+    if constexpr (!kPosesKnown) kin.com[k] = com;
     const Vec3 r = com - cp;  // parent mass center to mass center, eq. (6)
     if constexpr (kFull) d.S[j] = Shift(r);
 
@@ -169,10 +180,16 @@ void computeCutJointGeometry(const Model& m, const double* q, const double* v, S
   kinematicsSweep<true, false>(m, q, v, d, kin, 1);
 }
 
-void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
-                                    BodyKinematics& kin, int bodies)
+void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
+                                 BodyKinematics& kin, int first)
 {
-  kinematicsSweep<false>(m, q, v, d, kin, bodies);
+  kinematicsSweep<true, true, true>(m, q, v, d, kin, -1, first);
+}
+
+void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
+                                    BodyKinematics& kin, int bodies, int first)
+{
+  kinematicsSweep<false>(m, q, v, d, kin, bodies, first);
 }
 
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,

@@ -27,6 +27,14 @@ namespace catena::dynamics {
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
                                 SubchainData& d, BodyKinematics& kin, int bodies = -1, int first = 0);
 
+/// computeKinematicsBaseToTip() from body `first` on for bodies whose world
+/// poses (R, o, com) kin already holds: the rest of it, without sines,
+/// cosines and rotation products. Splits the sweep where the poses are
+/// wanted early (a process sends a cut's parent state before the rest) or
+/// come from elsewhere (relative poses turned into world, Dynamics_BaseFrame.hpp).
+void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
+                                 BodyKinematics& kin, int first = 0);
+
 /// A floating base's world pose and twist (into kin) and its cut joint's
 /// geometry (d.Pcut, d.kappa), leaving the base's I-hat and F-hat as they are.
 void computeCutJointGeometry(const Model& m, const double* q, const double* v, SubchainData& d,
@@ -37,7 +45,7 @@ void computeCutJointGeometry(const Model& m, const double* q, const double* v, S
 /// process needs of a proximal subchain it does not sweep, for the motion of
 /// its own subchains' bases.
 void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
-                                    BodyKinematics& kin, int bodies = -1);
+                                    BodyKinematics& kin, int bodies = -1, int first = 0);
 
 /// Adds the applied loads to F (eq. 10), then forms the composite inertia and
 /// force of every body and the triangularization of eq. (22), tip to base.

@@ -4,6 +4,7 @@
 
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
+#include "Model_CutSet.hpp"
 #include "Support_RandomModel.hpp"
 
 using namespace catena;
@@ -157,5 +158,49 @@ TEST(RecursiveDynamics, SpecifiedMotionMatchesMassMatrix)
     EXPECT_LT(test::relativeDifference(rec.drivingForces(), dense.drivingForces()), 1e-10);
     const int k = specified[0];
     EXPECT_NEAR(a[m.vAdr(k)], m.prescribed()[k].coordinate[0].acceleration(t), 1e-15);
+  }
+}
+
+// The kinematics sweep split in two (poses and twists, then the rest from the
+// poses) forms what the one sweep forms, for every joint type, on the whole
+// tree and on a subchain cut off at a floating base.
+TEST(RecursiveDynamics, KinematicsGivenPosesEqualsTheWholeSweep)
+{
+  for (unsigned seed : {1u, 2u, 3u}) {
+    test::RandomTreeOptions o;
+    o.nbody = 30;
+    o.seed = seed;
+    const model::Model m = test::randomTree(o);
+    std::vector<double> q, v;
+    test::randomState(m, seed + 10, q, v);
+    const model::CutSet cuts = model::CutSet::joints(m, {7});
+    for (const model::Subchain& sc : cuts.subchains()) {
+      SubchainData whole(m, sc), split(m, sc);
+      BodyKinematics kinWhole(m.nbody()), kinSplit(m.nbody());
+      // the parents outside this subchain, as both sweeps read them
+      RecursiveDynamics rec(m);
+      std::vector<double> qdd(m.nv());
+      rec.accelerations(0.0, q.data(), v.data(), qdd.data());
+      kinWhole = rec.kinematics();
+      kinSplit = rec.kinematics();
+      computeKinematicsBaseToTip(m, q.data(), v.data(), whole, kinWhole);
+      computePosesAndTwistsBaseToTip(m, q.data(), v.data(), split, kinSplit);
+      computeKinematicsGivenPoses(m, q.data(), v.data(), split, kinSplit);
+      for (int j = 0; j < whole.nbody; ++j) {
+        const int k = whole.body[j];
+        EXPECT_LT((kinSplit.R[k] - kinWhole.R[k]).norm(), 1e-14);
+        EXPECT_LT((kinSplit.com[k] - kinWhole.com[k]).norm(), 1e-13);
+        EXPECT_LT((kinSplit.V[k] - kinWhole.V[k]).norm(), 1e-12);
+        EXPECT_LT((split.At[j] - whole.At[j]).norm(), 1e-11 * (1.0 + whole.At[j].norm())) << "body " << k;
+        EXPECT_LT((split.Ihat[j] - whole.Ihat[j]).norm(), 1e-13 * (1.0 + whole.Ihat[j].norm()));
+        EXPECT_LT((split.Fhat[j] - whole.Fhat[j]).norm(), 1e-11 * (1.0 + whole.Fhat[j].norm()));
+        EXPECT_LT((split.S[j].r() - whole.S[j].r()).norm(), 1e-13);
+      }
+      for (int i = 0; i < whole.nv; ++i) EXPECT_LT((split.P[i] - whole.P[i]).norm(), 1e-13);
+      if (whole.floatingBase) {
+        EXPECT_LT((split.Pcut - whole.Pcut).norm(), 1e-13);
+        EXPECT_LT((split.kappa - whole.kappa).norm(), 1e-11 * (1.0 + whole.kappa.norm()));
+      }
+    }
   }
 }
