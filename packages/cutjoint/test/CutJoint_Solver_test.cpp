@@ -12,6 +12,7 @@
 #include "CutJoint_Parallel.hpp"
 #include "CutJoint_Solver.hpp"
 #include "Dynamics_Integrator.hpp"
+#include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Support_RandomModel.hpp"
 
@@ -171,6 +172,13 @@ TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
     std::vector<double> ref(m.nv()), qdd(m.nv());
     rec.accelerations(0.2, q.data(), v.data(), ref.data());
     const dynamics::BodyKinematics refKin = rec.kinematics();
+    // 1e-10, or ten times the disagreement of two independent methods (the
+    // O(n) recursion and the O(n^3) mass matrix) where the conditioning of
+    // this random state makes that larger
+    dynamics::MassMatrixDynamics dense(m);
+    std::vector<double> denseQdd(m.nv());
+    dense.accelerations(0.2, q.data(), v.data(), denseQdd.data());
+    const double tol = std::max(1e-10, 10.0 * test::relativeDifference(denseQdd, ref));
     const CutSet cuts = CutSet::balanced(m, std::max(P, 3));
     const Distributed dist = distribute(cuts);
     Teuchos::ParameterList ls, pc;
@@ -182,7 +190,7 @@ TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
     dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
     for (int call = 0; call < 2; ++call) {  // the second call reuses every buffer
       hyb.accelerations(0.2, q.data(), v.data(), qdd.data());
-      EXPECT_LT(test::relativeDifference(qdd, ref), 1e-10) << "variant " << variant << ", call " << call;
+      EXPECT_LT(test::relativeDifference(qdd, ref), tol) << "variant " << variant << ", call " << call;
     }
     const dynamics::BodyKinematics& kin = hyb.kinematics();
     for (int k = 0; k < m.nbody(); ++k) {

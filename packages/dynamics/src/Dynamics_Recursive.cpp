@@ -1,6 +1,7 @@
 #include "Dynamics_Recursive.hpp"
 
 #include "Dynamics_Triangularize.hpp"
+#include "Spatial_SinCos.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,11 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
   static const Vec3 kZero3 = Vec3::Zero();
   static const Vec6 kZero6 = Vec6::Zero();
   model::JointKinematics jk;
+  if constexpr (!kPosesKnown) {
+    // the revolute joints' sines and cosines, all at once (the others' are unused)
+    for (int j = first; j < nb; ++j) d.angle[j] = q[m.qAdr(d.body[j])];
+    if (nb > first) spatial::sinCos(d.angle.data() + first, nb - first, d.sinq.data() + first, d.cosq.data() + first);
+  }
   for (int j = first; j < nb; ++j) {
     const int k = d.body[j];
     const int p = m.parent(k);
@@ -49,8 +55,8 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
     double c = 1.0, s = 0.0;
     if (revolute) {
       if constexpr (!kPosesKnown) {
-        c = std::cos(qk[0]);
-        s = std::sin(qk[0]);
+        c = d.cosq[j];
+        s = d.sinq[j];
       }
     } else {
       model::evaluateJoint(d.joint[j], qk, vk, jk);

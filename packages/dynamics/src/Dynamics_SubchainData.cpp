@@ -39,6 +39,9 @@ SubchainData::SubchainData(const Model& m, const Subchain& sc)
   eta.resize(nv);
   drive.resize(nv);
   Dinv.resize(nd);
+  angle.resize(nbody);
+  sinq.resize(nbody);
+  cosq.resize(nbody);
   nuCut = floatingBase ? m.vNum(body[0]) : 0;
   Pcut.setZero();
   kappa.setZero();

@@ -46,6 +46,9 @@ struct SubchainData {
   std::vector<Vec6> Abar;   ///< eta-bar^{ik}: the part of A^{ik} explicit in qdd, eq. (25)  (nbody)
   std::vector<double> eta;  ///< eta^{ik}: qdd without cut-joint loads, eq. (24)           (nv)
   std::vector<double> drive;  ///< driving generalized force of specified joints           (nv)
+  /// the first coordinate of each joint, its sine and cosine (what a
+  /// revolute joint turns by), formed for all joints at once     (nbody)
+  std::vector<double> angle, sinq, cosq;
 
   // the cut joint above a floating base (eqs. 31-33)
   int nuCut = 0;  ///< its degrees of freedom

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "Spatial_Rotation.hpp"
 #include "Spatial_Shift.hpp"
+#include "Spatial_SinCos.hpp"
 
 using namespace catena::spatial;
 
@@ -101,4 +104,25 @@ TEST(Rotation, OrthogonalComplement)
   ASSERT_EQ(chi.rows(), 4);
   EXPECT_LT((chi * A).norm(), 1e-14);
   EXPECT_LT((chi * chi.transpose() - Eigen::Matrix4d::Identity()).norm(), 1e-14);
+}
+
+// Many sines at once: within 2 ulp of the scalar ones, and the same for an
+// angle wherever it sits in the batch (so a joint's sine does not depend on
+// how the system is cut).
+TEST(SinCos, MatchesTheScalarFunctionsAndDoesNotDependOnTheBatch)
+{
+  std::vector<double> x(37), s(37), c(37), s2(37), c2(37);
+  for (int i = 0; i < 37; ++i) x[i] = -7.0 + 0.39 * i + 1e-3 * i * i;
+  catena::spatial::sinCos(x.data(), 37, s.data(), c.data());
+  for (int i = 0; i < 37; ++i) {
+    EXPECT_NEAR(s[i], std::sin(x[i]), 4.5e-16);
+    EXPECT_NEAR(c[i], std::cos(x[i]), 4.5e-16);
+  }
+  for (int first = 1; first < 9; ++first) {
+    catena::spatial::sinCos(x.data() + first, 37 - first, s2.data(), c2.data());
+    for (int i = first; i < 37; ++i) {
+      EXPECT_EQ(s2[i - first], s[i]);
+      EXPECT_EQ(c2[i - first], c[i]);
+    }
+  }
 }
