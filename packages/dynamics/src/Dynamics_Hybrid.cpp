@@ -395,9 +395,18 @@ void HybridDynamics::formHandleCouplings(int s)
 
 CATENA_FLATTEN void HybridDynamics::sweepInWorld(double t, int s)
 {
-  // the triangularization with the handles' passes riding along
-  triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), data_[s],
-                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep(t, s, j); });
+  // the triangularization with the handles' passes riding along, unless the
+  // only handle is the base, whose pass is its own body (a floating base
+  // with no distal cuts): then after it, leaving the sweep's loop bare
+  const Handles& h = handles_[s];
+  SubchainData& d = data_[s];
+  if (h.nh() == 1 && h.body[0] == 0) {
+    triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), d);
+    handleStep(t, s, 0);
+  } else {
+    triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), d,
+                           [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep(t, s, j); });
+  }
   formHandleCouplings(s);
 }
 
