@@ -101,7 +101,7 @@ void ranks(int n, double handleCost, double poseCost, bool relative, const std::
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
-    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,pose_cost,rank,bodies_on_rank,relative_pose_subchains,kinematics_ns,"
+    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,pose_cost,relative_poses,rank,bodies_on_rank,relative_pose_subchains,kinematics_ns,"
                                          "base_state_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
     for (int r = 0; r < np; ++r) {
       const double* p = phases.data() + kPhases * r;
@@ -110,18 +110,19 @@ void ranks(int n, double handleCost, double poseCost, bool relative, const std::
                   r, p[0], p[1], p[2], p[3], p[4], p[5]);
       std::size_t bodies = 0;
       for (int s : cutjoint::distribute(cs, np, r).owned) bodies += cs.subchains()[s].bodies.size();
-      std::fprintf(ph, "%d,%d,%.2f,%d,%zu,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, poseCost, r, bodies,
+      std::fprintf(ph, "%d,%d,%.2f,%d,%d,%zu,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, poseCost, relative ? 1 : 0, r, bodies,
                    static_cast<int>(framed[r]), p[0], p[1], p[2], p[3], p[4], p[5]);
     }
     std::fclose(ph);
-    FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,handle_cost,pose_cost,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
+    FILE* csv = bench::openCsv(
+        out, "bodies,ranks,cuts,handle_cost,pose_cost,relative_poses,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
     const std::size_t tip = cs.subchains().back().bodies.size();
     std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts, handle cost %.2f, pose cost %.2f, %zu bodies "
-                "in the tip subchain) %.0f ns, speedup %.2f\n",
-                n, uncut, session.size(), cs.cuts().size(), handleCost, poseCost, tip, t.medianNs, uncut / t.medianNs);
-    std::fprintf(csv, "%d,%d,%zu,%.2f,%.2f,%zu,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(), handleCost,
-                 poseCost, tip, uncut,
-                 t.medianNs, uncut / t.medianNs);
+                "in the tip subchain%s) %.0f ns, speedup %.2f\n",
+                n, uncut, session.size(), cs.cuts().size(), handleCost, poseCost, tip,
+                relative ? ", relative poses" : "", t.medianNs, uncut / t.medianNs);
+    std::fprintf(csv, "%d,%d,%zu,%.2f,%.2f,%d,%zu,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(), handleCost,
+                 poseCost, relative ? 1 : 0, tip, uncut, t.medianNs, uncut / t.medianNs);
     std::fclose(csv);
   }
 }
@@ -137,7 +138,7 @@ int main(int argc, char** argv)
   }
   const std::string mode = argv[1];
   int n = 1024;
-  double handleCost = model::CutSet::kHandleCost, poseCost = 0.0;
+  double handleCost = model::CutSet::kHandleCost, poseCost = model::CutSet::kPoseCost;
   bool relative = false;
   std::string out = "bench/results/hybrid-" + mode + ".csv", phasesOut = "bench/results/hybrid-ranks-phases.csv";
   for (int i = 2; i + 1 < argc; i += 2) {

@@ -223,7 +223,7 @@ const ParameterList& validCutJoints()
     c.set("Joints", Teuchos::Array<std::string>{}, "List: the names of the joints to cut");
     c.set("Subchains", 0, "Balanced: number of subchains, 0 = one per MPI rank");
     c.set("Handle Cost", model::CutSet::kHandleCost, "Balanced: extra work per body of a subchain with distal cuts");
-    c.set("Pose Cost", 0.0,
+    c.set("Pose Cost", model::CutSet::kPoseCost,
           "Balanced with Subchains = 0 (one per MPI rank): extra work per proximal body of a floating-base subchain");
     c.set("Ordering", std::string("Reverse Cuthill-McKee"), "cut joint numbering: Reverse Cuthill-McKee or Natural");
     return c;
