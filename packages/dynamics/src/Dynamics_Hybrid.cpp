@@ -223,12 +223,9 @@ const BodyKinematics& HybridDynamics::kinematics() const
 {
   if (!kinComplete_) {
     // proximal subchains first: the others' bases' motion comes from there
-    for (std::size_t s = 0; s < data_.size(); ++s) {
-      const SubchainData& d = data_[s];
-      if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses)) {
+    for (std::size_t s = 0; s < data_.size(); ++s)
+      if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses))
         computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
-      }
-    }
     kinComplete_ = true;
   }
   return kin_;
