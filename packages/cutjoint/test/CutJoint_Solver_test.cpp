@@ -138,12 +138,12 @@ TEST(TrilinosCutSolver, SpecifiedMotionAndGroundCutsOnEveryRank)
   }
 }
 
-// Subchains whose proximal neighbour another rank sweeps are swept in their
-// base's frame (Dynamics_BaseFrame.hpp), their base's parent state coming by
-// message: qdd, the driving forces and every body's world kinematics equal
-// the uncut recursion's, for chains and trees, with and without joint loads,
-// and with a subchain that must stay in world (a body load on it).
-TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
+// Subchains whose proximal neighbour another rank sweeps have their poses
+// formed relative to their base (Dynamics_BaseFrame.hpp), their base's parent
+// state coming by message: qdd and every body's world kinematics equal the
+// uncut recursion's, for chains and trees, with and without joint loads, and
+// with a subchain that must keep the proximal poses (a body load on it).
+TEST(TrilinosCutSolver, RelativePosesMatchTheUncutRecursion)
 {
   const int P = Tpetra::getDefaultComm()->getSize();
   for (int variant = 0; variant < 4; ++variant) {
@@ -198,11 +198,11 @@ TEST(TrilinosCutSolver, SubchainsSweptInTheirBaseFrameMatchTheUncutRecursion)
       EXPECT_LT((kin.com[k] - refKin.com[k]).norm(), 1e-12) << "body " << k;
       EXPECT_LT((kin.V[k] - refKin.V[k]).norm(), 1e-11 * (1.0 + refKin.V[k].norm())) << "body " << k;
     }
-    int inBaseFrame = hyb.relativePoseSubchains();
-    Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &inBaseFrame, &inBaseFrame);
+    int relative = hyb.relativePoseSubchains();
+    Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &relative, &relative);
     // every subchain but the root is the distal neighbour of another rank's
     // when the ranks own one run each, unless a body load keeps it in world
-    if (P > 1 && variant != 3) EXPECT_GT(inBaseFrame, 0) << "variant " << variant;
+    if (P > 1 && variant != 3) EXPECT_GT(relative, 0) << "variant " << variant;
   }
 }
 

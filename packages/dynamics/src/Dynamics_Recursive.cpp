@@ -21,10 +21,9 @@ namespace {
 /// The kinematics sweep of bodies [first, bodies); kFull = false stops at
 /// poses and twists (what a distal subchain's base needs from the proximal
 /// bodies), skipping P, S, A_t and the start of I-hat and F-hat;
-/// kBodyTerms = false keeps everything but that start (a floating base's cut
-/// joint geometry alone); kPosesKnown reads the bodies' poses from kin
-/// instead of forming them (no sines and cosines, no rotation products).
-template <bool kFull, bool kBodyTerms = kFull, bool kPosesKnown = false>
+/// kPosesKnown reads the bodies' poses from kin instead of forming them (no
+/// sines and cosines, no rotation products).
+template <bool kFull, bool kPosesKnown = false>
 CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
                      int bodies, int first = 0)
 {
@@ -154,20 +153,19 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
       }
       d.At[j].head<3>() = alpha;
       d.At[j].tail<3>() = acom;
-      if constexpr (kBodyTerms) {
-        // the body's own inertia about its mass center and its inertia force
-        // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
-        // loads R of eq. (10) and the outboard bodies are added tip to base
-        const double mass = m.body(k).mass;
-        const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
-        Mat6& I = d.Ihat[j];
-        I.topLeftCorner<3, 3>() = Ic;
-        I.topRightCorner<3, 3>().setZero();
-        I.bottomLeftCorner<3, 3>().setZero();
-        I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
-        d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
-        d.Fhat[j].tail<3>() = -mass * acom;
-      }
+
+      // the body's own inertia about its mass center and its inertia force
+      // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
+      // loads R of eq. (10) and the outboard bodies are added tip to base
+      const double mass = m.body(k).mass;
+      const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
+      Mat6& I = d.Ihat[j];
+      I.topLeftCorner<3, 3>() = Ic;
+      I.topRightCorner<3, 3>().setZero();
+      I.bottomLeftCorner<3, 3>().setZero();
+      I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
+      d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
+      d.Fhat[j].tail<3>() = -mass * acom;
     }
   }
 }
@@ -180,16 +178,10 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
   kinematicsSweep<true>(m, q, v, d, kin, bodies, first);
 }
 
-void computeCutJointGeometry(const Model& m, const double* q, const double* v, SubchainData& d,
-                             BodyKinematics& kin)
-{
-  kinematicsSweep<true, false>(m, q, v, d, kin, 1);
-}
-
 void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
                                  BodyKinematics& kin, int first)
 {
-  kinematicsSweep<true, true, true>(m, q, v, d, kin, -1, first);
+  kinematicsSweep<true, true>(m, q, v, d, kin, -1, first);
 }
 
 void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,

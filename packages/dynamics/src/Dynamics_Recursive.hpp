@@ -35,11 +35,6 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
 void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
                                  BodyKinematics& kin, int first = 0);
 
-/// A floating base's world pose and twist (into kin) and its cut joint's
-/// geometry (d.Pcut, d.kappa), leaving the base's I-hat and F-hat as they are.
-void computeCutJointGeometry(const Model& m, const double* q, const double* v, SubchainData& d,
-                             BodyKinematics& kin);
-
 /// Only the world poses and twists of the subchain's first `bodies` bodies
 /// (-1: all), about half the cost of computeKinematicsBaseToTip: what a
 /// process needs of a proximal subchain it does not sweep, for the motion of
