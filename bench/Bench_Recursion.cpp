@@ -20,7 +20,7 @@
 #include "Bench_Systems.hpp"
 #include "Bench_Timing.hpp"
 #include "Decks_Deck.hpp"
-#include "Dynamics_BaseFrame.hpp"
+#include "Dynamics_RelativePoses.hpp"
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 

@@ -4,7 +4,7 @@ add_library(catena_dynamics
   src/Dynamics_BodyKinematics.cpp
   src/Dynamics_SubchainData.cpp
   src/Dynamics_Recursive.cpp
-  src/Dynamics_BaseFrame.cpp
+  src/Dynamics_RelativePoses.cpp
   src/Dynamics_MassMatrix.cpp
   src/Dynamics_CutSystem.cpp
   src/Dynamics_LoopJoint.cpp

@@ -139,7 +139,7 @@ TEST(TrilinosCutSolver, SpecifiedMotionAndGroundCutsOnEveryRank)
 }
 
 // Subchains whose proximal neighbour another rank sweeps have their poses
-// formed relative to their base (Dynamics_BaseFrame.hpp), their base's parent
+// formed relative to their base (Dynamics_RelativePoses.hpp), their base's parent
 // state coming by message: qdd and every body's world kinematics equal the
 // uncut recursion's, for chains and trees, with and without joint loads, and
 // with a subchain that must keep the proximal poses (a body load on it).
@@ -156,7 +156,7 @@ TEST(TrilinosCutSolver, RelativePosesMatchTheUncutRecursion)
     if (variant == 1) o.types = {model::JointType::Revolute, model::JointType::Spherical, model::JointType::Free};
     model::ModelBuilder b = test::randomTreeBuilder(o);
     if (variant == 2) {
-      // joint springs and dampers: tau in the base frame's force half
+      // joint springs and dampers, the cut joints' own entering as loads
       o.types = {model::JointType::Revolute, model::JointType::Prismatic, model::JointType::Universal};
       b = test::randomTreeBuilder(o);
       model::JointLoad spring;

@@ -6,7 +6,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "Dynamics_BaseFrame.hpp"
+#include "Dynamics_RelativePoses.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_Triangularize.hpp"
 #include "Spatial_Rotation.hpp"
@@ -88,7 +88,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   }
   // the kinematics this process needs: everything of its own subchains;
   // poses and twists of those proximal to them (their bases' motion comes
-  // from there, unless they are swept in their base's frame) and of loop and
+  // from there, unless they form their poses relative to their base) and of loop and
   // point-to-point partners; the base body of its distal neighbours (their
   // cut geometry, eqs. 31-33). A subchain whose poses are needed that way
   // stays in world.

@@ -76,7 +76,7 @@ public:
   /// The costs that choose between the two ways of forming the kinematics of
   /// a subchain whose proximal neighbour another process sweeps, per body, in
   /// units of a body's plain sweep (bench/results/recursion-passes.csv):
-  /// relative to its base (Dynamics_BaseFrame.hpp), the sweep in two passes
+  /// relative to its base (Dynamics_RelativePoses.hpp), the sweep in two passes
   /// plus the turn into world (0.15) and the wait for the proximal process's
   /// kinematics beyond the relative poses (0.2), per body of its own; or the
   /// poses and twists of every proximal body. With one subchain per rank on
@@ -94,7 +94,7 @@ public:
   /// \param link given (on every process, each subchain owned by exactly one),
   ///   a process that sweeps a floating-base subchain whose proximal
   ///   neighbour it does not own forms its poses relative to the base
-  ///   (Dynamics_BaseFrame.hpp) instead of forming the proximal subchains'
+  ///   (Dynamics_RelativePoses.hpp) instead of forming the proximal subchains'
   ///   poses itself, where kRelativePoseCost says that is cheaper, and turns
   ///   them into world once the base's parent state arrives. Each process
   ///   sends that state to the processes of its subchains' distal neighbours

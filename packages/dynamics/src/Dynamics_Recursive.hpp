@@ -31,7 +31,7 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
 /// poses (R, o, com) kin already holds: the rest of it, without sines,
 /// cosines and rotation products. Splits the sweep where the poses are
 /// wanted early (a process sends a cut's parent state before the rest) or
-/// come from elsewhere (relative poses turned into world, Dynamics_BaseFrame.hpp).
+/// come from elsewhere (relative poses turned into world, Dynamics_RelativePoses.hpp).
 void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
                                  BodyKinematics& kin, int first = 0);
 
@@ -49,9 +49,8 @@ void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const doubl
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
                             const BodyKinematics& kin, SubchainData& d);
 
-/// The same with the body loads R (null: none) and the joint forces tau
-/// (model-indexed) given apart: a subchain swept in its base's frame
-/// (Dynamics_BaseFrame.hpp) takes its gravity and base motion terms apart.
+/// The same with the body loads R (null: none) and the joint forces tau as
+/// model-indexed arrays; Dynamics_Triangularize.hpp has it with a per-body hook.
 void triangularizeTipToBase(const Model& m, double t, const Vec6* R, const double* tau, SubchainData& d);
 
 /// eta and eta-bar (eqs. 24-26), base to tip: d.eta holds qdd when no

@@ -3,8 +3,8 @@
 /// The tip-to-base sweep of eqs. (14-22) with a hook: after(j) runs for each
 /// body j once its U = I-hat P, M_kk^-1 and u are formed, before its I-hat
 /// and F-hat pass to the parent. What rides along (the handles' V and
-/// Lambda, a base frame's force terms) then overlaps the sweep's own chain
-/// of dependent updates instead of following it in a pass of its own.
+/// Lambda) then overlaps the sweep's own chain of dependent updates instead
+/// of following it in a pass of its own.
 /// Included by the translation units that run sweeps; callers mark the
 /// function that calls it CATENA_FLATTEN.
 #include "Dynamics_BodyKinematics.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Dynamics_BaseFrame.hpp
+/// \file Dynamics_RelativePoses.hpp
 /// The poses of a floating-base subchain relative to its base, formed before
 /// the base's own pose is known. What a process does for a subchain whose
 /// proximal neighbour another process sweeps: the base's world pose and

@@ -1,4 +1,4 @@
-#include "Dynamics_BaseFrame.hpp"
+#include "Dynamics_RelativePoses.hpp"
 
 #include "Dynamics_Recursive.hpp"
 
