@@ -52,12 +52,12 @@ public:
   /// `poseCost` per body (both relative to a body's sweep; bench/README.md,
   /// "Two ranks vs one"). The costlier subchains get fewer bodies.
   static CutSet balanced(const Model& m, int subchains, double handleCost = kHandleCost, double poseCost = 0.0);
-  /// The handle pass, riding in the triangularization, costs about 5 ns per
-  /// body on its path against a sweep of about 85 ns per body; a proximal
-  /// body's poses and twists about 16 ns (bench/results/recursion-passes.csv).
-  /// The two-rank runs were fastest near these values (bench/README.md,
-  /// "Two ranks vs one"); decks apply kPoseCost with one subchain per rank.
-  static constexpr double kHandleCost = 0.05, kPoseCost = 0.2;
+  /// Against a sweep of about 88 ns per body in quiet minutes, the handle
+  /// pass (riding in the triangularization) costs about 15 ns per body on
+  /// its path and a proximal body's poses and twists 16 ns
+  /// (bench/results/hybrid-ranks-phases-0520.csv, bench/README.md, "Two
+  /// ranks vs one"); decks apply kPoseCost with one subchain per rank.
+  static constexpr double kHandleCost = 0.15, kPoseCost = 0.15;
 
   const std::vector<Subchain>& subchains() const { return subchains_; }
   const std::vector<CutJoint>& cuts() const { return cuts_; }
