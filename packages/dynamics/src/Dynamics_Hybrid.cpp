@@ -122,11 +122,10 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       }
   }
   needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
-  // the bodies whose applied loads this process reads: those of its
-  // subchains swept in world, the handles of those swept in their base's
-  // frame, the bodies of cut joints (applyCutJointLoads()), and every body
-  // of a body load or point-to-point element (their kinematics are there:
-  // need_), which evaluateBodyLoads() adds to
+  // the bodies whose applied loads this process reads: those of its own
+  // subchains, the bodies of cut joints (applyCutJointLoads()), and every
+  // body of a body load or point-to-point element, which
+  // evaluateAppliedLoads() adds to (their kinematics are there: need_)
   {
     std::vector<char> wanted(m.nbody(), 0);
     for (int s : owned_)
