@@ -121,6 +121,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
         settled = false;
       }
   }
+  anyRelative_ = std::any_of(relativePoses_.begin(), relativePoses_.end(), [](char r) { return r != 0; });
   needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
   // the bodies whose applied loads this process reads: those of its own
   // subchains, the bodies of cut joints (applyCutJointLoads()), and every
@@ -223,7 +224,9 @@ const BodyKinematics& HybridDynamics::kinematics() const
   if (!kinComplete_) {
     // proximal subchains first: the others' bases' motion comes from there
     for (std::size_t s = 0; s < data_.size(); ++s)
-      if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses))
+      if (relativePoses_[s])
+        baseFrameToWorld(data_[s], rel_, kin_.R[data_[s].body[0]], kin_.com[data_[s].body[0]], kin_);
+      else if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses))
         computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
     kinComplete_ = true;
   }
@@ -284,6 +287,7 @@ void HybridDynamics::applyCutJointLoads()
   }
 }
 
+template <unsigned kHalves>
 void HybridDynamics::handleStep(double t, int s, int j)
 {
   // one body of each handle's pass to the base: V^h_k, and with it the
@@ -291,6 +295,9 @@ void HybridDynamics::handleStep(double t, int s, int j)
   // V = Y P, the update of eq. (22) and the shift are all column operations.
   // It runs inside the triangularization, just after body j's U, M_kk^-1 and
   // u: its chain of dependent updates of Y then overlaps the sweep's own.
+  // V and Lambda belong to the triangularization's inertia half, A0 to its
+  // force half (Dynamics_Triangularize.hpp).
+  constexpr bool kInertia = kHalves & kInertiaHalf, kForce = kHalves & kForceHalf;
   const SubchainData& d = data_[s];
   Handles& h = handles_[s];
   const int nh = h.nh();
@@ -302,53 +309,63 @@ void HybridDynamics::handleStep(double t, int s, int j)
     Mat86& L = w.L;
     Vec8& A0 = w.A0;
     if (j == h.body[i]) {
-      Y.setIdentity();
-      L.setZero();
-      A0.setZero();
-      A0.head<6>() = d.At[j];
+      if constexpr (kInertia) {
+        Y.setIdentity();
+        L.setZero();
+      }
+      if constexpr (kForce) {
+        A0.setZero();
+        A0.head<6>() = d.At[j];
+      }
     }
     Vec8* V = h.V.data() + i * d.nv + a;
     // V = Y P with the columns summed in pairs: the pass is one long chain
     // of dependent updates of Y, so its latency is what counts
-    for (int r = 0; r < nu; ++r) {
-      const Vec6& P = d.P[a + r];
-      V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
-             (Y.col(4) * P[4] + Y.col(5) * P[5]);
-    }
+    if constexpr (kInertia)
+      for (int r = 0; r < nu; ++r) {
+        const Vec6& P = d.P[a + r];
+        V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
+               (Y.col(4) * P[4] + Y.col(5) * P[5]);
+      }
     if (nu == 0) {
       // a weld: nothing to eliminate, only the shift below
     } else if (model_.isPrescribed(k)) {
-      for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+      if constexpr (kForce)
+        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
     } else if (nu == 1) {
       // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
       const Vec8 VD = Dinv[0] * V[0];
-      L.noalias() += VD * V[0].head<6>().transpose();
-      A0 += VD * d.u[a];
-      // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
-      if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
+      if constexpr (kForce) A0 += VD * d.u[a];
+      if constexpr (kInertia) {
+        L.noalias() += VD * V[0].head<6>().transpose();
+        // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
+        if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
+      }
     } else {
       Vec8 VD[6];
       for (int r = 0; r < nu; ++r) {
         VD[r].setZero();
         for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
-        A0 += VD[r] * d.u[a + r];
-        L.noalias() += VD[r] * V[r].head<6>().transpose();
+        if constexpr (kForce) A0 += VD[r] * d.u[a + r];
+        if constexpr (kInertia) L.noalias() += VD[r] * V[r].head<6>().transpose();
       }
-      if (jp >= 0)
+      if (kInertia && jp >= 0)
         for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
     }
     if (jp < 0) {
-      h.Lambda[i * nh + i] = L.topRows<6>();
-      h.A0[i] = A0.head<6>();
+      if constexpr (kInertia) h.Lambda[i * nh + i] = L.topRows<6>();
+      if constexpr (kForce) h.A0[i] = A0.head<6>();
       continue;
     }
-    // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
-    // Y <- Y S^T adds r x-weighted columns 3-5 to columns 0-2
-    const Vec3& rr = d.S[j].r();
-    const double x = rr.x(), y = rr.y(), z = rr.z();
-    Y.col(0) += y * Y.col(5) - z * Y.col(4);
-    Y.col(1) += z * Y.col(3) - x * Y.col(5);
-    Y.col(2) += x * Y.col(4) - y * Y.col(3);
+    if constexpr (kInertia) {
+      // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
+      // Y <- Y S^T adds r x-weighted columns 3-5 to columns 0-2
+      const Vec3& rr = d.S[j].r();
+      const double x = rr.x(), y = rr.y(), z = rr.z();
+      Y.col(0) += y * Y.col(5) - z * Y.col(4);
+      Y.col(1) += z * Y.col(3) - x * Y.col(5);
+      Y.col(2) += x * Y.col(4) - y * Y.col(3);
+    }
   }
 }
 
@@ -389,21 +406,108 @@ void HybridDynamics::formHandleCouplings(int s)
   }
 }
 
-CATENA_FLATTEN void HybridDynamics::sweepInWorld(double t, int s)
+CATENA_FLATTEN void HybridDynamics::sweep(double t, int s)
 {
   // the triangularization with the handles' passes riding along, unless the
   // only handle is the base, whose pass is its own body (a floating base
-  // with no distal cuts): then after it, leaving the sweep's loop bare
+  // with no distal cuts): then after it, leaving the sweep's loop bare. A
+  // subchain in its base's frame ran the inertia half before its base's
+  // state came (startInBaseFrame()); its loads turn into that frame, and
+  // its handles' blocks out of it.
   const Handles& h = handles_[s];
   SubchainData& d = data_[s];
-  if (h.nh() == 1 && h.body[0] == 0) {
+  const bool baseOnly = h.nh() == 1 && h.body[0] == 0;
+  if (relativePoses_[s]) {
+    const Mat3 RbT = kin_.R[d.body[0]].transpose();
+    for (int k : cuts_.subchains()[s].bodies) {
+      Vec6& R = loads_.R[k];
+      R.head<3>() = RbT * R.head<3>().eval();
+      R.tail<3>() = RbT * R.tail<3>().eval();
+    }
+    if (baseOnly) {
+      triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d, [](int) {});
+      handleStep<kForceHalf>(t, s, 0);
+    } else {
+      triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d,
+                                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kForceHalf>(t, s, j); });
+    }
+    formHandleCouplings(s);
+    rotateHandleBlocksToWorld(s);
+    return;
+  }
+  if (baseOnly) {
     triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), d);
-    handleStep(t, s, 0);
+    handleStep<kBothHalves>(t, s, 0);
   } else {
     triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), d,
-                           [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep(t, s, j); });
+                           [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kBothHalves>(t, s, j); });
   }
   formHandleCouplings(s);
+}
+
+CATENA_FLATTEN void HybridDynamics::startInBaseFrame(int s, const double* q, const double* v)
+{
+  // the poses relative to the base, then everything of the sweep that needs
+  // no velocities: P, S, each body's inertia, and the inertia half of the
+  // triangularization with the handles' V and Lambda, all in the base's
+  // frame at this instant (an inertial frame turned and moved by a
+  // constant: the equations keep their form in it)
+  SubchainData& d = data_[s];
+  computeRelativePoses(model_, q, v, d, rel_);
+  const int base = d.body[0];
+  for (int i = 0; i < 6; ++i) d.P[d.vAdr[0] + i] = Vec6::Unit(i);
+  Mat6& I = d.Ihat[0];
+  I.setZero();
+  I.topLeftCorner<3, 3>() = model_.inertiaInJointFrame(base);
+  I.bottomRightCorner<3, 3>() = model_.body(base).mass * Mat3::Identity();
+  computeGeometryGivenPoses(model_, q, v, d, rel_, 1);
+  const Handles& h = handles_[s];
+  if (h.nh() == 1 && h.body[0] == 0) {
+    triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d, [](int) {});
+    handleStep<kInertiaHalf>(0.0, s, 0);
+  } else {
+    triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d,
+                                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kInertiaHalf>(0.0, s, j); });
+  }
+}
+
+void HybridDynamics::motionInBaseFrame(int s, const double* q, const double* v)
+{
+  // the base's world motion (kin_) in its own frame, then the others' twists
+  // and A_t from it, and the inertia forces that start F-hat
+  SubchainData& d = data_[s];
+  const int base = d.body[0];
+  const Mat3 RbT = kin_.R[base].transpose();
+  const Vec3 wb = RbT * kin_.V[base].head<3>();
+  rel_.V[base].head<3>() = wb;
+  rel_.V[base].tail<3>() = RbT * kin_.V[base].tail<3>();
+  d.At[0].setZero();  // a floating base's accelerations are its own speeds' (eq. 31)
+  d.Fhat[0].head<3>() = -wb.cross(model_.inertiaInJointFrame(base) * wb);
+  d.Fhat[0].tail<3>().setZero();
+  computeMotionGivenPoses(model_, q, v, d, rel_, 1);
+}
+
+void HybridDynamics::rotateHandleBlocksToWorld(int s)
+{
+  // Lambda' and A0' in the base's frame: Lambda = Q Lambda' Q^T, A0 = Q A0',
+  // Q = diag(R_b, R_b)
+  Handles& h = handles_[s];
+  const Mat3& Rb = kin_.R[data_[s].body[0]];
+  Mat6 Q = Mat6::Zero();
+  Q.topLeftCorner<3, 3>() = Rb;
+  Q.bottomRightCorner<3, 3>() = Rb;
+  for (Mat6& L : h.Lambda) L = Q * L * Q.transpose();
+  for (Vec6& A0 : h.A0) A0 = Q * A0;
+}
+
+Vec6 HybridDynamics::toWorld(int s, const Vec6& x) const
+{
+  if (!relativePoses_[s]) return x;
+  const Mat3& Rb = kin_.R[data_[s].body[0]];
+  Vec6 y;
+  y.head<3>() = Rb * x.head<3>();
+  y.tail<3>() = Rb * x.tail<3>();
+  return y;
 }
 
 void HybridDynamics::contribute(int s)
@@ -457,6 +561,13 @@ void HybridDynamics::backSubstitute(double t, int s)
     const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
     h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
   }
+  if (relativePoses_[s]) {
+    const Mat3 RbT = kin_.R[d.body[0]].transpose();
+    for (Vec8& f : h.f) {
+      f.head<3>() = RbT * f.head<3>().eval();
+      f.segment<3>(3) = RbT * f.segment<3>(3).eval();
+    }
+  }
   // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
   // along each handle's path
   for (int i = 0; i < h.nh(); ++i) {
@@ -482,12 +593,14 @@ void HybridDynamics::formCutJointShares()
     if (!child && !parent) continue;
     const Mat6x P = ck.P.leftCols(ck.nu);
     const auto ls = (P.transpose() * P).ldlt();
-    if (child) shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (data_[cut.distal].Abar[0] - ck.kappa));
+    if (child)
+      shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (toWorld(cut.distal, data_[cut.distal].Abar[0]) - ck.kappa));
     if (parent) {
       const SubchainData& dp = data_[cut.proximal];
       int jp = 0;
       while (dp.body[jp] != cut.parentBody) ++jp;
-      shares_[c].parent.head(ck.nu) = ls.solve(P.transpose() * -ck.S.shiftMotion(dp.At[jp] + dp.Abar[jp]));
+      shares_[c].parent.head(ck.nu) =
+          ls.solve(P.transpose() * -ck.S.shiftMotion(toWorld(cut.proximal, dp.At[jp] + dp.Abar[jp])));
     }
   }
 }
@@ -557,7 +670,7 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
     kin_.com[parentBody] = Eigen::Map<const Vec3>(state + 12);
     kin_.V[parentBody] = Eigen::Map<const Vec6>(state + 15);
     // the base in world, with its cut joint's geometry
-    computeKinematicsBaseToTip(model_, q, v, d, kin_, 1);
+    computeMotionBaseToTip(model_, q, v, d, kin_, 1);
     const int base = d.body[0];
     const Mat3 Rb = kin_.R[base];
     const Vec3 comb = kin_.com[base];
@@ -569,9 +682,7 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
       relativeToWorld(cut.parentBody, rel_, Rb, comb, wb, vb, kin_);
       if (!isOwned_[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
     }
-    // the other bodies' world poses, and the rest of the kinematics from them
-    relativePosesToWorld(d, rel_, Rb, comb, kin_);
-    computeKinematicsGivenPoses(model_, q, v, d, kin_, 1);
+    motionInBaseFrame(s, q, v);
     for (int c : cuts_.subchains()[s].distalCuts)
       if (need_[cuts_.cuts()[c].distal] & kNeedBase)
         computeKinematicsBaseToTip(model_, q, v, data_[cuts_.cuts()[c].distal], kin_, 1);
@@ -621,12 +732,12 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   // the subchains whose base's state comes by message: their poses relative
   // to the base meanwhile
   for (int s : owned_)
-    if (relativePoses_[s]) computeRelativePoses(model_, q, v, data_[s], rel_);
+    if (relativePoses_[s]) startInBaseFrame(s, q, v);
   if (!needsAll_) {
     lastQ_.assign(q, q + model_.nq());
     lastV_.assign(v, v + model_.nv());
-    kinComplete_ = false;
   }
+  kinComplete_ = needsAll_ && !anyRelative_;
   phaseEnds(phaseTimes_.kinematicsNs);
   receiveBaseStates(q, v);
   phaseEnds(phaseTimes_.baseStateNs);
@@ -636,7 +747,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   values_.gamma.clear();
   values_.psi.clear();
   for (int s : owned_) {
-    sweepInWorld(t, s);
+    sweep(t, s);
     contribute(s);
   }
   phaseEnds(phaseTimes_.sweepNs);

@@ -140,7 +140,15 @@ private:
   struct Handles;
   void formCutKinematics();
   void applyCutJointLoads();
-  void sweepInWorld(double t, int s);
+  void sweep(double t, int s);
+  /// Of a subchain swept in its base's frame: what needs no velocities,
+  /// before its base's state arrives; its motion, after; and its handles'
+  /// blocks, or an acceleration of it, turned into world.
+  void startInBaseFrame(int s, const double* q, const double* v);
+  void motionInBaseFrame(int s, const double* q, const double* v);
+  void rotateHandleBlocksToWorld(int s);
+  Vec6 toWorld(int s, const Vec6& x) const;
+  template <unsigned kHalves>
   void handleStep(double t, int s, int j);
   void formHandleCouplings(int s);
   void receiveBaseStates(const double* q, const double* v);
@@ -173,6 +181,9 @@ private:
   /// constructor); the relative kinematics; the owned subchains whose
   /// proximal one another process sweeps
   std::vector<char> relativePoses_;
+  bool anyRelative_ = false;
+  /// the kinematics of those subchains in their base's frame (poses,
+  /// absolute twists); their data_ are in that frame too
   mutable BodyKinematics rel_;
   std::vector<int> remoteProximal_;
   std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms

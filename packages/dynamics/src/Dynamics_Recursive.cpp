@@ -18,22 +18,31 @@ using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
 namespace {
 
-/// The kinematics sweep of bodies [first, bodies); kFull = false stops at
-/// poses and twists (what a distal subchain's base needs from the proximal
-/// bodies), skipping P, S, A_t and the start of I-hat and F-hat;
-/// kPosesKnown reads the bodies' poses from kin instead of forming them (no
-/// sines and cosines, no rotation products).
-template <bool kFull, bool kPosesKnown = false>
+/// The parts of the kinematics sweep, a mask: kFormPoses forms the poses
+/// from q (without it they are read from kin: given, or relative to a base),
+/// kTwists the twists, kGeometry P, S and the start of I-hat, kMotion A_t,
+/// the start of F-hat and a floating base's cut-joint geometry (Pcut, kappa).
+/// The inertia half of the triangularization needs only the poses and the
+/// geometry, which is what lets a floating-base subchain start on it before
+/// its base's motion is known (Dynamics_RelativePoses.hpp).
+enum SweepPart : unsigned { kFormPoses = 1, kTwists = 2, kGeometry = 4, kMotion = 8 };
+constexpr unsigned kWholeSweep = kFormPoses | kTwists | kGeometry | kMotion;
+
+/// The kinematics sweep of bodies [first, bodies), its kParts only.
+template <unsigned kParts>
 CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
                      int bodies, int first = 0)
 {
+  constexpr bool kPoses = kParts & kFormPoses, kTwist = kParts & kTwists, kGeo = kParts & kGeometry,
+                 kMot = kParts & kMotion;
+  static_assert(!kMot || kTwist, "A_t is formed from the twists");
   const int nb = bodies < 0 ? d.nbody : std::min(bodies, d.nbody);
   // ground: at rest at the origin
   static const Mat3 kGroundR = Mat3::Identity();
   static const Vec3 kZero3 = Vec3::Zero();
   static const Vec6 kZero6 = Vec6::Zero();
   model::JointKinematics jk;
-  if constexpr (!kPosesKnown) {
+  if constexpr (kPoses) {
     // the revolute joints' sines and cosines, all at once (the others' are unused)
     for (int j = first; j < nb; ++j) d.angle[j] = q[m.qAdr(d.body[j])];
     if (nb > first) spatial::sinCos(d.angle.data() + first, nb - first, d.sinq.data() + first, d.cosq.data() + first);
@@ -47,13 +56,17 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
     const int nu = floating ? d.nuCut : d.vNum[j], a = d.vAdr[j];
     const double* qk = q + m.qAdr(k);
     const double* vk = v + m.vAdr(k);
+    // where the joint's partial velocities go: a floating base's to Pcut (its
+    // own P are the unit vectors)
+    auto partial = [&](int i) -> double* { return floating ? d.Pcut.col(i).data() : d.P[a + i].data(); };
+    constexpr bool kPartials = kGeo || kMot;  // a floating base's Pcut is part of its motion
 
     // the joint's motion in its own frames first, while little else is live
     // across the calls (a revolute joint, the common case, turns about z)
     const bool revolute = d.joint[j] == model::JointType::Revolute;
     double c = 1.0, s = 0.0;
     if (revolute) {
-      if constexpr (!kPosesKnown) {
+      if constexpr (kPoses) {
         c = d.cosq[j];
         s = d.sinq[j];
       }
@@ -74,98 +87,114 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
     // (eq. 9), its relative twist [wrel; prel] at the Jc origin and the qdd-free
     // rate of that twist [cang; clin], all in world components
     const model::Pose& tree = m.treePose(k);
-    const Mat3 RpJ = Rp * tree.R;
-    const Vec3 opJ = op + Rp * tree.p;
     Mat3& R = kin.R[k];
     Vec3& o = kin.o[k];
     Vec3 dk;  // Jc origin to mass center
-    Vec3 wrel, prel, cang, clin;
+    Vec3 wrel = Vec3::Zero(), prel = Vec3::Zero(), cang = Vec3::Zero(), clin = Vec3::Zero();
     if (revolute) {
-      // about the z axis that Jp and Jc share (column 2 of RpJ), no offset
-      if constexpr (kPosesKnown) {
-        dk = kin.com[k] - o;
-      } else {
+      // about the z axis that Jp and Jc share (column 2 of Jp's axes), no offset
+      Vec3 axis;
+      if constexpr (kPoses) {
+        const Mat3 RpJ = Rp * tree.R;
         R.col(0) = c * RpJ.col(0) + s * RpJ.col(1);
         R.col(1) = c * RpJ.col(1) - s * RpJ.col(0);
         R.col(2) = RpJ.col(2);
-        o = opJ;
+        o = op + Rp * tree.p;
         dk.noalias() = R * m.comInJointFrame(k);
+        axis = RpJ.col(2);
+      } else {
+        dk = kin.com[k] - o;
+        axis = R.col(2);
       }
-      const Vec3 axis = RpJ.col(2);
-      if constexpr (kFull) {
-        d.P[a].head<3>() = axis;
-        d.P[a].tail<3>() = axis.cross(dk);
+      if constexpr (kPartials) {
+        Eigen::Map<Vec6> P(partial(0));
+        P.head<3>() = axis;
+        P.tail<3>() = axis.cross(dk);
       }
       wrel = axis * vk[0];
-      prel.setZero();
-      cang.setZero();
-      clin.setZero();
     } else {
-      if constexpr (kPosesKnown) {
-        dk = kin.com[k] - o;
-      } else {
+      const Mat3 RpJ = Rp * tree.R;
+      if constexpr (kPoses) {
         R.noalias() = RpJ * jk.R;
-        o = opJ + RpJ * jk.p;
+        o = op + Rp * tree.p + RpJ * jk.p;
         dk.noalias() = R * m.comInJointFrame(k);
+      } else {
+        dk = kin.com[k] - o;
       }
-      wrel.setZero();
-      prel.setZero();
       for (int i = 0; i < nu; ++i) {
         const Vec3 ang = RpJ * jk.G.block<3, 1>(0, i), lin = RpJ * jk.G.block<3, 1>(3, i);
-        if constexpr (kFull) {
-          d.P[a + i].head<3>() = ang;
-          d.P[a + i].tail<3>() = lin + ang.cross(dk);
+        if constexpr (kPartials) {
+          Eigen::Map<Vec6> P(partial(i));
+          P.head<3>() = ang;
+          P.tail<3>() = lin + ang.cross(dk);
         }
         wrel += ang * vk[i];
         prel += lin * vk[i];
       }
-      cang.noalias() = RpJ * jk.c.head<3>();
-      clin.noalias() = RpJ * jk.c.tail<3>();
-      clin += 2.0 * wp.cross(prel);  // Coriolis: Jc slides along the turning parent
+      if constexpr (kMot) {
+        cang.noalias() = RpJ * jk.c.head<3>();
+        clin.noalias() = RpJ * jk.c.tail<3>();
+        clin += 2.0 * wp.cross(prel);  // Coriolis: Jc slides along the turning parent
+      }
     }
     const Vec3 com = o + dk;
-    if constexpr (!kPosesKnown) kin.com[k] = com;
-    const Vec3 r = com - cp;  // parent mass center to mass center, eq. (6)
-    if constexpr (kFull) d.S[j] = Shift(r);
-
-    // velocities: V = S^T V_parent + P qdot, by way of the Jc origin, first
-    // as a point of the parent, then of the body
-    const Vec3 rpo = o - cp;  // parent mass center to the Jc origin
-    const Vec3 vop = vp + wp.cross(rpo), vo = vop + prel;
-    const Vec3 w = wp + wrel;
-    const Vec3 vc = vo + w.cross(dk);
-    kin.V[k].head<3>() = w;
-    kin.V[k].tail<3>() = vc;
-
-    if constexpr (kFull) {
-      // A_t: the acceleration left when every qdd is zero (eqs. 4-5), the same
-      // way (wp x (vop - vp) = wp x (wp x rpo) and w x (vc - vo) = w x (w x dk))
-      const Vec3 alphap = Atp.head<3>(), ap = Atp.tail<3>();
-      Vec3 alpha = alphap + wp.cross(wrel) + cang;
-      const Vec3 ao = ap + alphap.cross(rpo) + wp.cross(vop - vp) + clin;
-      Vec3 acom = ao + alpha.cross(dk) + w.cross(vc - vo);
-      if (floating) {
-        d.kappa << alpha, acom;
-        for (int i = 0; i < nu; ++i) d.Pcut.col(i) = d.P[a + i];
+    if constexpr (kPoses) kin.com[k] = com;
+    if constexpr (kGeo) {
+      d.S[j] = Shift(com - cp);  // parent mass center to mass center, eq. (6)
+      if (floating)
         for (int i = 0; i < 6; ++i) d.P[a + i] = Vec6::Unit(i);
-        alpha.setZero();
-        acom.setZero();
+    }
+    if constexpr (!kTwist) {
+      if constexpr (kGeo) {
+        const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
+        Mat6& I = d.Ihat[j];
+        I.topLeftCorner<3, 3>() = Ic;
+        I.topRightCorner<3, 3>().setZero();
+        I.bottomLeftCorner<3, 3>().setZero();
+        I.bottomRightCorner<3, 3>() = m.body(k).mass * Mat3::Identity();
       }
-      d.At[j].head<3>() = alpha;
-      d.At[j].tail<3>() = acom;
+      continue;
+    } else {
+      // velocities: V = S^T V_parent + P qdot, by way of the Jc origin, first
+      // as a point of the parent, then of the body
+      const Vec3 rpo = o - cp;  // parent mass center to the Jc origin
+      const Vec3 vop = vp + wp.cross(rpo), vo = vop + prel;
+      const Vec3 w = wp + wrel;
+      const Vec3 vc = vo + w.cross(dk);
+      kin.V[k].head<3>() = w;
+      kin.V[k].tail<3>() = vc;
+      if constexpr (!kGeo && !kMot) continue;
 
-      // the body's own inertia about its mass center and its inertia force
-      // -I A_t - w x I w start I-hat and F-hat (eqs. 10, 18-19); the applied
-      // loads R of eq. (10) and the outboard bodies are added tip to base
+      // the body's own inertia about its mass center
       const double mass = m.body(k).mass;
       const Mat3 Ic = R * m.inertiaInJointFrame(k) * R.transpose();
-      Mat6& I = d.Ihat[j];
-      I.topLeftCorner<3, 3>() = Ic;
-      I.topRightCorner<3, 3>().setZero();
-      I.bottomLeftCorner<3, 3>().setZero();
-      I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
-      d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
-      d.Fhat[j].tail<3>() = -mass * acom;
+      if constexpr (kGeo) {
+        // starts I-hat (eq. 18); the outboard bodies are added tip to base
+        Mat6& I = d.Ihat[j];
+        I.topLeftCorner<3, 3>() = Ic;
+        I.topRightCorner<3, 3>().setZero();
+        I.bottomLeftCorner<3, 3>().setZero();
+        I.bottomRightCorner<3, 3>() = mass * Mat3::Identity();
+      }
+      if constexpr (kMot) {
+        // A_t: the acceleration left when every qdd is zero (eqs. 4-5), the same
+        // way (wp x (vop - vp) = wp x (wp x rpo) and w x (vc - vo) = w x (w x dk))
+        const Vec3 alphap = Atp.head<3>(), ap = Atp.tail<3>();
+        Vec3 alpha = alphap + wp.cross(wrel) + cang;
+        const Vec3 ao = ap + alphap.cross(rpo) + wp.cross(vop - vp) + clin;
+        Vec3 acom = ao + alpha.cross(dk) + w.cross(vc - vo);
+        if (floating) {
+          d.kappa << alpha, acom;
+          alpha.setZero();
+          acom.setZero();
+        }
+        d.At[j].head<3>() = alpha;
+        d.At[j].tail<3>() = acom;
+        // the inertia force -I A_t - w x I w starts F-hat (eqs. 10, 19); the
+        // applied loads R of eq. (10) are added tip to base
+        d.Fhat[j].head<3>() = -(Ic * alpha + w.cross(Ic * w));
+        d.Fhat[j].tail<3>() = -mass * acom;
+      }
     }
   }
 }
@@ -175,19 +204,37 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
 void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
                                 SubchainData& d, BodyKinematics& kin, int bodies, int first)
 {
-  kinematicsSweep<true>(m, q, v, d, kin, bodies, first);
+  kinematicsSweep<kWholeSweep>(m, q, v, d, kin, bodies, first);
 }
 
 void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
                                  BodyKinematics& kin, int first)
 {
-  kinematicsSweep<true, true>(m, q, v, d, kin, -1, first);
+  kinematicsSweep<kTwists | kGeometry | kMotion>(m, q, v, d, kin, -1, first);
+}
+
+void computeGeometryGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
+                               BodyKinematics& kin, int first)
+{
+  kinematicsSweep<kGeometry>(m, q, v, d, kin, -1, first);
+}
+
+void computeMotionGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
+                             BodyKinematics& kin, int first)
+{
+  kinematicsSweep<kTwists | kMotion>(m, q, v, d, kin, -1, first);
+}
+
+void computeMotionBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
+                            BodyKinematics& kin, int bodies)
+{
+  kinematicsSweep<kFormPoses | kTwists | kMotion>(m, q, v, d, kin, bodies);
 }
 
 void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
                                     BodyKinematics& kin, int bodies, int first)
 {
-  kinematicsSweep<false>(m, q, v, d, kin, bodies, first);
+  kinematicsSweep<kFormPoses | kTwists>(m, q, v, d, kin, bodies, first);
 }
 
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,

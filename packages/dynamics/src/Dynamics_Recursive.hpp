@@ -35,6 +35,26 @@ void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v
 void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
                                  BodyKinematics& kin, int first = 0);
 
+/// The parts of computeKinematicsGivenPoses() that need no velocities: P,
+/// S and the start of I-hat, from body `first` on, the poses read from kin.
+/// With computeMotionGivenPoses() after it (in either order), the same as
+/// computeKinematicsGivenPoses(). What the inertia half of the
+/// triangularization needs (Dynamics_Triangularize.hpp).
+void computeGeometryGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
+                               BodyKinematics& kin, int first = 0);
+
+/// The other parts: twists, A_t and the start of F-hat, from body `first`
+/// on, the poses read from kin.
+void computeMotionGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
+                             BodyKinematics& kin, int first = 0);
+
+/// computeKinematicsBaseToTip() without P, S and I-hat: poses, twists, A_t,
+/// the start of F-hat, and a floating base's cut-joint geometry (Pcut,
+/// kappa). With bodies = 1, a floating base's world motion and cut joint
+/// when its I-hat is being formed in another frame.
+void computeMotionBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
+                            BodyKinematics& kin, int bodies);
+
 /// Only the world poses and twists of the subchain's first `bodies` bodies
 /// (-1: all), about half the cost of computeKinematicsBaseToTip: what a
 /// process needs of a proximal subchain it does not sweep, for the motion of

@@ -27,15 +27,10 @@ void relativeToWorld(int k, const BodyKinematics& rel, const Mat3& Rb, const Vec
   world.V[k].tail<3>() = Rb * v;
 }
 
-void relativePosesToWorld(const SubchainData& d, const BodyKinematics& rel, const Mat3& Rb, const Vec3& comb,
-                          BodyKinematics& world)
+void baseFrameToWorld(const SubchainData& d, const BodyKinematics& rel, const Mat3& Rb, const Vec3& comb,
+                      BodyKinematics& world)
 {
-  for (int j = 1; j < d.nbody; ++j) {
-    const int k = d.body[j];
-    world.R[k].noalias() = Rb * rel.R[k];
-    world.o[k] = comb + Rb * rel.o[k];
-    world.com[k] = comb + Rb * rel.com[k];
-  }
+  for (int j = 1; j < d.nbody; ++j) relativeToWorld(d.body[j], rel, Rb, comb, Vec3::Zero(), Vec3::Zero(), world);
 }
 
 }  // namespace catena::dynamics

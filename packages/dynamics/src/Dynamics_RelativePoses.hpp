@@ -1,36 +1,47 @@
 #pragma once
 /// \file Dynamics_RelativePoses.hpp
-/// The poses of a floating-base subchain relative to its base, formed before
-/// the base's own pose is known. What a process does for a subchain whose
-/// proximal neighbour another process sweeps: the base's world pose and
-/// twist come from there (HybridDynamics' BaseLink), so meanwhile it forms
-/// its bodies' poses in the base's frame (axes of the base's computational
-/// frame, origin at its mass center) with the base held still: the sines,
-/// cosines and rotation products, about half of the kinematics. Once the
-/// base's state arrives, each body's world pose is one product away,
+/// A floating-base subchain swept in its base's frame, so that most of the
+/// sweep runs before the base's own motion is known. What a process does for
+/// a subchain whose proximal neighbour another process sweeps: the base's
+/// world pose and twist come from there (HybridDynamics' BaseLink).
+///
+/// The base's frame at this instant (axes of its computational frame,
+/// origin at its mass center) is an inertial frame turned and moved by a
+/// constant, so the recursion keeps its form in it. Meanwhile the process
+/// forms its bodies' poses in that frame with the base held still (the
+/// sines, cosines and rotation products), and from the poses alone P, S,
+/// each body's inertia and the inertia half of the triangularization
+/// (I-hat, U, M_kk^-1, and the handles' compliance). Once the base's state
+/// arrives, the twists, A_t and the force half follow in the same frame,
+/// and O(1) blocks turn into world.
+///
+/// The twists relative to the base, formed with the poses, give any body's
+/// world pose and twist in O(1) (a parent state sent on at once):
 ///     R = R_b R_rel,  x = c_b + R_b x_rel,
-/// and its world twist (for a parent state sent on) one more: in a frame
-/// turning with the base's angular velocity w_b,
+/// and in a frame turning with the base's angular velocity w_b,
 ///     w = w_b + w_rel,  v = v_b + w_b x r + v_rel,
-/// r the mass center relative to the base's. The rest of the sweep then
-/// runs in world from those poses (computeKinematicsGivenPoses()).
+/// r the mass center relative to the base's.
 #include "Dynamics_BodyKinematics.hpp"
 #include "Dynamics_SubchainData.hpp"
 
 namespace catena::dynamics {
 
 /// \param[out] rel the subchain's bodies' poses in the base's frame and their
-///   twists relative to the base (model-indexed); d's arrays are untouched.
+///   twists relative to the base (model-indexed); d's arrays other than the
+///   sines and cosines are untouched.
 void computeRelativePoses(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& rel);
 
 /// World pose and twist of model body k from its relative ones, the base
 /// being at world position comb with orientation Rb and twist (wb, vb) in
-/// base-frame components.
+/// base-frame components (zero: rel's twists are absolute ones in the base's
+/// frame).
 void relativeToWorld(int k, const BodyKinematics& rel, const Mat3& Rb, const Vec3& comb, const Vec3& wb,
                      const Vec3& vb, BodyKinematics& world);
 
-/// World poses alone (R, o, com) of the subchain's bodies from the second on.
-void relativePosesToWorld(const SubchainData& d, const BodyKinematics& rel, const Mat3& Rb, const Vec3& comb,
-                          BodyKinematics& world);
+/// World poses and twists of the subchain's bodies from the second on, from
+/// their poses and absolute twists in the base's frame (rel), the base being
+/// at comb with orientation Rb.
+void baseFrameToWorld(const SubchainData& d, const BodyKinematics& rel, const Mat3& Rb, const Vec3& comb,
+                      BodyKinematics& world);
 
 }  // namespace catena::dynamics
