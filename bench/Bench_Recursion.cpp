@@ -22,6 +22,7 @@
 #include "Decks_Deck.hpp"
 #include "Dynamics_RelativePoses.hpp"
 #include "Dynamics_MassMatrix.hpp"
+#include "Dynamics_PathState.hpp"
 #include "Dynamics_Recursive.hpp"
 
 using namespace catena;
@@ -70,6 +71,14 @@ int passes(const std::string& out, int maxBodies)
     dynamics::BodyKinematics rel(m.nbody());
     row("relative poses", [&] { dynamics::computeRelativePoses(m, q, v, f, rel); });
     row("kinematics given poses", [&] { dynamics::computeKinematicsGivenPoses(m, q, v, d, kin); });
+    // the halves of it a subchain in its base's frame runs before and after
+    // the base's state arrives (Dynamics_RelativePoses.hpp)
+    row("geometry given poses", [&] { dynamics::computeGeometryGivenPoses(m, q, v, d, kin); });
+    row("motion given poses", [&] { dynamics::computeMotionGivenPoses(m, q, v, d, kin); });
+    // the tip's world state alone, in eight lanes (Dynamics_PathState.hpp):
+    // what a distal process forms of the proximal subchain
+    dynamics::BodyPathState tip(m, m.nbody() - 1);
+    row("tip state", [&] { tip.compute(q, v, kin); });
     std::fflush(stdout);
   }
   std::fclose(csv);

@@ -5,6 +5,7 @@ add_library(catena_dynamics
   src/Dynamics_SubchainData.cpp
   src/Dynamics_Recursive.cpp
   src/Dynamics_RelativePoses.cpp
+  src/Dynamics_PathState.cpp
   src/Dynamics_MassMatrix.cpp
   src/Dynamics_CutSystem.cpp
   src/Dynamics_LoopJoint.cpp
@@ -17,6 +18,7 @@ target_link_libraries(catena_dynamics PUBLIC catena_model Boost::boost)
 if(CATENA_BUILD_TESTS)
   add_executable(dynamics_test
     test/Dynamics_Recursive_test.cpp
+    test/Dynamics_PathState_test.cpp
     test/Dynamics_MassMatrix_test.cpp
     test/Dynamics_Hybrid_test.cpp
     test/Dynamics_ClosedLoop_test.cpp

@@ -87,6 +87,10 @@ TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
         cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
         dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
         hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
+        // cut everywhere on several ranks, some bases' parents' states come from their paths
+        int paths = hyb.pathStates();
+        Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &paths, &paths);
+        if (Tpetra::getDefaultComm()->getSize() > 1 && static_cast<int>(cuts.cuts().size()) == nbody) EXPECT_GT(paths, 0);
         // Gamma's condition number scales the error in F_c, and qdd's with it
         EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8)
             << solver.description() << ", " << cuts.cuts().size() << " cuts, " << nbody << " bodies";

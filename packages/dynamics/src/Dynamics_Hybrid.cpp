@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "Dynamics_PathState.hpp"
 #include "Dynamics_RelativePoses.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_Triangularize.hpp"
@@ -73,12 +74,8 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     const model::CutJoint& base = cuts_.cuts()[sc.baseCut];
     if (base.isLoop() || base.proximal < 0 || isOwned_[base.proximal]) continue;
     remoteProximal_.push_back(s);
-    long proximalBodies = 0;
-    for (int p = base.proximal; p >= 0;) {
-      proximalBodies += static_cast<long>(cuts_.subchains()[p].bodies.size());
-      const int pc = cuts_.subchains()[p].baseCut;
-      p = pc >= 0 ? cuts_.cuts()[pc].proximal : -1;
-    }
+    long proximalBodies = 0;  // on the path from the ground to the cut's parent (Dynamics_PathState.hpp)
+    for (int b = base.parentBody; b >= 0; b = m.parent(b)) ++proximalBodies;
     bool relative = sc.loopCuts.empty() &&
                     (link_.alwaysRelativePoses ||
                      kRelativePoseCost * static_cast<double>(sc.bodies.size()) < kProximalPoseCost * proximalBodies);
@@ -92,6 +89,12 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   // point-to-point partners; the base body of its distal neighbours (their
   // cut geometry, eqs. 31-33). A subchain whose poses are needed that way
   // stays in world.
+  // Path states round differently from the sweeps. The cut joints' geometry
+  // is then made consistent from the states the link carries
+  // (receiveBaseStates()); a loop joint's, formed by both of its processes
+  // from their world poses, is not: with loops, the proximal poses.
+  const bool pathStates =
+      link_ && std::none_of(cuts_.cuts().begin(), cuts_.cuts().end(), [](const model::CutJoint& c) { return c.isLoop(); });
   for (bool settled = false; !settled;) {
     need_.assign(ns, 0);
     auto markProximal = [&](int s, char what) {
@@ -103,7 +106,15 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
         what = kNeedPoses;
       }
     };
-    for (int s : owned_) markProximal(s, kNeedAll);
+    // with a link, an owned subchain's base gets its parent's state from the
+    // path's coordinates (below) or by message where another process sweeps
+    // the parent; without, from the proximal subchains' poses
+    for (int s : owned_) {
+      if (pathStates)
+        need_[s] |= kNeedAll;
+      else
+        markProximal(s, kNeedAll);
+    }
     for (const model::CutJoint& c : cuts_.cuts())
       if (c.isLoop() && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
         markProximal(c.distal, kNeedPoses);
@@ -120,6 +131,13 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
         relativePoses_[s] = 0;
         settled = false;
       }
+  }
+  for (int s : owned_) {
+    const int base = cuts_.subchains()[s].baseCut;
+    if (!pathStates || base < 0 || relativePoses_[s]) continue;
+    const model::CutJoint& cut = cuts_.cuts()[base];
+    if (cut.isLoop() || cut.proximal < 0 || isOwned_[cut.proximal]) continue;
+    pathStates_.emplace_back(m, cut.parentBody);
   }
   anyRelative_ = std::any_of(relativePoses_.begin(), relativePoses_.end(), [](char r) { return r != 0; });
   needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
@@ -662,13 +680,20 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
   for (int s : remoteProximal_) {
     double state[kBaseStateSize];
     link_.receive(s, state);
-    if (!relativePoses_[s]) continue;  // formed in world from the proximal poses
     SubchainData& d = data_[s];
     const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
     kin_.R[parentBody] = Eigen::Map<const Mat3>(state);
     kin_.o[parentBody] = Eigen::Map<const Vec3>(state + 9);
     kin_.com[parentBody] = Eigen::Map<const Vec3>(state + 12);
     kin_.V[parentBody] = Eigen::Map<const Vec6>(state + 15);
+    if (!relativePoses_[s]) {
+      // swept from the parent's path state, which rounds differently from the
+      // proximal process's sweep: the base again from the state that process
+      // formed, so that both form the cut's geometry from the same bits (a
+      // complement chi of P is not continuous in P: eq. 32)
+      computeKinematicsBaseToTip(model_, q, v, d, kin_, 1);
+      continue;
+    }
     // the base in world, with its cut joint's geometry
     computeMotionBaseToTip(model_, q, v, d, kin_, 1);
     const int base = d.body[0];
@@ -717,6 +742,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     for (int c : cuts_.subchains()[s].distalCuts)
       if (!isOwned_[cuts_.cuts()[c].distal]) sendBaseState(cuts_.cuts()[c].distal, cuts_.cuts()[c].parentBody);
   };
+  for (BodyPathState& p : pathStates_) p.compute(q, v, kin_);
   for (std::size_t s = 0; s < data_.size(); ++s) {
     const char n = need_[s];
     if (relativePoses_[s]) continue;

@@ -31,6 +31,7 @@
 #include "Dynamics_CutSystem.hpp"
 #include "Dynamics_Evaluator.hpp"
 #include "Dynamics_LoopJoint.hpp"
+#include "Dynamics_PathState.hpp"
 #include "Dynamics_SubchainData.hpp"
 #include "Model_CutSet.hpp"
 
@@ -73,15 +74,15 @@ public:
 
   static constexpr int kBaseStateSize = HybridBaseLink::kStateSize;
   using BaseLink = HybridBaseLink;
-  /// The costs that choose between the two ways of forming the kinematics of
-  /// a subchain whose proximal neighbour another process sweeps, per body, in
+  /// The costs that choose between the two ways of forming the motion of a
+  /// subchain whose proximal neighbour another process sweeps, per body, in
   /// units of a body's plain sweep (bench/results/recursion-passes.csv):
-  /// relative to its base (Dynamics_RelativePoses.hpp), the sweep in two passes
-  /// plus the turn into world (0.15) and the wait for the proximal process's
-  /// kinematics beyond the relative poses (0.2), per body of its own; or the
-  /// poses and twists of every proximal body. With one subchain per rank on
-  /// a chain the first wins for the last rank from three ranks on.
-  static constexpr double kRelativePoseCost = 0.35, kProximalPoseCost = 0.23;
+  /// swept in its base's frame (Dynamics_RelativePoses.hpp), its sweep split
+  /// around the base's state, per body of its own; or its base's parent's
+  /// state straight from the coordinates (Dynamics_PathState.hpp), per body
+  /// on that parent's path from the ground. With one subchain per rank on a
+  /// chain the first wins for the last rank from about seven ranks on.
+  static constexpr double kRelativePoseCost = 0.35, kProximalPoseCost = 0.06;
 
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains). A
@@ -123,6 +124,8 @@ public:
   const CutSystemValues& systemValues() const { return values_; }
   /// How many of this process's subchains have their poses formed relative to their base.
   int relativePoseSubchains() const;
+  /// How many of their bases' parents' states this process forms from their paths (Dynamics_PathState.hpp).
+  int pathStates() const { return static_cast<int>(pathStates_.size()); }
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
   /// Starts (or stops) summing phaseTimes() from zero; off by default, as
   /// it reads the clock five times per call.
@@ -186,6 +189,9 @@ private:
   /// absolute twists); their data_ are in that frame too
   mutable BodyKinematics rel_;
   std::vector<int> remoteProximal_;
+  /// the parents of owned subchains' bases that another process sweeps and
+  /// no message brings: their state straight from their paths' coordinates
+  std::vector<BodyPathState> pathStates_;
   std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms
   mutable bool kinComplete_ = true;
   std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)

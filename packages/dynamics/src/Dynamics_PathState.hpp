@@ -1,0 +1,51 @@
+#pragma once
+/// \file Dynamics_PathState.hpp
+/// One body's world pose and twist straight from the coordinates of the
+/// joints on its path from the ground, without its ancestors' kinematics:
+/// what a process needs of a proximal subchain it does not sweep (the parent
+/// of its own subchain's cut joint), in a fraction of the time their poses
+/// and twists take.
+///
+/// The pose is a product of rigid transforms and the twist a sum of the
+/// joints' relative twists, both associative: the path is split into eight
+/// runs, each composed from its own start frame in one SIMD lane (eight
+/// independent chains where there was one), and the eight results are then
+/// chained. Within a run, with R, o the current body's frame in the run's
+/// start frame and a_k, b_k joint k's relative angular velocity and Jc
+/// origin velocity in it, the run's end body moves relative to the start
+/// frame with
+///     w = sum a_k,   v(x) = sum b_k + w x x - sum a_k x o_k
+/// at a point x, o_k being joint k's Jc origin (bench/README.md, "Two ranks vs one").
+#include <vector>
+
+#include "Dynamics_BodyKinematics.hpp"
+
+namespace catena::dynamics {
+
+class BodyPathState {
+public:
+  BodyPathState(const Model& m, int body);
+  int body() const { return body_; }
+  /// kin.R, o, com and V of body() at (q, v); nothing else of kin is read or written.
+  void compute(const double* q, const double* v, BodyKinematics& kin);
+
+  static constexpr int kLanes = 8;
+
+private:
+  template <bool kAllRevolute>
+  void scan(BodyKinematics& kin);
+
+  const Model& model_;
+  int body_;
+  std::vector<int> path_;  ///< root first
+  int steps_ = 0;          ///< path bodies per lane (the last lanes padded with identities)
+  bool allRevolute_ = true;
+  /// per step, lane-interleaved: the joints' tree poses (R by rows, p), constant
+  std::vector<double> treeR_, treeP_;
+  /// per call: the revolute joints' cosines, sines and rates (lane-interleaved),
+  /// or every joint's relative pose and twist in the parent's frame (R by
+  /// rows, p, w, v) where the path has other joints
+  std::vector<double> angle_, sin_, cos_, c_, s_, rate_, local_;
+};
+
+}  // namespace catena::dynamics

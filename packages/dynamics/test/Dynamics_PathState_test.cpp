@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "Dynamics_PathState.hpp"
+#include "Dynamics_Recursive.hpp"
+#include "Support_RandomModel.hpp"
+
+using namespace catena;
+using namespace catena::dynamics;
+
+namespace {
+
+// Every body's path state against the recursion's world kinematics. The
+// state is formed in eight lanes and chained, so its rounding differs from
+// the sweep's: the tolerances scale with the path's length.
+void expectPathStatesMatchTheSweep(const model::Model& m, unsigned seed)
+{
+  std::vector<double> q, v;
+  test::randomState(m, seed, q, v);
+  RecursiveDynamics rec(m);
+  std::vector<double> qdd(m.nv());
+  rec.accelerations(0.0, q.data(), v.data(), qdd.data());
+  const BodyKinematics& ref = rec.kinematics();
+  for (int k = 0; k < m.nbody(); ++k) {
+    int depth = 0;
+    for (int b = k; b >= 0; b = m.parent(b)) ++depth;
+    const double tol = 2e-15 * depth;
+    BodyPathState path(m, k);
+    BodyKinematics kin(m.nbody());
+    path.compute(q.data(), v.data(), kin);
+    EXPECT_LT((kin.R[k] - ref.R[k]).norm(), tol) << "body " << k << " of " << m.nbody();
+    EXPECT_LT((kin.o[k] - ref.o[k]).norm(), tol * (1.0 + ref.o[k].norm())) << "body " << k;
+    EXPECT_LT((kin.com[k] - ref.com[k]).norm(), tol * (1.0 + ref.com[k].norm())) << "body " << k;
+    EXPECT_LT((kin.V[k] - ref.V[k]).norm(), tol * (1.0 + ref.V[k].norm())) << "body " << k;
+  }
+}
+
+}  // namespace
+
+// Trees with every joint type (the general lanes), 1 to 100 bodies: paths
+// shorter than, equal to and longer than the eight lanes.
+TEST(BodyPathState, MatchesTheSweepOnRandomTrees)
+{
+  for (int nbody : {1, 2, 7, 8, 9, 17, 40, 100})
+    for (unsigned seed : {1u, 2u}) {
+      test::RandomTreeOptions o;
+      o.nbody = nbody;
+      o.seed = seed * 13 + nbody;
+      expectPathStatesMatchTheSweep(test::randomTree(o), seed);
+    }
+}
+
+// Revolute chains and trees (the lanes' fast path), up to 600 bodies deep.
+TEST(BodyPathState, MatchesTheSweepOnRevoluteChains)
+{
+  for (int nbody : {1, 3, 8, 63, 64, 65, 600})
+    for (double branching : {0.0, 0.3}) {
+      test::RandomTreeOptions o;
+      o.nbody = nbody;
+      o.seed = 7 + nbody;
+      o.types = {model::JointType::Revolute};
+      o.branching = branching;
+      o.newRoot = 0.0;
+      expectPathStatesMatchTheSweep(test::randomTree(o), 3);
+    }
+}
