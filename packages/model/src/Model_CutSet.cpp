@@ -49,8 +49,8 @@ CutSet CutSet::balanced(const Model& m, int subchains, double handleCost, double
   std::vector<double> w(n);
   double total = 0.0;
   for (int k = 0; k < n; ++k) total += (w[k] = 1.0 + m.vNum(k) / 6.0);
-  // bodies from the root to each body's parent: the poses a subchain based
-  // there needs from the proximal subchains (parents come first)
+  // bodies from the root to each body's parent: the path a subchain based
+  // there forms its base's parent's state along (parents come first)
   std::vector<double> above(n, 0.0);
   for (int k = 0; k < n; ++k) above[k] = m.parent(k) < 0 ? 0.0 : above[m.parent(k)] + 1.0;
   int roots = 0;

@@ -48,16 +48,17 @@ public:
   /// tip-to-base sweep of subtree work with a bisected goal. A subchain with
   /// distal cuts pays `handleCost` extra per body for its handle
   /// coefficients; when each subchain has an MPI rank of its own, the rank of
-  /// a floating-base subchain also forms the poses of the proximal bodies, at
-  /// `poseCost` per body (both relative to a body's sweep; bench/README.md,
-  /// "Two ranks vs one"). The costlier subchains get fewer bodies.
+  /// a floating-base subchain also forms the state of its base's parent from
+  /// the coordinates of that parent's path, at `poseCost` per body on it
+  /// (both relative to a body's sweep; bench/README.md, "Two ranks vs one").
+  /// The costlier subchains get fewer bodies.
   static CutSet balanced(const Model& m, int subchains, double handleCost = kHandleCost, double poseCost = 0.0);
   /// Against a sweep of about 88 ns per body in quiet minutes, the handle
   /// pass (riding in the triangularization) costs about 15 ns per body on
-  /// its path and a proximal body's poses and twists 16 ns
-  /// (bench/results/hybrid-ranks-phases-0520.csv, bench/README.md, "Two
-  /// ranks vs one"); decks apply kPoseCost with one subchain per rank.
-  static constexpr double kHandleCost = 0.15, kPoseCost = 0.15;
+  /// its path (bench/results/hybrid-ranks-phases-0520.csv) and the path
+  /// state 5.5 ns per body (bench/results/recursion-passes.csv, "tip
+  /// state"); decks apply kPoseCost with one subchain per rank.
+  static constexpr double kHandleCost = 0.15, kPoseCost = 0.06;
 
   const std::vector<Subchain>& subchains() const { return subchains_; }
   const std::vector<CutJoint>& cuts() const { return cuts_; }
