@@ -87,23 +87,27 @@ public:
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains). A
   ///   process forms the kinematics only of the subchains it needs: its own,
-  ///   those proximal to them (their bases' motion comes from there), the
-  ///   bases of the subchains distal to them, and the subchains of loop
-  ///   joints and point-to-point elements touching them. qdd and the driving
-  ///   forces come back complete on every process through `exchange`: each
-  ///   sends what it computed (see transferSection()), half the bytes of a sum.
+  ///   the bases of the subchains distal to them, the subchains of loop
+  ///   joints and point-to-point elements touching them, and, without a
+  ///   link, the subchains proximal to its own (their bases' motion comes from
+  ///   there). qdd and the driving forces come back complete on every process
+  ///   through `exchange`: each sends what it computed (see
+  ///   transferSection()), half the bytes of a sum.
   /// \param link given (on every process, each subchain owned by exactly one),
   ///   a process that sweeps a floating-base subchain whose proximal
-  ///   neighbour it does not own forms its poses relative to the base
-  ///   (Dynamics_RelativePoses.hpp) instead of forming the proximal subchains'
-  ///   poses itself, where kRelativePoseCost says that is cheaper, and turns
-  ///   them into world once the base's parent state arrives. Each process
-  ///   sends that state to the processes of its subchains' distal neighbours
-  ///   as soon as it has it: after a world subchain's kinematics, or at once
-  ///   on receiving its own base's state (one small message per hop with O(1)
-  ///   work, bench/README.md, "Two ranks vs one"). Subchains with loop joints,
-  ///   point-to-point elements or body loads, or with a distal neighbour on
-  ///   the same process, stay as they were (they need world kinematics early).
+  ///   neighbour it does not own forms the state of the base's parent from
+  ///   that parent's path (Dynamics_PathState.hpp), or, where
+  ///   kRelativePoseCost says that is cheaper, sweeps the subchain in its
+  ///   base's frame, the inertia half before the parent's state arrives
+  ///   (Dynamics_RelativePoses.hpp). Each process sends that state to the
+  ///   processes of its subchains' distal neighbours as soon as it has it:
+  ///   after a world subchain's kinematics, or at once on receiving its own
+  ///   base's state (one small message per hop with O(1) work, bench/README.md,
+  ///   "Two ranks vs one"); the cut's geometry is formed from it on both
+  ///   sides. Subchains with loop joints, point-to-point elements or body
+  ///   loads, or with a distal neighbour on the same process, stay in world
+  ///   (they need world kinematics early); with loop joints in the system,
+  ///   the proximal subchains' poses are formed as without a link.
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                  std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {},
                  BaseLink link = {});
