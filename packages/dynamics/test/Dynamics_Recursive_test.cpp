@@ -4,6 +4,7 @@
 
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
+#include "Dynamics_Triangularize.hpp"
 #include "Model_CutSet.hpp"
 #include "Support_RandomModel.hpp"
 
@@ -162,9 +163,11 @@ TEST(RecursiveDynamics, SpecifiedMotionMatchesMassMatrix)
 }
 
 // The kinematics sweep split in two (poses and twists, then the rest from the
-// poses) forms what the one sweep forms, for every joint type, on the whole
-// tree and on a subchain cut off at a floating base.
-TEST(RecursiveDynamics, KinematicsGivenPosesEqualsTheWholeSweep)
+// poses) or three (then geometry and motion apart), and the
+// triangularization split into its halves, form what the one sweep forms,
+// for every joint type, on the whole tree and on a subchain cut off at a
+// floating base.
+TEST(RecursiveDynamics, SplitSweepsEqualTheWholeSweep)
 {
   for (unsigned seed : {1u, 2u, 3u}) {
     test::RandomTreeOptions o;
@@ -201,6 +204,29 @@ TEST(RecursiveDynamics, KinematicsGivenPosesEqualsTheWholeSweep)
         EXPECT_LT((split.Pcut - whole.Pcut).norm(), 1e-13);
         EXPECT_LT((split.kappa - whole.kappa).norm(), 1e-11 * (1.0 + whole.kappa.norm()));
       }
+      // the geometry and the motion as two passes (the base-frame sweep's
+      // halves), then the triangularization as its inertia and force halves:
+      // the same numbers as one pass each
+      SubchainData parts(m, sc);
+      BodyKinematics kinParts = rec.kinematics();
+      computePosesAndTwistsBaseToTip(m, q.data(), v.data(), parts, kinParts);
+      computeGeometryGivenPoses(m, q.data(), v.data(), parts, kinParts);
+      computeMotionGivenPoses(m, q.data(), v.data(), parts, kinParts);
+      AppliedLoads loads(m.nbody(), m.nv());
+      evaluateAppliedLoads(m, 0.0, q.data(), v.data(), kinWhole, loads);
+      triangularizeTipToBase(m, 0.0, loads.R.data(), loads.tau.data(), whole);
+      triangularizeTipToBase<kInertiaHalf>(m, 0.0, nullptr, loads.tau.data(), parts, [](int) {});
+      triangularizeTipToBase<kForceHalf>(m, 0.0, loads.R.data(), loads.tau.data(), parts, [](int) {});
+      for (int j = 0; j < whole.nbody; ++j) {
+        EXPECT_LT((parts.Ihat[j] - whole.Ihat[j]).norm(), 1e-12 * (1.0 + whole.Ihat[j].norm())) << "body " << j;
+        EXPECT_LT((parts.Fhat[j] - whole.Fhat[j]).norm(), 1e-10 * (1.0 + whole.Fhat[j].norm())) << "body " << j;
+        EXPECT_LT((parts.At[j] - whole.At[j]).norm(), 1e-11 * (1.0 + whole.At[j].norm())) << "body " << j;
+      }
+      for (int i = 0; i < whole.nv; ++i) {
+        EXPECT_LT((parts.U[i] - whole.U[i]).norm(), 1e-12 * (1.0 + whole.U[i].norm()));
+        EXPECT_NEAR(parts.u[i], whole.u[i], 1e-10 * (1.0 + std::abs(whole.u[i])));
+      }
+      if (whole.floatingBase) EXPECT_LT((parts.Pcut - whole.Pcut).norm(), 1e-13);
     }
   }
 }
