@@ -6,44 +6,13 @@
 
 #include <Eigen/Cholesky>
 
-#include "Dynamics_PathState.hpp"
-#include "Dynamics_RelativePoses.hpp"
+#include "Dynamics_HybridHandles.hpp"
 #include "Dynamics_Recursive.hpp"
+#include "Dynamics_RelativePoses.hpp"
 #include "Dynamics_Triangularize.hpp"
 #include "Spatial_Rotation.hpp"
 
 namespace catena::dynamics {
-
-using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
-/// A 6-vector padded to 8 and a 6x6 matrix with its columns so padded: one
-/// AVX-512 register (two AVX ones) per column, for the handle pass
-using Vec8 = Eigen::Matrix<double, 8, 1>;
-using Mat86 = Eigen::Matrix<double, 8, 6>;
-
-/// What one subchain forms at its handles.
-struct HybridDynamics::Handles {
-  std::vector<int> body;  ///< local body index of each handle                           (nh)
-  struct Touch {
-    int cut = -1;
-    int handle = -1;
-    bool child = false;  ///< the handle is the cut's child (for a tree cut: this subchain's base), else its parent
-    Mat6 G;             ///< 6 x rows: load on the handle per unit load measure number
-  };
-  std::vector<Touch> touch;                ///< the cuts whose loads act on this subchain
-  std::vector<std::vector<int>> through;   ///< per local body: handles whose base path passes it
-  std::vector<std::vector<int>> path;      ///< per handle: the local bodies from it to the base, with speeds
-  std::vector<Vec8> V;       ///< V^h_k = P_k^T W^h_k as one (padded) 6-vector per speed, [h * nv + speed]
-  std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
-  std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
-  std::vector<Vec8> f;       ///< handle loads of the solved F_c, padded                   (nh)
-  /// per handle, its pass to the base so far (HybridDynamics::handleStep())
-  struct Walk {
-    Mat86 Y, L;  ///< (W^h_k)^T and the diagonal Lambda block, columns padded
-    Vec8 A0;
-  };
-  std::vector<Walk> walk;
-  int nh() const { return static_cast<int>(body.size()); }
-};
 
 HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                                std::optional<std::vector<int>> owned, ProcessExchange exchange, BaseLink link)
@@ -305,88 +274,6 @@ void HybridDynamics::applyCutJointLoads()
   }
 }
 
-template <unsigned kHalves>
-void HybridDynamics::handleStep(double t, int s, int j)
-{
-  // one body of each handle's pass to the base: V^h_k, and with it the
-  // diagonal compliance block and A0; W^h is carried as its transpose Y, so that
-  // V = Y P, the update of eq. (22) and the shift are all column operations.
-  // It runs inside the triangularization, just after body j's U, M_kk^-1 and
-  // u: its chain of dependent updates of Y then overlaps the sweep's own.
-  // V and Lambda belong to the triangularization's inertia half, A0 to its
-  // force half (Dynamics_Triangularize.hpp).
-  constexpr bool kInertia = kHalves & kInertiaHalf, kForce = kHalves & kForceHalf;
-  const SubchainData& d = data_[s];
-  Handles& h = handles_[s];
-  const int nh = h.nh();
-  const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j], jp = d.parent[j];
-  const double* Dinv = d.Dinv.data() + d.dAdr[j];
-  for (int i : h.through[j]) {
-    Handles::Walk& w = h.walk[i];
-    Mat86& Y = w.Y;  // (W^h_k)^T, rows 6-7 zero
-    Mat86& L = w.L;
-    Vec8& A0 = w.A0;
-    if (j == h.body[i]) {
-      if constexpr (kInertia) {
-        Y.setIdentity();
-        L.setZero();
-      }
-      if constexpr (kForce) {
-        A0.setZero();
-        A0.head<6>() = d.At[j];
-      }
-    }
-    Vec8* V = h.V.data() + i * d.nv + a;
-    // V = Y P with the columns summed in pairs: the pass is one long chain
-    // of dependent updates of Y, so its latency is what counts
-    if constexpr (kInertia)
-      for (int r = 0; r < nu; ++r) {
-        const Vec6& P = d.P[a + r];
-        V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
-               (Y.col(4) * P[4] + Y.col(5) * P[5]);
-      }
-    if (nu == 0) {
-      // a weld: nothing to eliminate, only the shift below
-    } else if (model_.isPrescribed(k)) {
-      if constexpr (kForce)
-        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
-    } else if (nu == 1) {
-      // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
-      const Vec8 VD = Dinv[0] * V[0];
-      if constexpr (kForce) A0 += VD * d.u[a];
-      if constexpr (kInertia) {
-        L.noalias() += VD * V[0].head<6>().transpose();
-        // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
-        if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
-      }
-    } else {
-      Vec8 VD[6];
-      for (int r = 0; r < nu; ++r) {
-        VD[r].setZero();
-        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
-        if constexpr (kForce) A0 += VD[r] * d.u[a + r];
-        if constexpr (kInertia) L.noalias() += VD[r] * V[r].head<6>().transpose();
-      }
-      if (kInertia && jp >= 0)
-        for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
-    }
-    if (jp < 0) {
-      if constexpr (kInertia) h.Lambda[i * nh + i] = L.topRows<6>();
-      if constexpr (kForce) h.A0[i] = A0.head<6>();
-      continue;
-    }
-    if constexpr (kInertia) {
-      // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
-      // Y <- Y S^T adds r x-weighted columns 3-5 to columns 0-2
-      const Vec3& rr = d.S[j].r();
-      const double x = rr.x(), y = rr.y(), z = rr.z();
-      Y.col(0) += y * Y.col(5) - z * Y.col(4);
-      Y.col(1) += z * Y.col(3) - x * Y.col(5);
-      Y.col(2) += x * Y.col(4) - y * Y.col(3);
-    }
-  }
-}
-
 void HybridDynamics::formHandleCouplings(int s)
 {
   // the coupling blocks of handles whose base paths meet, from the V that
@@ -461,71 +348,6 @@ CATENA_FLATTEN void HybridDynamics::sweep(double t, int s)
                            [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kBothHalves>(t, s, j); });
   }
   formHandleCouplings(s);
-}
-
-CATENA_FLATTEN void HybridDynamics::startInBaseFrame(int s, const double* q, const double* v)
-{
-  // the poses relative to the base, then everything of the sweep that needs
-  // no velocities: P, S, each body's inertia, and the inertia half of the
-  // triangularization with the handles' V and Lambda, all in the base's
-  // frame at this instant (an inertial frame turned and moved by a
-  // constant: the equations keep their form in it)
-  SubchainData& d = data_[s];
-  computeRelativePoses(model_, q, v, d, rel_);
-  const int base = d.body[0];
-  for (int i = 0; i < 6; ++i) d.P[d.vAdr[0] + i] = Vec6::Unit(i);
-  Mat6& I = d.Ihat[0];
-  I.setZero();
-  I.topLeftCorner<3, 3>() = model_.inertiaInJointFrame(base);
-  I.bottomRightCorner<3, 3>() = model_.body(base).mass * Mat3::Identity();
-  computeGeometryGivenPoses(model_, q, v, d, rel_, 1);
-  const Handles& h = handles_[s];
-  if (h.nh() == 1 && h.body[0] == 0) {
-    triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d, [](int) {});
-    handleStep<kInertiaHalf>(0.0, s, 0);
-  } else {
-    triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d,
-                                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kInertiaHalf>(0.0, s, j); });
-  }
-}
-
-void HybridDynamics::motionInBaseFrame(int s, const double* q, const double* v)
-{
-  // the base's world motion (kin_) in its own frame, then the others' twists
-  // and A_t from it, and the inertia forces that start F-hat
-  SubchainData& d = data_[s];
-  const int base = d.body[0];
-  const Mat3 RbT = kin_.R[base].transpose();
-  const Vec3 wb = RbT * kin_.V[base].head<3>();
-  rel_.V[base].head<3>() = wb;
-  rel_.V[base].tail<3>() = RbT * kin_.V[base].tail<3>();
-  d.At[0].setZero();  // a floating base's accelerations are its own speeds' (eq. 31)
-  d.Fhat[0].head<3>() = -wb.cross(model_.inertiaInJointFrame(base) * wb);
-  d.Fhat[0].tail<3>().setZero();
-  computeMotionGivenPoses(model_, q, v, d, rel_, 1);
-}
-
-void HybridDynamics::rotateHandleBlocksToWorld(int s)
-{
-  // Lambda' and A0' in the base's frame: Lambda = Q Lambda' Q^T, A0 = Q A0',
-  // Q = diag(R_b, R_b)
-  Handles& h = handles_[s];
-  const Mat3& Rb = kin_.R[data_[s].body[0]];
-  Mat6 Q = Mat6::Zero();
-  Q.topLeftCorner<3, 3>() = Rb;
-  Q.bottomRightCorner<3, 3>() = Rb;
-  for (Mat6& L : h.Lambda) L = Q * L * Q.transpose();
-  for (Vec6& A0 : h.A0) A0 = Q * A0;
-}
-
-Vec6 HybridDynamics::toWorld(int s, const Vec6& x) const
-{
-  if (!relativePoses_[s]) return x;
-  const Mat3& Rb = kin_.R[data_[s].body[0]];
-  Vec6 y;
-  y.head<3>() = Rb * x.head<3>();
-  y.tail<3>() = Rb * x.tail<3>();
-  return y;
 }
 
 void HybridDynamics::contribute(int s)
@@ -660,57 +482,6 @@ void HybridDynamics::transferSection(int s, bool pack, const double*& cursor, do
     const model::CutJoint& cut = cuts_.cuts()[c];
     if (!cut.isLoop() && cut.proximal >= 0 && model_.vNum(cut.joint) > 0)
       io(shares_[c].parent.data(), qdd + model_.vAdr(cut.joint), model_.vNum(cut.joint), true);
-  }
-}
-
-void HybridDynamics::sendBaseState(int to, int parentBody)
-{
-  double state[kBaseStateSize];
-  std::copy(kin_.R[parentBody].data(), kin_.R[parentBody].data() + 9, state);
-  std::copy(kin_.o[parentBody].data(), kin_.o[parentBody].data() + 3, state + 9);
-  std::copy(kin_.com[parentBody].data(), kin_.com[parentBody].data() + 3, state + 12);
-  std::copy(kin_.V[parentBody].data(), kin_.V[parentBody].data() + 6, state + 15);
-  link_.send(to, state);
-}
-
-void HybridDynamics::receiveBaseStates(const double* q, const double* v)
-{
-  // in subchain order, proximal first: a state received here goes on at
-  // once to a subchain further out, with O(1) work
-  for (int s : remoteProximal_) {
-    double state[kBaseStateSize];
-    link_.receive(s, state);
-    SubchainData& d = data_[s];
-    const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
-    kin_.R[parentBody] = Eigen::Map<const Mat3>(state);
-    kin_.o[parentBody] = Eigen::Map<const Vec3>(state + 9);
-    kin_.com[parentBody] = Eigen::Map<const Vec3>(state + 12);
-    kin_.V[parentBody] = Eigen::Map<const Vec6>(state + 15);
-    if (!relativePoses_[s]) {
-      // swept from the parent's path state, which rounds differently from the
-      // proximal process's sweep: the base again from the state that process
-      // formed, so that both form the cut's geometry from the same bits (a
-      // complement chi of P is not continuous in P: eq. 32)
-      computeKinematicsBaseToTip(model_, q, v, d, kin_, 1);
-      continue;
-    }
-    // the base in world, with its cut joint's geometry
-    computeMotionBaseToTip(model_, q, v, d, kin_, 1);
-    const int base = d.body[0];
-    const Mat3 Rb = kin_.R[base];
-    const Vec3 comb = kin_.com[base];
-    const Vec3 wb = Rb.transpose() * kin_.V[base].head<3>(), vb = Rb.transpose() * kin_.V[base].tail<3>();
-    // the world state of the parents of its distal cuts, for their processes
-    // and for the cut geometry here
-    for (int c : cuts_.subchains()[s].distalCuts) {
-      const model::CutJoint& cut = cuts_.cuts()[c];
-      relativeToWorld(cut.parentBody, rel_, Rb, comb, wb, vb, kin_);
-      if (!isOwned_[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
-    }
-    motionInBaseFrame(s, q, v);
-    for (int c : cuts_.subchains()[s].distalCuts)
-      if (need_[cuts_.cuts()[c].distal] & kNeedBase)
-        computeKinematicsBaseToTip(model_, q, v, data_[cuts_.cuts()[c].distal], kin_, 1);
   }
 }
 

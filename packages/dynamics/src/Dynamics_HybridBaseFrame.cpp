@@ -1,0 +1,128 @@
+/// \file Dynamics_HybridBaseFrame.cpp
+/// HybridDynamics for a subchain whose base's parent another process
+/// sweeps: the parent states that travel between processes (BaseLink), and
+/// the sweep in the base's frame (Dynamics_RelativePoses.hpp).
+#include "Dynamics_Hybrid.hpp"
+#include "Dynamics_HybridHandles.hpp"
+#include "Dynamics_Recursive.hpp"
+#include "Dynamics_RelativePoses.hpp"
+
+namespace catena::dynamics {
+
+CATENA_FLATTEN void HybridDynamics::startInBaseFrame(int s, const double* q, const double* v)
+{
+  // the poses relative to the base, then everything of the sweep that needs
+  // no velocities: P, S, each body's inertia, and the inertia half of the
+  // triangularization with the handles' V and Lambda, all in the base's
+  // frame at this instant (an inertial frame turned and moved by a
+  // constant: the equations keep their form in it)
+  SubchainData& d = data_[s];
+  computeRelativePoses(model_, q, v, d, rel_);
+  const int base = d.body[0];
+  for (int i = 0; i < 6; ++i) d.P[d.vAdr[0] + i] = Vec6::Unit(i);
+  Mat6& I = d.Ihat[0];
+  I.setZero();
+  I.topLeftCorner<3, 3>() = model_.inertiaInJointFrame(base);
+  I.bottomRightCorner<3, 3>() = model_.body(base).mass * Mat3::Identity();
+  computeGeometryGivenPoses(model_, q, v, d, rel_, 1);
+  const Handles& h = handles_[s];
+  if (h.nh() == 1 && h.body[0] == 0) {
+    triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d, [](int) {});
+    handleStep<kInertiaHalf>(0.0, s, 0);
+  } else {
+    triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d,
+                                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kInertiaHalf>(0.0, s, j); });
+  }
+}
+
+void HybridDynamics::motionInBaseFrame(int s, const double* q, const double* v)
+{
+  // the base's world motion (kin_) in its own frame, then the others' twists
+  // and A_t from it, and the inertia forces that start F-hat
+  SubchainData& d = data_[s];
+  const int base = d.body[0];
+  const Mat3 RbT = kin_.R[base].transpose();
+  const Vec3 wb = RbT * kin_.V[base].head<3>();
+  rel_.V[base].head<3>() = wb;
+  rel_.V[base].tail<3>() = RbT * kin_.V[base].tail<3>();
+  d.At[0].setZero();  // a floating base's accelerations are its own speeds' (eq. 31)
+  d.Fhat[0].head<3>() = -wb.cross(model_.inertiaInJointFrame(base) * wb);
+  d.Fhat[0].tail<3>().setZero();
+  computeMotionGivenPoses(model_, q, v, d, rel_, 1);
+}
+
+void HybridDynamics::rotateHandleBlocksToWorld(int s)
+{
+  // Lambda' and A0' in the base's frame: Lambda = Q Lambda' Q^T, A0 = Q A0',
+  // Q = diag(R_b, R_b)
+  Handles& h = handles_[s];
+  const Mat3& Rb = kin_.R[data_[s].body[0]];
+  Mat6 Q = Mat6::Zero();
+  Q.topLeftCorner<3, 3>() = Rb;
+  Q.bottomRightCorner<3, 3>() = Rb;
+  for (Mat6& L : h.Lambda) L = Q * L * Q.transpose();
+  for (Vec6& A0 : h.A0) A0 = Q * A0;
+}
+
+Vec6 HybridDynamics::toWorld(int s, const Vec6& x) const
+{
+  if (!relativePoses_[s]) return x;
+  const Mat3& Rb = kin_.R[data_[s].body[0]];
+  Vec6 y;
+  y.head<3>() = Rb * x.head<3>();
+  y.tail<3>() = Rb * x.tail<3>();
+  return y;
+}
+
+void HybridDynamics::sendBaseState(int to, int parentBody)
+{
+  double state[kBaseStateSize];
+  std::copy(kin_.R[parentBody].data(), kin_.R[parentBody].data() + 9, state);
+  std::copy(kin_.o[parentBody].data(), kin_.o[parentBody].data() + 3, state + 9);
+  std::copy(kin_.com[parentBody].data(), kin_.com[parentBody].data() + 3, state + 12);
+  std::copy(kin_.V[parentBody].data(), kin_.V[parentBody].data() + 6, state + 15);
+  link_.send(to, state);
+}
+
+void HybridDynamics::receiveBaseStates(const double* q, const double* v)
+{
+  // in subchain order, proximal first: a state received here goes on at
+  // once to a subchain further out, with O(1) work
+  for (int s : remoteProximal_) {
+    double state[kBaseStateSize];
+    link_.receive(s, state);
+    SubchainData& d = data_[s];
+    const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
+    kin_.R[parentBody] = Eigen::Map<const Mat3>(state);
+    kin_.o[parentBody] = Eigen::Map<const Vec3>(state + 9);
+    kin_.com[parentBody] = Eigen::Map<const Vec3>(state + 12);
+    kin_.V[parentBody] = Eigen::Map<const Vec6>(state + 15);
+    if (!relativePoses_[s]) {
+      // swept from the parent's path state, which rounds differently from the
+      // proximal process's sweep: the base again from the state that process
+      // formed, so that both form the cut's geometry from the same bits (a
+      // complement chi of P is not continuous in P: eq. 32)
+      computeKinematicsBaseToTip(model_, q, v, d, kin_, 1);
+      continue;
+    }
+    // the base in world, with its cut joint's geometry
+    computeMotionBaseToTip(model_, q, v, d, kin_, 1);
+    const int base = d.body[0];
+    const Mat3 Rb = kin_.R[base];
+    const Vec3 comb = kin_.com[base];
+    const Vec3 wb = Rb.transpose() * kin_.V[base].head<3>(), vb = Rb.transpose() * kin_.V[base].tail<3>();
+    // the world state of the parents of its distal cuts, for their processes
+    // and for the cut geometry here
+    for (int c : cuts_.subchains()[s].distalCuts) {
+      const model::CutJoint& cut = cuts_.cuts()[c];
+      relativeToWorld(cut.parentBody, rel_, Rb, comb, wb, vb, kin_);
+      if (!isOwned_[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
+    }
+    motionInBaseFrame(s, q, v);
+    for (int c : cuts_.subchains()[s].distalCuts)
+      if (need_[cuts_.cuts()[c].distal] & kNeedBase)
+        computeKinematicsBaseToTip(model_, q, v, data_[cuts_.cuts()[c].distal], kin_, 1);
+  }
+}
+
+}  // namespace catena::dynamics

@@ -1,0 +1,128 @@
+#pragma once
+/// \file Dynamics_HybridHandles.hpp
+/// What HybridDynamics forms at each subchain's handles, and the per-body
+/// step of their pass, which rides inside the triangularization
+/// (Dynamics_Hybrid.hpp has the equations). Private to Dynamics_Hybrid.cpp
+/// and Dynamics_HybridBaseFrame.cpp, which both run that pass.
+#include <vector>
+
+#include "Dynamics_Hybrid.hpp"
+#include "Dynamics_Triangularize.hpp"
+
+namespace catena::dynamics {
+
+using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+/// A 6-vector padded to 8 and a 6x6 matrix with its columns so padded: one
+/// AVX-512 register (two AVX ones) per column, for the handle pass
+using Vec8 = Eigen::Matrix<double, 8, 1>;
+using Mat86 = Eigen::Matrix<double, 8, 6>;
+
+/// What one subchain forms at its handles.
+struct HybridDynamics::Handles {
+  std::vector<int> body;  ///< local body index of each handle                           (nh)
+  struct Touch {
+    int cut = -1;
+    int handle = -1;
+    bool child = false;  ///< the handle is the cut's child (for a tree cut: this subchain's base), else its parent
+    Mat6 G;             ///< 6 x rows: load on the handle per unit load measure number
+  };
+  std::vector<Touch> touch;                ///< the cuts whose loads act on this subchain
+  std::vector<std::vector<int>> through;   ///< per local body: handles whose base path passes it
+  std::vector<std::vector<int>> path;      ///< per handle: the local bodies from it to the base, with speeds
+  std::vector<Vec8> V;       ///< V^h_k = P_k^T W^h_k as one (padded) 6-vector per speed, [h * nv + speed]
+  std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
+  std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
+  std::vector<Vec8> f;       ///< handle loads of the solved F_c, padded                   (nh)
+  /// per handle, its pass to the base so far (HybridDynamics::handleStep())
+  struct Walk {
+    Mat86 Y, L;  ///< (W^h_k)^T and the diagonal Lambda block, columns padded
+    Vec8 A0;
+  };
+  std::vector<Walk> walk;
+  int nh() const { return static_cast<int>(body.size()); }
+};
+
+
+template <unsigned kHalves>
+void HybridDynamics::handleStep(double t, int s, int j)
+{
+  // one body of each handle's pass to the base: V^h_k, and with it the
+  // diagonal compliance block and A0; W^h is carried as its transpose Y, so that
+  // V = Y P, the update of eq. (22) and the shift are all column operations.
+  // It runs inside the triangularization, just after body j's U, M_kk^-1 and
+  // u: its chain of dependent updates of Y then overlaps the sweep's own.
+  // V and Lambda belong to the triangularization's inertia half, A0 to its
+  // force half (Dynamics_Triangularize.hpp).
+  constexpr bool kInertia = kHalves & kInertiaHalf, kForce = kHalves & kForceHalf;
+  const SubchainData& d = data_[s];
+  Handles& h = handles_[s];
+  const int nh = h.nh();
+  const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j], jp = d.parent[j];
+  const double* Dinv = d.Dinv.data() + d.dAdr[j];
+  for (int i : h.through[j]) {
+    Handles::Walk& w = h.walk[i];
+    Mat86& Y = w.Y;  // (W^h_k)^T, rows 6-7 zero
+    Mat86& L = w.L;
+    Vec8& A0 = w.A0;
+    if (j == h.body[i]) {
+      if constexpr (kInertia) {
+        Y.setIdentity();
+        L.setZero();
+      }
+      if constexpr (kForce) {
+        A0.setZero();
+        A0.head<6>() = d.At[j];
+      }
+    }
+    Vec8* V = h.V.data() + i * d.nv + a;
+    // V = Y P with the columns summed in pairs: the pass is one long chain
+    // of dependent updates of Y, so its latency is what counts
+    if constexpr (kInertia)
+      for (int r = 0; r < nu; ++r) {
+        const Vec6& P = d.P[a + r];
+        V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
+               (Y.col(4) * P[4] + Y.col(5) * P[5]);
+      }
+    if (nu == 0) {
+      // a weld: nothing to eliminate, only the shift below
+    } else if (model_.isPrescribed(k)) {
+      if constexpr (kForce)
+        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+    } else if (nu == 1) {
+      // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
+      const Vec8 VD = Dinv[0] * V[0];
+      if constexpr (kForce) A0 += VD * d.u[a];
+      if constexpr (kInertia) {
+        L.noalias() += VD * V[0].head<6>().transpose();
+        // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
+        if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
+      }
+    } else {
+      Vec8 VD[6];
+      for (int r = 0; r < nu; ++r) {
+        VD[r].setZero();
+        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
+        if constexpr (kForce) A0 += VD[r] * d.u[a + r];
+        if constexpr (kInertia) L.noalias() += VD[r] * V[r].head<6>().transpose();
+      }
+      if (kInertia && jp >= 0)
+        for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
+    }
+    if (jp < 0) {
+      if constexpr (kInertia) h.Lambda[i * nh + i] = L.topRows<6>();
+      if constexpr (kForce) h.A0[i] = A0.head<6>();
+      continue;
+    }
+    if constexpr (kInertia) {
+      // S moves the forces to the parent's mass center (eq. 7): W <- S W, so
+      // Y <- Y S^T adds r x-weighted columns 3-5 to columns 0-2
+      const Vec3& rr = d.S[j].r();
+      const double x = rr.x(), y = rr.y(), z = rr.z();
+      Y.col(0) += y * Y.col(5) - z * Y.col(4);
+      Y.col(1) += z * Y.col(3) - x * Y.col(5);
+      Y.col(2) += x * Y.col(4) - y * Y.col(3);
+    }
+  }
+}
+
+}  // namespace catena::dynamics
