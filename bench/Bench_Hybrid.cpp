@@ -4,9 +4,8 @@
 //   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--pose-cost P] [--relative-poses 0|1]
 //                                          [--out FILE] [--phases-out FILE]
 //                         one evaluation with P subchains on P ranks vs the uncut chain on one rank,
-//                         and where each rank's time goes (PHASES FILE); --relative-poses 1 forms the poses
-//                         of every subchain it can relative to its base (default: where HybridDynamics'
-//                         costs say)
+//                         and where each rank's time goes (PHASES FILE); --relative-poses 1 sweeps every
+//                         subchain it can in its base's frame (default: where HybridDynamics' costs say)
 //
 // (Iterations per solve vs hold order and preconditioner: catena-bench-paper iterations.)
 // Each mode appends CSV rows to FILE (default bench/results/hybrid-<mode>.csv).

@@ -31,11 +31,11 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   for (int s : owned_) isOwned_.at(s) = true;
   // the owned subchains whose base's parent state comes from another
   // process (with a link, every one of them receives it, so that sender and
-  // receiver agree from the ownership alone), and those of them whose poses
-  // are formed relative to their base meanwhile, where that costs less than
-  // the proximal poses: not those that need world kinematics before the
-  // state arrives (loop joints, body loads, point-to-point elements, an
-  // owned distal neighbour)
+  // receiver agree from the ownership alone), and those of them swept in
+  // their base's frame meanwhile, where that costs less than the parent's
+  // path state: not those that need world kinematics before the state
+  // arrives (loop joints, body loads, point-to-point elements, an owned
+  // distal neighbour)
   relativePoses_.assign(ns, 0);
   for (int s : owned_) {
     const model::Subchain& sc = cuts_.subchains()[s];

@@ -60,8 +60,8 @@ struct HybridBaseLink {
   static constexpr int kStateSize = 21;
   std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
   std::function<void(int s, double* state)> receive;      ///< subchain s's, from its proximal one's process (blocking)
-  /// form the poses of every subchain that can relative to its base,
-  /// whatever HybridDynamics' costs say (tests, benchmarks)
+  /// sweep every subchain that can in its base's frame
+  /// (Dynamics_RelativePoses.hpp), whatever HybridDynamics' costs say (tests, benchmarks)
   bool alwaysRelativePoses = false;
   explicit operator bool() const { return send && receive; }
 };
@@ -184,17 +184,16 @@ private:
   static constexpr char kNeedAll = 1, kNeedPoses = 2, kNeedBase = 4;
   std::vector<char> need_;
   bool needsAll_ = true;
-  /// per subchain: its poses formed relative to its base (see the
-  /// constructor); the relative kinematics; the owned subchains whose
-  /// proximal one another process sweeps
+  /// per subchain: swept in its base's frame (see the constructor)
   std::vector<char> relativePoses_;
   bool anyRelative_ = false;
   /// the kinematics of those subchains in their base's frame (poses,
   /// absolute twists); their data_ are in that frame too
   mutable BodyKinematics rel_;
-  std::vector<int> remoteProximal_;
-  /// the parents of owned subchains' bases that another process sweeps and
-  /// no message brings: their state straight from their paths' coordinates
+  std::vector<int> remoteProximal_;  ///< the owned subchains whose proximal one another process sweeps
+  /// the parents of owned subchains' bases that another process sweeps:
+  /// their state straight from their paths' coordinates, without waiting
+  /// for that process's message (which then gives the cut's geometry)
   std::vector<BodyPathState> pathStates_;
   std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms
   mutable bool kinComplete_ = true;

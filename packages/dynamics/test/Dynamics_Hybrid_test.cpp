@@ -281,7 +281,7 @@ TEST(CutSet, BalancedEqualizesItsWorkModel)
     EXPECT_LT(*hi - *lo, 2.0 * (1.0 + c.handle) * 7.0 / 6.0 + c.pose)
         << c.subchains << " subchains, handle " << c.handle << ", pose " << c.pose;
   }
-  // the pose cost moves the cut towards the tip: the distal rank walks the proximal poses
+  // the pose cost moves the cut towards the tip: the distal rank forms its base's parent's state from the path
   EXPECT_LT(CutSet::balanced(m, 2, 0.2, 0.25).subchains().back().bodies.size(),
             CutSet::balanced(m, 2, 0.2, 0.0).subchains().back().bodies.size());
 }
