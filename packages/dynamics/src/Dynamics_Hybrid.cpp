@@ -324,11 +324,7 @@ CATENA_FLATTEN void HybridDynamics::sweep(double t, int s)
   const bool baseOnly = h.nh() == 1 && h.body[0] == 0;
   if (relativePoses_[s]) {
     const Mat3 RbT = kin_.R[d.body[0]].transpose();
-    for (int k : cuts_.subchains()[s].bodies) {
-      Vec6& R = loads_.R[k];
-      R.head<3>() = RbT * R.head<3>().eval();
-      R.tail<3>() = RbT * R.tail<3>().eval();
-    }
+    for (int k : cuts_.subchains()[s].bodies) loads_.R[k] = spatial::turnHalves(RbT, loads_.R[k]);
     if (baseOnly) {
       triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d, [](int) {});
       handleStep<kForceHalf>(t, s, 0);
@@ -403,10 +399,7 @@ void HybridDynamics::backSubstitute(double t, int s)
   }
   if (relativePoses_[s]) {
     const Mat3 RbT = kin_.R[d.body[0]].transpose();
-    for (Vec8& f : h.f) {
-      f.head<3>() = RbT * f.head<3>().eval();
-      f.segment<3>(3) = RbT * f.segment<3>(3).eval();
-    }
+    for (Vec8& f : h.f) f.head<6>() = spatial::turnHalves(RbT, f.head<6>());
   }
   // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
   // along each handle's path

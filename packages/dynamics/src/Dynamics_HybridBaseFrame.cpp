@@ -6,6 +6,7 @@
 #include "Dynamics_HybridHandles.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_RelativePoses.hpp"
+#include "Spatial_Rotation.hpp"
 
 namespace catena::dynamics {
 
@@ -41,10 +42,8 @@ void HybridDynamics::motionInBaseFrame(int s, const double* q, const double* v)
   // and A_t from it, and the inertia forces that start F-hat
   SubchainData& d = data_[s];
   const int base = d.body[0];
-  const Mat3 RbT = kin_.R[base].transpose();
-  const Vec3 wb = RbT * kin_.V[base].head<3>();
-  rel_.V[base].head<3>() = wb;
-  rel_.V[base].tail<3>() = RbT * kin_.V[base].tail<3>();
+  rel_.V[base] = spatial::turnHalves(kin_.R[base].transpose(), kin_.V[base]);
+  const Vec3 wb = rel_.V[base].head<3>();
   d.At[0].setZero();  // a floating base's accelerations are its own speeds' (eq. 31)
   d.Fhat[0].head<3>() = -wb.cross(model_.inertiaInJointFrame(base) * wb);
   d.Fhat[0].tail<3>().setZero();
@@ -61,17 +60,12 @@ void HybridDynamics::rotateHandleBlocksToWorld(int s)
   Q.topLeftCorner<3, 3>() = Rb;
   Q.bottomRightCorner<3, 3>() = Rb;
   for (Mat6& L : h.Lambda) L = Q * L * Q.transpose();
-  for (Vec6& A0 : h.A0) A0 = Q * A0;
+  for (Vec6& A0 : h.A0) A0 = spatial::turnHalves(Rb, A0);
 }
 
 Vec6 HybridDynamics::toWorld(int s, const Vec6& x) const
 {
-  if (!relativePoses_[s]) return x;
-  const Mat3& Rb = kin_.R[data_[s].body[0]];
-  Vec6 y;
-  y.head<3>() = Rb * x.head<3>();
-  y.tail<3>() = Rb * x.tail<3>();
-  return y;
+  return relativePoses_[s] ? spatial::turnHalves(kin_.R[data_[s].body[0]], x) : x;
 }
 
 void HybridDynamics::sendBaseState(int to, int parentBody)

@@ -10,6 +10,17 @@
 
 namespace catena::spatial {
 
+/// diag(R, R) x: both halves of a spatial vector (motion or force, about
+/// the same point) in axes turned by R.
+template <class V>
+inline Vec6 turnHalves(const Mat3& R, const Eigen::MatrixBase<V>& x)
+{
+  Vec6 y;
+  y.head<3>() = R * x.template head<3>();
+  y.tail<3>() = R * x.template segment<3>(3);
+  return y;
+}
+
 /// Rotation by angle a about the z axis (columns are the rotated x, y, z axes).
 inline Mat3 rotZ(double a)
 {
