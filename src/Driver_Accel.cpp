@@ -10,6 +10,7 @@
 #include "Decks_Deck.hpp"
 #include "Driver_Commands.hpp"
 #include "Driver_Evaluators.hpp"
+#include "Driver_Gather.hpp"
 
 namespace catena::driver {
 
@@ -18,10 +19,16 @@ int accelCommand(const CommandLine& cl, const ParallelSession& session)
   if (cl.args.size() != 1) throw UsageError{"accel needs one deck file"};
   const decks::Deck deck = readDeckEverywhere(cl.args[0], session);
   const std::string method = cl.value("method", "auto");
-  Evaluator e = makeEvaluator(deck, method, session);
+  Evaluator e = makeEvaluator(deck, method, session, /*distributeState=*/true);
   dynamics::DynamicsEvaluator* dyn = e.dynamics.get();
   std::vector<double> qdd(deck.model.nv());
   dyn->accelerations(0.0, deck.q0.data(), deck.v0.data(), qdd.data());
+  if (e.distributed) {
+    // each rank has its share of qdd: rank 0 gathers them
+    SharedInstant x{deck.q0, deck.v0, qdd, dyn->drivingForces(), e.hybrid->cutLoads()};
+    gatherShares(session, deck.model, *e.cuts, e.hybrid->ownedBodies(), e.hybrid->ownedRowCuts(), x);
+    qdd = x.qdd;
+  }
   if (session.rank() == 0)
     for (const int k : deck.model.deckOrder())
       for (int i = 0; i < deck.model.vNum(k); ++i) std::printf("%.17g\n", qdd[deck.model.vAdr(k) + i]);

@@ -31,7 +31,7 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
                               const Teuchos::ParameterList& linearSolver,
                               const Teuchos::ParameterList& preconditioner,
                               const decks::ConstraintOptions& constraints,
-                              const cutjoint::ParallelSession& session)
+                              const cutjoint::ParallelSession& session, bool distributeState)
 {
   Evaluator e;
   e.cuts = std::make_unique<model::CutSet>(cutOptions.cutSet(m, session.size()));
@@ -51,18 +51,20 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
   e.cutSolver = solver.get();
   e.solver = std::make_unique<TimedCutSolver>(std::move(solver));
   auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.exchanger(),
-                                                      session.baseLink(*e.cuts, dist));
+                                                      session.baseLink(*e.cuts, dist, distributeState));
   h->setBaumgarte(constraints.baumgarte);
   e.hybrid = h.get();
+  e.distributed = h->distributedState();
   e.dynamics = std::move(h);
   e.description += ", " + std::to_string(e.cuts->cuts().size()) + " cuts, " +
                    std::to_string(e.cuts->subchains().size()) + " subchains on " +
-                   std::to_string(session.size()) + " ranks";
+                   std::to_string(session.size()) + " ranks" +
+                   (session.size() > 1 ? (e.distributed ? ", state distributed" : ", state on every rank") : "");
   return e;
 }
 
 Evaluator makeEvaluator(const decks::Deck& deck, const std::string& method,
-                        const cutjoint::ParallelSession& session)
+                        const cutjoint::ParallelSession& session, bool distributeState)
 {
   const model::Model& m = deck.model;
   const bool cut = deck.cuts.method != decks::CutOptions::Method::None || !m.loopJoints().empty();
@@ -74,7 +76,8 @@ Evaluator makeEvaluator(const decks::Deck& deck, const std::string& method,
   if (how != "hybrid" && session.size() > 1)
     throw std::invalid_argument("--method " + how + " runs on one rank; use the hybrid method under mpirun");
   if (how == "hybrid")
-    return makeHybridEvaluator(m, deck.cuts, *deck.linearSolver, *deck.preconditioner, deck.constraints, session);
+    return makeHybridEvaluator(m, deck.cuts, *deck.linearSolver, *deck.preconditioner, deck.constraints, session,
+                               distributeState);
   Evaluator e;
   if (how == "recursive") {
     e.dynamics = std::make_unique<dynamics::RecursiveDynamics>(m);

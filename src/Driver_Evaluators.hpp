@@ -34,12 +34,17 @@ struct Evaluator {
   dynamics::HybridDynamics* hybrid = nullptr;       ///< the dynamics, when hybrid
   std::unique_ptr<model::CutSet> cuts;
   std::string description;
+  /// each rank evaluates with, and integrates, only its share of the state
+  /// (HybridDynamics::distributedState())
+  bool distributed = false;
 };
 
 /// `method`: "recursive", "mass-matrix", "hybrid", or "auto" (hybrid when the
-/// deck cuts joints or runs on several ranks, else recursive).
+/// deck cuts joints or runs on several ranks, else recursive). With
+/// `distributeState`, a hybrid evaluator on several ranks distributes the
+/// state where the model allows (Evaluator::distributed).
 Evaluator makeEvaluator(const decks::Deck& deck, const std::string& method,
-                        const cutjoint::ParallelSession& session);
+                        const cutjoint::ParallelSession& session, bool distributeState = false);
 
 /// The hybrid method on the cut set `cuts` makes of `m`, with the solver of a
 /// "Linear Solver" and "Preconditioner" list pair (the deck's, or one of its
@@ -48,6 +53,6 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
                               const Teuchos::ParameterList& linearSolver,
                               const Teuchos::ParameterList& preconditioner,
                               const decks::ConstraintOptions& constraints,
-                              const cutjoint::ParallelSession& session);
+                              const cutjoint::ParallelSession& session, bool distributeState = false);
 
 }  // namespace catena::driver

@@ -4,8 +4,10 @@
 // line on stderr. The results file is created before the first step, so an
 // existing file is refused before any work is done; on an error or an
 // interrupt the rows already flushed stay readable and /status says why.
-// Under mpirun every rank sweeps its subchains and integrates the (shared)
-// state; rank 0 writes the file.
+// Under mpirun every rank sweeps its subchains and integrates their share
+// of the state (or all of it, where loop joints or point-to-point elements
+// join different ranks' subchains); rank 0 gathers the shares at output
+// times and writes the file.
 #include <unistd.h>
 
 #include <atomic>
@@ -13,12 +15,16 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <functional>
+#include <memory>
 
 #include "CutJoint_Parallel.hpp"
 #include "Decks_Deck.hpp"
 #include "Driver_Commands.hpp"
 #include "Driver_Evaluators.hpp"
+#include "Driver_Gather.hpp"
 #include "Dynamics_Integrator.hpp"
+#include "Dynamics_Recursive.hpp"
 #include "Dynamics_LoopProjection.hpp"
 #include "Results_Writer.hpp"
 
@@ -88,9 +94,10 @@ struct SolverWindow {
   long long solves = 0, iterations = 0;
 };
 
-void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& ev, SolverWindow& window)
+void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& ev, const std::vector<double>& lambda,
+                        SolverWindow& window)
 {
-  if (s.loads >= 0) w.set(s.loads, ev.hybrid->cutLoads().data());
+  if (s.loads >= 0) w.set(s.loads, lambda.data());
   if (ev.trilinos) {
     const cutjoint::SolveStats& st = ev.trilinos->stats();
     const long long solves = st.solves - window.solves, its = st.totalIterations - window.iterations;
@@ -108,35 +115,85 @@ void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& e
   }
 }
 
-void writeRow(results::ResultsWriter* w, const Series& s, const model::Model& m, double t,
-              const std::vector<double>& x, Evaluator& ev, const dynamics::IntegratorStats& st,
-              double wall, std::vector<double>& qdd, double& totalEnergy, SolverWindow& window)
-{
-  dynamics::DynamicsEvaluator& dyn = *ev.dynamics;
-  dyn.accelerations(t, x.data(), x.data() + m.nq(), qdd.data());
-  const dynamics::Energy e = dynamics::computeEnergy(m, x.data(), dyn.kinematics());
-  const dynamics::Momentum p = dynamics::computeMomentum(m, dyn.kinematics());
-  totalEnergy = e.total();
-  if (!w) return;  // ranks other than 0 only evaluate (the evaluation is collective)
-  w->beginRow();
-  writeSolverColumns(*w, s, ev, window);
-  w->set(s.time, t);
-  w->set(s.q, x.data());
-  w->set(s.v, x.data() + m.nq());
-  w->set(s.qdd, qdd.data());
-  w->set(s.kinetic, e.kinetic);
-  w->set(s.potential, e.potential);
-  w->set(s.total, e.total());
-  w->set(s.linear, p.linear.data());
-  w->set(s.angular, p.angular.data());
-  w->set(s.steps, static_cast<double>(st.steps));
-  w->set(s.rejected, static_cast<double>(st.rejected));
-  w->set(s.stepSize, st.lastStep);
-  w->set(s.evaluations, static_cast<double>(st.evaluations));
-  w->set(s.wall, wall);
-  if (s.drive >= 0) w->set(s.drive, dyn.drivingForces().data());
-  w->endRow();
-}
+/// One output row: qdd at the row's state (an evaluation on every rank),
+/// gathered to rank 0 where each rank holds a share, energies and momenta
+/// from every body's kinematics, and the series. Returns whether the
+/// energy is finite (the same answer on every rank).
+class RowWriter {
+public:
+  RowWriter(results::ResultsWriter* w, const Series& s, const model::Model& m, Evaluator& ev,
+            const dynamics::StatePartition& share, const ParallelSession& session)
+      : w_(w), s_(s), m_(m), ev_(ev), share_(share), session_(session)
+  {
+    x_.q.assign(m.nq(), 0.0);
+    x_.v.assign(m.nv(), 0.0);
+    x_.qdd.assign(m.nv(), 0.0);
+    x_.drive.assign(m.nv(), 0.0);
+    if (ev.hybrid) x_.lambda.assign(ev.cuts->rowCount(), 0.0);
+    if (ev.distributed) {
+      owned_ = ev.hybrid->ownedBodies();
+      if (session.rank() == 0) whole_ = std::make_unique<dynamics::RecursiveDynamics>(m);
+    }
+  }
+
+  bool write(double t, const std::vector<double>& x, const dynamics::IntegratorStats& st, double wall,
+             double& totalEnergy)
+  {
+    dynamics::DynamicsEvaluator& dyn = *ev_.dynamics;
+    share_.scatter(x.data(), x_.q.data(), x_.v.data());
+    dyn.accelerations(t, x_.q.data(), x_.v.data(), x_.qdd.data());
+    x_.drive = dyn.drivingForces();
+    if (ev_.hybrid) x_.lambda = ev_.hybrid->cutLoads();
+    const dynamics::BodyKinematics* kin = &dyn.kinematics();
+    if (ev_.distributed) {
+      gatherShares(session_, m_, *ev_.cuts, owned_, ev_.hybrid->ownedRowCuts(), x_);
+      if (whole_) kin = &whole_->kinematicsAt(x_.q.data(), x_.v.data());
+    }
+    double energy = 0.0;
+    if (!ev_.distributed || whole_) {
+      const dynamics::Energy e = dynamics::computeEnergy(m_, x_.q.data(), *kin);
+      energy = totalEnergy = e.total();
+      if (w_) writeSeries(t, e, dynamics::computeMomentum(m_, *kin), st, wall);
+    }
+    return session_.max(std::isfinite(energy) ? 0 : 1) == 0;
+  }
+
+private:
+  void writeSeries(double t, const dynamics::Energy& e, const dynamics::Momentum& p, const dynamics::IntegratorStats& st,
+                   double wall)
+  {
+    results::ResultsWriter& w = *w_;
+    w.beginRow();
+    writeSolverColumns(w, s_, ev_, x_.lambda, window_);
+    w.set(s_.time, t);
+    w.set(s_.q, x_.q.data());
+    w.set(s_.v, x_.v.data());
+    w.set(s_.qdd, x_.qdd.data());
+    w.set(s_.kinetic, e.kinetic);
+    w.set(s_.potential, e.potential);
+    w.set(s_.total, e.total());
+    w.set(s_.linear, p.linear.data());
+    w.set(s_.angular, p.angular.data());
+    w.set(s_.steps, static_cast<double>(st.steps));
+    w.set(s_.rejected, static_cast<double>(st.rejected));
+    w.set(s_.stepSize, st.lastStep);
+    w.set(s_.evaluations, static_cast<double>(st.evaluations));
+    w.set(s_.wall, wall);
+    if (s_.drive >= 0) w.set(s_.drive, x_.drive.data());
+    w.endRow();
+  }
+
+  results::ResultsWriter* w_;  ///< rank 0's; null elsewhere
+  const Series& s_;
+  const model::Model& m_;
+  Evaluator& ev_;
+  const dynamics::StatePartition& share_;
+  const ParallelSession& session_;
+  SharedInstant x_;
+  std::vector<int> owned_;
+  std::unique_ptr<dynamics::RecursiveDynamics> whole_;  ///< rank 0's kinematics of every body (distributed)
+  SolverWindow window_;
+};
 
 std::string seconds(double s)
 {
@@ -157,7 +214,7 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   const bool root = session.rank() == 0;
   const bool quiet = cl.has("quiet") || deck.output.progressInterval <= 0.0 || !root;
 
-  Evaluator ev = makeEvaluator(deck, cl.value("method", "auto"), session);
+  Evaluator ev = makeEvaluator(deck, cl.value("method", "auto"), session, /*distributeState=*/true);
 
   // rank 0 creates the file first: an existing one is refused before any work
   results::ResultsWriter::Options wo;
@@ -177,14 +234,23 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   Series series{};
   if (writer) series = defineSeries(*writer, m, ev);
 
-  dynamics::Integrator integ(m, *ev.dynamics, deck.integration);
+  // each rank integrates its share of the state (all of it unless distributed)
+  const dynamics::StatePartition share =
+      ev.distributed ? dynamics::StatePartition(m, ev.hybrid->ownedBodies()) : dynamics::StatePartition(m);
+  std::function<double(double)> maxOverRanks;
+  if (ev.distributed) maxOverRanks = [&session](double x) { return session.max(x); };
+  dynamics::Integrator integ(m, *ev.dynamics, deck.integration, share, maxOverRanks);
   dynamics::LoopProjector projector(m);
-  if (deck.constraints.project && !m.loopJoints().empty())
+  if (deck.constraints.project && !m.loopJoints().empty()) {
+    // (loop joints keep the state on every rank)
+    if (!share.whole()) throw std::logic_error("loop projection needs the whole state on every rank");
     integ.setStepHook([&](double, std::vector<double>& xs) {
       projector.project(xs.data(), xs.data() + m.nq(), deck.constraints.projectionTolerance);
     });
-  std::vector<double> x = deck.q0, qdd(m.nv());
-  x.insert(x.end(), deck.v0.begin(), deck.v0.end());
+  }
+  std::vector<double> x(share.size());
+  share.gather(deck.q0.data(), deck.v0.data(), x.data());
+  RowWriter rowWriter(writer.get(), series, m, ev, share, session);
   if (root && !quiet) std::fprintf(stderr, "catena: %s: %s\n", deck.file.c_str(), ev.description.c_str());
 
   g_interrupted = false;
@@ -196,19 +262,17 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
 
   double t = 0.0, e0 = 0.0, e = 0.0;
-  SolverWindow window;
   const long rows = static_cast<long>(std::ceil(deck.finalTime / deck.output.interval - 1e-9));
   bool interrupted = false;
   try {
-    writeRow(writer.get(), series, m, t, x, ev, integ.stats(), 0.0, qdd, e0, window);
+    rowWriter.write(t, x, integ.stats(), 0.0, e0);
     for (long i = 1; i <= rows; ++i) {
       // all ranks stop together when any of them was interrupted
       interrupted = session.max(g_interrupted ? 1 : 0) != 0;
       if (interrupted) break;
       const double tOut = std::min(deck.finalTime, i * deck.output.interval);
       integ.advance(t, x, tOut);
-      writeRow(writer.get(), series, m, t, x, ev, integ.stats(), wall(), qdd, e, window);
-      if (!std::isfinite(e))
+      if (!rowWriter.write(t, x, integ.stats(), wall(), e))
         throw std::runtime_error("the state became non-finite at t = " + std::to_string(t) + " s");
       const auto now = clock::now();
       if (!quiet && std::chrono::duration<double>(now - lastProgress).count() >= deck.output.progressInterval) {

@@ -12,6 +12,8 @@ add_library(catena_dynamics
   src/Dynamics_LoopProjection.cpp
   src/Dynamics_Hybrid.cpp
   src/Dynamics_HybridBaseFrame.cpp
+  src/Dynamics_HybridDistributed.cpp
+  src/Dynamics_StatePartition.cpp
   src/Dynamics_Integrator.cpp)
 target_include_directories(catena_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(catena_dynamics PUBLIC catena_model Boost::boost)

@@ -2,7 +2,7 @@
 
 #include <mpi.h>
 
-#include <array>
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <memory>
@@ -65,6 +65,29 @@ int ParallelSession::max(int value) const
   return out;
 }
 
+double ParallelSession::max(double value) const
+{
+  double out = value;
+  if (size() > 1) MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return out;
+}
+
+void ParallelSession::gatherToRoot(const std::vector<double>& mine, std::vector<double>& all) const
+{
+  if (size() == 1) {
+    all = mine;
+    return;
+  }
+  const int n = static_cast<int>(mine.size()), root = rank() == 0;
+  std::vector<int> counts(root ? size() : 0), displs(root ? size() : 0);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (root) {
+    for (int r = 1; r < size(); ++r) displs[r] = displs[r - 1] + counts[r - 1];
+    all.resize(displs.back() + counts.back());
+  }
+  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+}
+
 void ParallelSession::quietBarrier() const
 {
   if (size() == 1) return;
@@ -83,11 +106,13 @@ dynamics::HybridDynamics::ProcessExchange ParallelSession::exchanger() const
   return worldExchange();
 }
 
-dynamics::HybridDynamics::BaseLink ParallelSession::baseLink(const model::CutSet& cuts,
-                                                            const Distribution& dist) const
+dynamics::HybridDynamics::BaseLink ParallelSession::baseLink(const model::CutSet& cuts, const Distribution& dist,
+                                                            bool distributeState) const
 {
   if (size() == 1) return {};
-  return cutjoint::baseLink(cuts, dist.ownerOfSubchain);
+  dynamics::HybridDynamics::BaseLink link = cutjoint::baseLink(cuts, dist.ownerOfSubchain);
+  link.distributedState = distributeState;
+  return link;
 }
 
 dynamics::HybridDynamics::ProcessExchange worldExchange()
@@ -117,46 +142,84 @@ dynamics::HybridDynamics::ProcessExchange worldExchange()
   };
 }
 
+namespace {
+
+/// Messages of n doubles on a communicator of their own, one buffer per
+/// tag: a buffer is reused only once its last send has completed.
+class Channel {
+public:
+  Channel(int n, int tags) : n_(n), out_(static_cast<std::size_t>(n) * tags), pending_(tags, MPI_REQUEST_NULL)
+  {
+    MPI_Comm_dup(MPI_COMM_WORLD, &comm_);
+  }
+  ~Channel()
+  {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (finalized) return;
+    for (MPI_Request& r : pending_)
+      if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
+    MPI_Comm_free(&comm_);
+  }
+  Channel(const Channel&) = delete;
+  Channel& operator=(const Channel&) = delete;
+
+  void send(int to, int tag, const double* x)
+  {
+    MPI_Request& r = pending_.at(tag);
+    if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
+    double* buffer = out_.data() + static_cast<std::size_t>(n_) * tag;
+    std::copy(x, x + n_, buffer);
+    MPI_Isend(buffer, n_, MPI_DOUBLE, to, tag, comm_, &r);
+  }
+  void receive(int from, int tag, double* x) { MPI_Recv(x, n_, MPI_DOUBLE, from, tag, comm_, MPI_STATUS_IGNORE); }
+
+private:
+  int n_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  std::vector<double> out_;
+  std::vector<MPI_Request> pending_;
+};
+
+}  // namespace
+
 dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain)
 {
-  constexpr int n = dynamics::HybridDynamics::kBaseStateSize;
+  using Link = dynamics::HybridDynamics::BaseLink;
+  const int ns = static_cast<int>(cuts.subchains().size()), nc = static_cast<int>(cuts.cuts().size());
   struct Channels {
-    MPI_Comm comm = MPI_COMM_NULL;
-    std::vector<int> owner, source;  ///< per subchain: its rank, and that of its proximal subchain
-    /// per destination subchain: the state in flight and its request (a
-    /// buffer is reused only once its last send has completed)
-    std::vector<std::array<double, n>> out;
-    std::vector<MPI_Request> pending;
-    ~Channels()
-    {
-      int finalized = 0;
-      MPI_Finalized(&finalized);
-      if (finalized) return;
-      for (MPI_Request& r : pending)
-        if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
-      if (comm != MPI_COMM_NULL) MPI_Comm_free(&comm);
-    }
+    Channel states, cutStates;
+    std::vector<int> owner, source;     ///< per subchain: its rank, and that of its proximal subchain
+    std::vector<int> proximal, distal;  ///< per cut: the ranks of its subchains (-1: ground)
+    Channels(int ns, int nc) : states(Link::kStateSize, ns), cutStates(Link::kCutStateSize, 2 * nc) {}
   };
-  auto ch = std::make_shared<Channels>();
-  MPI_Comm_dup(MPI_COMM_WORLD, &ch->comm);
-  const int ns = static_cast<int>(cuts.subchains().size());
+  auto ch = std::make_shared<Channels>(ns, std::max(nc, 1));
   ch->owner = ownerOfSubchain;
   ch->source.assign(ns, -1);
   for (int s = 0; s < ns; ++s) {
     const int base = cuts.subchains()[s].baseCut;
     if (base >= 0 && cuts.cuts()[base].proximal >= 0) ch->source[s] = ownerOfSubchain.at(cuts.cuts()[base].proximal);
   }
-  ch->out.resize(ns);
-  ch->pending.assign(ns, MPI_REQUEST_NULL);
-  dynamics::HybridDynamics::BaseLink link;
-  link.send = [ch](int to, const double* state) {
-    MPI_Request& r = ch->pending.at(to);
-    if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
-    std::copy(state, state + n, ch->out[to].begin());
-    MPI_Isend(ch->out[to].data(), n, MPI_DOUBLE, ch->owner[to], to, ch->comm, &r);
+  for (const model::CutJoint& c : cuts.cuts()) {
+    ch->proximal.push_back(c.proximal >= 0 ? ownerOfSubchain.at(c.proximal) : -1);
+    ch->distal.push_back(ownerOfSubchain.at(c.distal));
+  }
+  Link link;
+  link.ownerOfSubchain = ownerOfSubchain;
+  link.send = [ch](int to, const double* state) { ch->states.send(ch->owner.at(to), to, state); };
+  link.receive = [ch](int s, double* state) { ch->states.receive(ch->source.at(s), s, state); };
+  // a share is shorter than a cut state: it goes in a cut state's buffer
+  link.sendCutState = [ch](int c, const double* state) { ch->cutStates.send(ch->proximal.at(c), 2 * c, state); };
+  link.receiveCutState = [ch](int c, double* state) { ch->cutStates.receive(ch->distal.at(c), 2 * c, state); };
+  link.sendShare = [ch](int c, const double* share) {
+    double padded[Link::kCutStateSize] = {};
+    std::copy(share, share + Link::kShareSize, padded);
+    ch->cutStates.send(ch->distal.at(c), 2 * c + 1, padded);
   };
-  link.receive = [ch](int s, double* state) {
-    MPI_Recv(state, n, MPI_DOUBLE, ch->source.at(s), s, ch->comm, MPI_STATUS_IGNORE);
+  link.receiveShare = [ch](int c, double* share) {
+    double padded[Link::kCutStateSize];
+    ch->cutStates.receive(ch->proximal.at(c), 2 * c + 1, padded);
+    std::copy(padded, padded + Link::kShareSize, share);
   };
   return link;
 }

@@ -25,15 +25,21 @@ public:
   std::string broadcast(const std::string& s) const;
   /// The largest value over all ranks (e.g. an error flag).
   int max(int value) const;
+  double max(double value) const;
+  /// Every rank's `mine`, concatenated in rank order, into rank 0's `all`
+  /// (MPI_Gatherv; the sizes may change from call to call); collective.
+  void gatherToRoot(const std::vector<double>& mine, std::vector<double>& all) const;
   /// A barrier in which the waiting ranks sleep (100 us at a time) instead
   /// of polling: while one rank times something alone, the others then
   /// leave the machine quiet (MPI's busy polling slows the other core).
   void quietBarrier() const;
   /// HybridDynamics' exchange of packets over all ranks (none on one rank).
   dynamics::HybridDynamics::ProcessExchange exchanger() const;
-  /// HybridDynamics' link for floating bases' parent states (none on one
-  /// rank); collective.
-  dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const Distribution& dist) const;
+  /// HybridDynamics' link between the ranks of a cut's two subchains (none
+  /// on one rank), asking for a distributed state where `distributeState`;
+  /// collective.
+  dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const Distribution& dist,
+                                              bool distributeState = false) const;
 
 private:
   struct Impl;
@@ -45,11 +51,12 @@ private:
 /// rank's packet must keep its size from call to call.
 dynamics::HybridDynamics::ProcessExchange worldExchange();
 
-/// HybridDynamics' link for floating bases' parent states over
-/// MPI_COMM_WORLD (MPI must be running; collective: every rank calls it):
-/// each state goes by MPI_Isend from the rank of the cut's proximal subchain
-/// to that of its distal one, on a communicator of its own, tagged with the
-/// distal subchain. \param ownerOfSubchain the rank of every subchain.
+/// HybridDynamics' link over MPI_COMM_WORLD (MPI must be running;
+/// collective: every rank calls it): each message goes by MPI_Isend on a
+/// communicator of its own, a parent's state from the rank of the cut's
+/// proximal subchain to that of its distal one tagged with the distal
+/// subchain, a cut joint's state and the parent's share of its qdd tagged
+/// with the cut (2c and 2c + 1). \param ownerOfSubchain the rank of every subchain.
 dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain);
 
 /// Which rank sweeps which subchain: contiguous runs of subchains with

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include <Teuchos_ParameterList.hpp>
 #include <Teuchos_CommHelpers.hpp>
@@ -12,6 +13,7 @@
 #include "CutJoint_Parallel.hpp"
 #include "CutJoint_Solver.hpp"
 #include "Dynamics_Integrator.hpp"
+#include "Dynamics_StatePartition.hpp"
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Support_RandomModel.hpp"
@@ -208,6 +210,168 @@ TEST(TrilinosCutSolver, RelativePosesMatchTheUncutRecursion)
     // when the ranks own one run each, unless a body load keeps it in world
     if (P > 1 && variant != 3) EXPECT_GT(relative, 0) << "variant " << variant;
   }
+}
+
+namespace {
+
+// A model with joint springs, dampers, constant and tabulated forces on
+// every third joint (cut joints among them), a body load and a
+// point-to-point element from the ground: loads a distributed state must
+// still evaluate from its share alone.
+Model loadedTree(int nbody, unsigned seed, double branching, std::vector<int>* specified = nullptr)
+{
+  test::RandomTreeOptions o;
+  o.nbody = nbody;
+  o.seed = seed;
+  o.newRoot = 0.0;
+  o.loads = false;
+  o.branching = branching;
+  o.types = {model::JointType::Revolute, model::JointType::Prismatic, model::JointType::Universal,
+             model::JointType::Revolute, model::JointType::Spherical, model::JointType::Free};
+  model::ModelBuilder b = test::randomTreeBuilder(o);
+  for (int k = 1; k < nbody; k += 3) {
+    const model::JointType type = o.types[k % o.types.size()];  // drawn in turn
+    if (!model::hasScalarCoordinates(type)) continue;
+    const int nu = type == model::JointType::Universal ? 2 : 1;
+    model::JointLoad l;
+    l.stiffness = 0.7;
+    l.damping = 0.2;
+    l.constant = {0.3};
+    l.table.times = {0.0, 1.0};
+    l.table.values = {std::vector<double>(nu, 0.1), std::vector<double>(nu, 0.9)};
+    b.setJointLoad(k, l);
+  }
+  b.addBodyLoad({nbody - 1, Vec3(1.0, 2.0, 3.0), Vec3(0.1, 0.0, 0.0), Vec3(0.0, 0.5, 0.0), true});
+  model::PointToPointElement tether;
+  tether.bodyA = -1;
+  tether.bodyB = nbody / 2;
+  tether.pointA = Vec3(0.5, 0.0, 1.0);
+  tether.freeLength = 0.2;
+  tether.stiffness = 30.0;
+  tether.damping = 0.5;
+  b.addPointToPoint(tether);
+  const Model m = b.build();
+  if (!specified) return m;
+  return test::withSpecifiedMotion(m, 3, *specified);
+}
+
+// Every rank's owned entries summed into one vector (each is owned once).
+std::vector<double> sumOfShares(const std::vector<double>& x, const std::vector<char>& owned)
+{
+  std::vector<double> mine(x.size(), 0.0), all(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (owned[i]) mine[i] = x[i];
+  Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, static_cast<int>(x.size()), mine.data(), all.data());
+  return all;
+}
+
+}  // namespace
+
+// With the state distributed, a rank reads only its own bodies' coordinates
+// and speeds (the others are NaN here) and writes only their qdd and driving
+// forces; over the ranks together, every speed's qdd equals the uncut
+// recursion's, for chains and trees, cut at a few joints and at every one,
+// with the base-frame sweep and without, with loads and specified motion.
+TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
+{
+  const int P = Tpetra::getDefaultComm()->getSize();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int baseFrames = 0;  // subchains swept in their base's frame, over the cases that ask for it
+  for (int variant = 0; variant < 3; ++variant) {
+    std::vector<int> specified;
+    const Model m = loadedTree(36, 21 + variant, variant == 0 ? 0.0 : 0.4, variant == 2 ? &specified : nullptr);
+    std::vector<double> q, v;
+    test::randomState(m, 4 + variant, q, v);
+    dynamics::RecursiveDynamics rec(m);
+    std::vector<double> ref(m.nv());
+    rec.accelerations(0.4, q.data(), v.data(), ref.data());
+    for (const CutSet& cuts : {CutSet::balanced(m, std::max(P, 3)), CutSet::all(m)})
+      for (bool relative : {false, true}) {
+        Distributed dist = distribute(cuts);
+        Teuchos::ParameterList ls, pc;
+        ls.set("Solver Type", std::string("Direct"));
+        pc.set("Type", std::string("NONE"));
+        cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+        dynamics::HybridDynamics::BaseLink link = dist.link;
+        link.distributedState = true;
+        link.alwaysRelativePoses = relative;
+        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
+        const std::string what = "variant " + std::to_string(variant) + ", " + std::to_string(cuts.cuts().size()) +
+                                 " cuts" + (relative ? ", base frame" : "");
+        EXPECT_EQ(hyb.distributedState(), P > 1) << what;
+        if (!hyb.distributedState()) continue;
+        baseFrames += hyb.relativePoseSubchains();
+        // this rank's share, NaN elsewhere
+        const dynamics::StatePartition share(m, hyb.ownedBodies());
+        std::vector<double> x(share.size()), qs(m.nq(), nan), vs(m.nv(), nan), qdd(m.nv(), nan);
+        share.gather(q.data(), v.data(), x.data());
+        share.scatter(x.data(), qs.data(), vs.data());
+        std::vector<char> ownedSpeed(m.nv(), 0);
+        for (int k : share.bodies())
+          for (int i = 0; i < m.vNum(k); ++i) ownedSpeed[m.vAdr(k) + i] = 1;
+        for (int call = 0; call < 2; ++call) {  // the second call reuses every buffer and message
+          hyb.accelerations(0.4, qs.data(), vs.data(), qdd.data());
+          for (int i = 0; i < m.nv(); ++i)
+            EXPECT_EQ(std::isnan(qdd[i]), !ownedSpeed[i]) << what << ": speed " << i << " written by the wrong rank";
+          EXPECT_LT(test::relativeDifference(sumOfShares(qdd, ownedSpeed), ref), 1e-9) << what << ", call " << call;
+          if (!specified.empty())
+            EXPECT_LT(test::relativeDifference(sumOfShares(hyb.drivingForces(), ownedSpeed), rec.drivingForces()), 1e-9)
+                << what;
+        }
+      }
+  }
+  Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &baseFrames, &baseFrames);
+  if (P > 1) EXPECT_GT(baseFrames, 0);
+}
+
+// The distributed integration takes the steps the serial one takes: the same
+// trajectory to the solver's tolerance, each rank holding its share.
+TEST(TrilinosCutSolver, DistributedIntegrationFollowsTheSerialOne)
+{
+  const Model m = loadedTree(30, 8, 0.3);
+  std::vector<double> q, v;
+  test::randomState(m, 2, q, v);
+  dynamics::RecursiveDynamics rec(m);
+  dynamics::IntegratorOptions io;  // Dormand-Prince, adaptive
+  io.absTol = io.relTol = 1e-9;
+  dynamics::Integrator serial(m, rec, io);
+  std::vector<double> want = q;
+  want.insert(want.end(), v.begin(), v.end());
+  double t = 0.0;
+  serial.advance(t, want, 0.3);
+
+  const CutSet cuts = CutSet::balanced(m, 4);
+  Distributed dist = distribute(cuts);
+  Teuchos::ParameterList ls, pc;
+  ls.set("Solver Type", std::string("Direct"));
+  pc.set("Type", std::string("NONE"));
+  cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+  dynamics::HybridDynamics::BaseLink link = dist.link;
+  link.distributedState = true;
+  dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
+  const int P = Tpetra::getDefaultComm()->getSize();
+  const dynamics::StatePartition share = hyb.distributedState() ? dynamics::StatePartition(m, hyb.ownedBodies())
+                                                                : dynamics::StatePartition(m);
+  EXPECT_EQ(share.whole(), P == 1);
+  auto maxOverRanks = [](double x) {
+    double out = x;
+    Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_MAX, 1, &x, &out);
+    return out;
+  };
+  dynamics::Integrator parallel(m, hyb, io, share, maxOverRanks);
+  std::vector<double> x(share.size());
+  share.gather(q.data(), v.data(), x.data());
+  double tp = 0.0;
+  parallel.advance(tp, x, 0.3);
+  EXPECT_EQ(tp, t);
+  EXPECT_EQ(parallel.stats().steps, serial.stats().steps);
+  std::vector<double> mine(share.size());
+  share.gather(want.data(), want.data() + m.nq(), mine.data());
+  EXPECT_LT(test::relativeDifference(x, mine), 1e-9);
+  // every rank took the same steps
+  long long steps = parallel.stats().steps, most = steps;
+  Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_MAX, 1, &steps, &most);
+  EXPECT_EQ(most, steps);
 }
 
 // The hold of earlier solutions along a trajectory: a second-order hold needs

@@ -46,6 +46,22 @@ void addForceAtPoint(const BodyKinematics& kin, int k, const Vec3& f, const Vec3
 
 }  // namespace
 
+void BodyKinematics::getState(int k, double* state) const
+{
+  std::copy(R[k].data(), R[k].data() + 9, state);
+  std::copy(o[k].data(), o[k].data() + 3, state + 9);
+  std::copy(com[k].data(), com[k].data() + 3, state + 12);
+  std::copy(V[k].data(), V[k].data() + 6, state + 15);
+}
+
+void BodyKinematics::setState(int k, const double* state)
+{
+  R[k] = Eigen::Map<const Mat3>(state);
+  o[k] = Eigen::Map<const Vec3>(state + 9);
+  com[k] = Eigen::Map<const Vec3>(state + 12);
+  V[k] = Eigen::Map<const Vec6>(state + 15);
+}
+
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
                           const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies)
 {
@@ -77,17 +93,24 @@ void evaluateAppliedLoads(const Model& m, double t, const double* q, const doubl
 
   std::vector<double>& tau = out.tau;
   std::fill(tau.begin(), tau.end(), 0.0);
-  for (int k = 0; k < m.nbody(); ++k) {
-    const model::JointLoad& l = m.jointLoads()[k];
-    if (!l.active()) continue;
-    const int qa = m.qAdr(k), va = m.vAdr(k), n = m.vNum(k);
-    double* f = tau.data() + va;
-    if (l.stiffness != 0.0)
-      for (int i = 0; i < n; ++i) f[i] -= l.stiffness * (q[qa + i] - (l.restPosition.empty() ? 0.0 : l.restPosition[i]));
-    for (int i = 0; i < n; ++i) f[i] -= l.damping * v[va + i];
-    for (std::size_t i = 0; i < l.constant.size(); ++i) f[i] += l.constant[i];
-    l.table.addInterpolated(t, f);
+  if (bodies) {
+    for (int k : *bodies) addJointLoad(m, k, t, q, v, tau.data());
+  } else {
+    for (int k = 0; k < m.nbody(); ++k) addJointLoad(m, k, t, q, v, tau.data());
   }
+}
+
+void addJointLoad(const Model& m, int k, double t, const double* q, const double* v, double* tau)
+{
+  const model::JointLoad& l = m.jointLoads()[k];
+  if (!l.active()) return;
+  const int qa = m.qAdr(k), va = m.vAdr(k), n = m.vNum(k);
+  double* f = tau + va;
+  if (l.stiffness != 0.0)
+    for (int i = 0; i < n; ++i) f[i] -= l.stiffness * (q[qa + i] - (l.restPosition.empty() ? 0.0 : l.restPosition[i]));
+  for (int i = 0; i < n; ++i) f[i] -= l.damping * v[va + i];
+  for (std::size_t i = 0; i < l.constant.size(); ++i) f[i] += l.constant[i];
+  l.table.addInterpolated(t, f);
 }
 
 Energy computeEnergy(const Model& m, const double* q, const BodyKinematics& kin)

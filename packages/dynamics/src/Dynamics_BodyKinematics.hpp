@@ -29,6 +29,12 @@ struct BodyKinematics {
   Vec3 pointVelocity(int k, const Vec3& x) const;
   /// Orientation of body k's own body frame in the world.
   Mat3 bodyRotation(const Model& m, int k) const;
+
+  /// Body k's state as kStateSize doubles (R column by column, o, com, V),
+  /// as it travels between processes.
+  static constexpr int kStateSize = 21;
+  void getState(int k, double* state) const;
+  void setState(int k, const double* state);
 };
 
 /// Applied loads at one instant, in the paper's terms.
@@ -44,10 +50,15 @@ struct AppliedLoads {
 
 /// Evaluates gravity, body loads, point-to-point elements and joint loads.
 /// \param[in] kin world kinematics of all bodies at (q, v)
-/// \param bodies the bodies whose R is wanted (null: all); they must include
-///   those of every body load and point-to-point element.
+/// \param bodies the bodies whose R and joint forces tau are wanted (null:
+///   all; tau is zero at the others' speeds, whose q and v are not read);
+///   they must include those of every body load and point-to-point element.
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
                           const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies = nullptr);
+
+/// Adds joint k's spring, damper, constant and tabulated forces at (t, q, v)
+/// to tau (nv, model order).
+void addJointLoad(const Model& m, int k, double t, const double* q, const double* v, double* tau);
 
 /// Tension [N] and length [m] of a point-to-point element (positive tension pulls the ends together).
 struct ElementState {

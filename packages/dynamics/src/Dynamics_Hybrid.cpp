@@ -29,6 +29,18 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   }
   isOwned_.assign(ns, false);
   for (int s : owned_) isOwned_.at(s) = true;
+  // a distributed state, where asked for and possible: every process forms
+  // the world kinematics of its own subchains alone, so a loop joint or a
+  // point-to-point element may not join two processes' subchains (decided
+  // from the ownership of every subchain, so all processes agree)
+  if (link_ && link_.distributedState) {
+    const std::vector<int>& owner = link_.ownerOfSubchain;
+    if (static_cast<int>(owner.size()) != ns) throw std::invalid_argument("HybridDynamics: the link's ownerOfSubchain needs one rank per subchain");
+    distributed_ = std::none_of(cuts_.cuts().begin(), cuts_.cuts().end(), [](const model::CutJoint& c) { return c.isLoop(); });
+    for (const model::PointToPointElement& e : m.pointToPoint())
+      if (e.bodyA >= 0 && e.bodyB >= 0)
+        distributed_ = distributed_ && owner[cuts_.subchainOf(e.bodyA)] == owner[cuts_.subchainOf(e.bodyB)];
+  }
   // the owned subchains whose base's parent state comes from another
   // process (with a link, every one of them receives it, so that sender and
   // receiver agree from the ownership alone), and those of them swept in
@@ -50,6 +62,8 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
                      kRelativePoseCost * static_cast<double>(sc.bodies.size()) < kProximalPoseCost * proximalBodies);
     for (int c : sc.distalCuts) relative = relative && !isOwned_[cuts_.cuts()[c].distal];
     for (const model::BodyLoad& l : m.bodyLoads()) relative = relative && cuts_.subchainOf(l.body) != s;
+    for (const model::PointToPointElement& e : m.pointToPoint())
+      for (int b : {e.bodyA, e.bodyB}) relative = relative && (b < 0 || cuts_.subchainOf(b) != s);
     relativePoses_[s] = relative;
   }
   // the kinematics this process needs: everything of its own subchains;
@@ -62,8 +76,11 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   // is then made consistent from the states the link carries
   // (receiveBaseStates()); a loop joint's, formed by both of its processes
   // from their world poses, is not: with loops, the proximal poses.
-  const bool pathStates =
-      link_ && std::none_of(cuts_.cuts().begin(), cuts_.cuts().end(), [](const model::CutJoint& c) { return c.isLoop(); });
+  const bool pathStates = !distributed_ && link_ &&
+      std::none_of(cuts_.cuts().begin(), cuts_.cuts().end(), [](const model::CutJoint& c) { return c.isLoop(); });
+  // the process forms the kinematics of its own subchains alone (and its
+  // distal neighbours' bases)
+  const bool ownOnly = pathStates || distributed_;
   for (bool settled = false; !settled;) {
     need_.assign(ns, 0);
     auto markProximal = [&](int s, char what) {
@@ -79,7 +96,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     // path's coordinates (below) or by message where another process sweeps
     // the parent; without, from the proximal subchains' poses
     for (int s : owned_) {
-      if (pathStates)
+      if (ownOnly)
         need_[s] |= kNeedAll;
       else
         markProximal(s, kNeedAll);
@@ -89,9 +106,10 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
         markProximal(c.distal, kNeedPoses);
         if (c.proximal >= 0) markProximal(c.proximal, kNeedPoses);
       }
+    // (distributed: each element's bodies are another process's, or owned)
     for (const model::PointToPointElement& e : m.pointToPoint())
       for (int b : {e.bodyA, e.bodyB})
-        if (b >= 0) markProximal(cuts_.subchainOf(b), kNeedPoses);
+        if (b >= 0 && !distributed_) markProximal(cuts_.subchainOf(b), kNeedPoses);
     for (int s : owned_)
       for (int c : cuts_.subchains()[s].distalCuts) need_[cuts_.cuts()[c].distal] |= kNeedBase;
     settled = true;
@@ -108,6 +126,25 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     if (cut.isLoop() || cut.proximal < 0 || isOwned_[cut.proximal]) continue;
     pathStates_.emplace_back(m, cut.parentBody);
   }
+  remoteDistal_.resize(ns);
+  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    const bool touches = isOwned_[cut.distal] || (cut.proximal >= 0 && isOwned_[cut.proximal]);
+    if (touches) touchingCuts_.push_back(static_cast<int>(c));
+    if (isOwned_[cut.distal]) ownedRowCuts_.push_back(static_cast<int>(c));
+    if (!distributed_ || cut.proximal < 0 || !isOwned_[cut.proximal] || isOwned_[cut.distal] || relativePoses_[cut.proximal])
+      continue;
+    // the parent's path from the proximal subchain's base's parent (the ground for a world subchain)
+    remoteDistal_[cut.proximal].push_back({static_cast<int>(c), BodyPathState(m, cut.parentBody, m.parent(cuts_.subchains()[cut.proximal].bodies[0])), {}});
+  }
+  if (distributed_) {
+    ghostQ_.assign(m.nq(), 0.0);
+    ghostV_.assign(m.nv(), 0.0);
+    formedCuts_ = touchingCuts_;
+  } else {
+    formedCuts_.resize(cuts_.cuts().size());
+    std::iota(formedCuts_.begin(), formedCuts_.end(), 0);
+  }
   anyRelative_ = std::any_of(relativePoses_.begin(), relativePoses_.end(), [](char r) { return r != 0; });
   needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
   // the bodies whose applied loads this process reads: those of its own
@@ -118,10 +155,13 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     std::vector<char> wanted(m.nbody(), 0);
     for (int s : owned_)
       for (int k : cuts_.subchains()[s].bodies) wanted[k] = 1;
-    for (const model::CutJoint& c : cuts_.cuts()) {
-      if (c.child >= 0) wanted[c.child] = 1;
-      if (c.parentBody >= 0) wanted[c.parentBody] = 1;
-    }
+    // (distributed: the others' q and v are not here; a distal base's
+    // joint loads come from its cut joint's state by message)
+    if (!distributed_)
+      for (const model::CutJoint& c : cuts_.cuts()) {
+        if (c.child >= 0) wanted[c.child] = 1;
+        if (c.parentBody >= 0) wanted[c.parentBody] = 1;
+      }
     for (const model::BodyLoad& l : m.bodyLoads()) wanted[l.body] = 1;
     for (const model::PointToPointElement& e : m.pointToPoint())
       for (int b : {e.bodyA, e.bodyB})
@@ -138,7 +178,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     }
   rowCuts_.assign(ns, {});
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) rowCuts_[cuts_.cuts()[c].distal].push_back(static_cast<int>(c));
-  shares_.resize(cuts_.cuts().size());
+  shares_.assign(cuts_.cuts().size(), CutShares{Vec6::Zero(), Vec6::Zero()});
   for (int k = 0; k < m.nbody(); ++k) {
     hasPrescribed_ = hasPrescribed_ || m.isPrescribed(k);
     if (!m.jointLoads()[k].table.empty()) tabulated_.push_back(k);
@@ -238,7 +278,7 @@ double HybridDynamics::velocityViolation() const
 
 void HybridDynamics::formCutKinematics()
 {
-  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+  for (int c : formedCuts_) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     if (cut.isLoop()) {
       cutKin_[c] = evaluateLoopJoint(model_, cut.loop, kin_);
@@ -262,7 +302,7 @@ void HybridDynamics::applyCutJointLoads()
 {
   // a cut joint's own spring, damper and forces act as an equal and opposite
   // pair of loads along its free directions: F = P (P^T P)^-1 tau on the child
-  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
+  for (int c : formedCuts_) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
     if (cut.isLoop() || ck.nu == 0 || !model_.jointLoads()[cut.joint].active()) continue;
@@ -484,16 +524,65 @@ void HybridDynamics::setPhaseTiming(bool on)
   phaseTimes_ = HybridPhaseTimes{};
 }
 
+void HybridDynamics::phaseEnds(double& sumNs)
+{
+  if (!timePhases_) return;
+  const std::chrono::steady_clock::time_point now = std::chrono::steady_clock::now();
+  sumNs += std::chrono::duration<double, std::nano>(now - mark_).count();
+  mark_ = now;
+}
+
 void HybridDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
-  using clock = std::chrono::steady_clock;
-  clock::time_point mark = timePhases_ ? clock::now() : clock::time_point{};
-  auto phaseEnds = [&](double& sumNs) {
-    if (!timePhases_) return;
-    const clock::time_point now = clock::now();
-    sumNs += std::chrono::duration<double, std::nano>(now - mark).count();
-    mark = now;
-  };
+  if (timePhases_) mark_ = std::chrono::steady_clock::now();
+  if (distributed_) {
+    distributedKinematics(q, v);
+  } else {
+    replicatedKinematics(q, v);
+  }
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &loadBodies_);
+  // the cut joints of other processes' distal bases: their own springs and
+  // dampers act on the parents here too (applyCutJointLoads()), from their
+  // state by message (the body may be in loadBodies_, as a point-to-point
+  // element's, its joint forces then formed from q and v's stale entries)
+  if (distributed_)
+    for (int c : touchingCuts_) {
+      const model::CutJoint& cut = cuts_.cuts()[c];
+      if (isOwned_[cut.distal]) continue;
+      std::fill_n(loads_.tau.begin() + model_.vAdr(cut.joint), model_.vNum(cut.joint), 0.0);
+      addJointLoad(model_, cut.joint, t, ghostQ_.data(), ghostV_.data(), loads_.tau.data());
+    }
+  formCutKinematics();
+  applyCutJointLoads();
+  values_.gamma.clear();
+  values_.psi.clear();
+  for (int s : owned_) {
+    sweep(t, s);
+    contribute(s);
+  }
+  phaseEnds(phaseTimes_.sweepNs);
+  if (!cuts_.cuts().empty()) {
+    // a tabulated joint force with a kink since the last solve breaks the warm start
+    bool jump = false;
+    for (int k : tabulated_) jump = jump || (solvedOnce_ && model_.jointLoads()[k].table.crossesBreakpoint(lastTime_, t));
+    solver_.solve(cuts_, values_, t, jump, lambda_);
+    lastTime_ = t;
+    solvedOnce_ = true;
+  }
+  phaseEnds(phaseTimes_.solveNs);
+  for (int s : owned_) backSubstitute(t, s);
+  phaseEnds(phaseTimes_.backSubstitutionNs);
+  formCutJointShares();
+  if (distributed_)
+    distributedResults(qdd);
+  else
+    gatherResults(qdd);
+  phaseEnds(phaseTimes_.gatherNs);
+  if (timePhases_) ++phaseTimes_.calls;
+}
+
+void HybridDynamics::replicatedKinematics(const double* q, const double* v)
+{
   // world kinematics of the subchains this process needs (their bases'
   // motion comes from the proximal ones, which come first), then their
   // parent states to the processes of their distal neighbours, before
@@ -531,32 +620,13 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   phaseEnds(phaseTimes_.kinematicsNs);
   receiveBaseStates(q, v);
   phaseEnds(phaseTimes_.baseStateNs);
-  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &loadBodies_);
-  formCutKinematics();
-  applyCutJointLoads();
-  values_.gamma.clear();
-  values_.psi.clear();
-  for (int s : owned_) {
-    sweep(t, s);
-    contribute(s);
-  }
-  phaseEnds(phaseTimes_.sweepNs);
-  if (!cuts_.cuts().empty()) {
-    // a tabulated joint force with a kink since the last solve breaks the warm start
-    bool jump = false;
-    for (int k : tabulated_) jump = jump || (solvedOnce_ && model_.jointLoads()[k].table.crossesBreakpoint(lastTime_, t));
-    solver_.solve(cuts_, values_, t, jump, lambda_);
-    lastTime_ = t;
-    solvedOnce_ = true;
-  }
-  phaseEnds(phaseTimes_.solveNs);
-  for (int s : owned_) backSubstitute(t, s);
-  phaseEnds(phaseTimes_.backSubstitutionNs);
+}
 
+void HybridDynamics::gatherResults(double* qdd)
+{
   // qdd of every original joint: the subchains' own speeds, then the cut
   // joints' from the accelerations on either side (eq. 31); what the other
   // processes computed arrives in their packets
-  formCutJointShares();
   packet_.clear();
   packet_.push_back(static_cast<double>(owned_.size()));
   for (int s : owned_) packet_.push_back(s);
@@ -574,8 +644,6 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     cursor += n;
     for (int i = 0; i < n; ++i) transferSection(static_cast<int>(ids[i]), false, cursor, qdd);
   }
-  phaseEnds(phaseTimes_.gatherNs);
-  if (timePhases_) ++phaseTimes_.calls;
 }
 
 }  // namespace catena::dynamics

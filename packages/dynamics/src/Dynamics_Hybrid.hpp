@@ -23,6 +23,7 @@
 /// Loop-closing joints are cut joints whose child is any body (not a
 /// subchain's base): both of their bodies are handles, and their Psi rows
 /// carry Baumgarte's stabilization terms.
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -52,14 +53,27 @@ struct HybridPhaseTimes {
   long long calls = 0;
 };
 
-/// World pose and twist of a cut joint's parent body, as kStateSize doubles
-/// (R column by column, o, com, V), between the process that sweeps the
-/// cut's proximal subchain and the one that sweeps its distal one
-/// (HybridDynamics' constructor).
+/// The point-to-point messages between the processes that sweep a cut's two
+/// subchains (HybridDynamics' constructor). The world pose and twist of the
+/// cut joint's parent body, as kStateSize doubles (R column by column, o,
+/// com, V), go from the process of the proximal subchain to that of the
+/// distal one. With the state distributed (each process integrating only
+/// its own subchains' coordinates), the cut joint's coordinates and speeds
+/// go the other way (kCutStateSize doubles: q, then v), and the parent's
+/// share of its accelerations (kShareSize) back to the distal process.
 struct HybridBaseLink {
-  static constexpr int kStateSize = 21;
+  static constexpr int kStateSize = BodyKinematics::kStateSize, kCutStateSize = 13, kShareSize = 6;
   std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
   std::function<void(int s, double* state)> receive;      ///< subchain s's, from its proximal one's process (blocking)
+  std::function<void(int cut, const double* state)> sendCutState;  ///< to the process of the cut's proximal subchain
+  std::function<void(int cut, double* state)> receiveCutState;      ///< from that of its distal one (blocking)
+  std::function<void(int cut, const double* share)> sendShare;      ///< to the process of the cut's distal subchain
+  std::function<void(int cut, double* share)> receiveShare;         ///< from that of its proximal one (blocking)
+  /// the process of every subchain
+  std::vector<int> ownerOfSubchain;
+  /// ask for a distributed state: q, v and qdd then hold only this process's
+  /// share (HybridDynamics::distributedState() says whether it was granted)
+  bool distributedState = false;
   /// sweep every subchain that can in its base's frame
   /// (Dynamics_RelativePoses.hpp), whatever HybridDynamics' costs say (tests, benchmarks)
   bool alwaysRelativePoses = false;
@@ -108,6 +122,20 @@ public:
   ///   loads, or with a distal neighbour on the same process, stay in world
   ///   (they need world kinematics early); with loop joints in the system,
   ///   the proximal subchains' poses are formed as without a link.
+  ///
+  /// With `link.distributedState` asked for, and no loop joints or
+  /// point-to-point elements between subchains of different processes, the
+  /// state is distributed: accelerations() reads of q and v only the
+  /// coordinates and speeds of ownedBodies() and writes only their entries of
+  /// qdd and the driving forces; F_c holds the rows this process's subchains
+  /// touch, and kinematics() only their bodies. Only cut-joint quantities
+  /// cross processes then: the parent's state, the cut joint's q and v, the
+  /// Gamma F_c = Psi solve and the parent's share of the cut joint's qdd.
+  /// A process that sweeps a subchain with distal cuts on other processes
+  /// forms their parents' states first, from its base's (Dynamics_PathState.hpp),
+  /// and sends them before its own sweep; one whose proximal neighbour is
+  /// elsewhere waits for its base's parent, or sweeps in its base's frame
+  /// meanwhile where kRelativePoseCost says that is cheaper.
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                  std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {},
                  BaseLink link = {});
@@ -130,6 +158,14 @@ public:
   int relativePoseSubchains() const;
   /// How many of their bases' parents' states this process forms from their paths (Dynamics_PathState.hpp).
   int pathStates() const { return static_cast<int>(pathStates_.size()); }
+  /// Whether the state is distributed (see the constructor).
+  bool distributedState() const { return distributed_; }
+  /// The bodies of this process's subchains, ascending: the share of the
+  /// state it integrates when the state is distributed.
+  std::vector<int> ownedBodies() const;
+  /// The load measure numbers of the cut joints whose rows this process
+  /// owns (its subchains are their distal ones), with those cuts' ids.
+  const std::vector<int>& ownedRowCuts() const { return ownedRowCuts_; }
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
   /// Starts (or stops) summing phaseTimes() from zero; off by default, as
   /// it reads the clock five times per call.
@@ -159,7 +195,25 @@ private:
   void handleStep(double t, int s, int j);
   void formHandleCouplings(int s);
   void receiveBaseStates(const double* q, const double* v);
+  /// One subchain's base state by message, in its base's frame: its world
+  /// motion, its distal cuts' parents' states sent on, the distal bases.
+  void receiveBaseStateInBaseFrame(int s, const double* q, const double* v);
   void sendBaseState(int to, int parentBody);
+  /// Kinematics and the link's messages with a distributed state
+  /// (Dynamics_HybridDistributed.cpp): subchains in order, proximal first.
+  void distributedKinematics(const double* q, const double* v);
+  /// The kinematics of cut c's distal base, which another process sweeps, for
+  /// the cut's geometry: from its cut joint's state by message where the
+  /// state is distributed.
+  void formDistalBase(int c, const double* q, const double* v);
+  /// qdd and the driving forces of the owned speeds, the cut joints' from
+  /// both sides' shares.
+  void distributedResults(double* qdd);
+  /// Without: the kinematics this process needs, with the link's messages,
+  /// and every process's results gathered (MPI_Allgatherv) into all of qdd.
+  void replicatedKinematics(const double* q, const double* v);
+  void gatherResults(double* qdd);
+  void phaseEnds(double& sumNs);
   void contribute(int s);
   void backSubstitute(double t, int s);
   void formCutJointShares();
@@ -195,6 +249,22 @@ private:
   /// their state straight from their paths' coordinates, without waiting
   /// for that process's message (which then gives the cut's geometry)
   std::vector<BodyPathState> pathStates_;
+  bool distributed_ = false;
+  /// with a distributed state: the cuts from an owned subchain to another
+  /// process's, with their parents' states from the owned base's (formed
+  /// and sent before the sweep) and that state, kept to form the distal base
+  /// from the same bits on both sides
+  struct RemoteDistal {
+    int cut;
+    BodyPathState path;
+    double state[HybridBaseLink::kStateSize];
+  };
+  std::vector<std::vector<RemoteDistal>> remoteDistal_;  ///< per subchain
+  /// the cut joints' q and v received from their distal processes (model
+  /// layout, only those entries), and the cuts this process touches
+  std::vector<double> ghostQ_, ghostV_;
+  std::vector<int> touchingCuts_, ownedRowCuts_;
+  std::vector<int> formedCuts_;  ///< the cuts whose geometry this process forms: all, or those it touches (distributed)
   std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms
   mutable bool kinComplete_ = true;
   std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)
@@ -222,6 +292,7 @@ private:
   double lastTime_ = 0.0;
   bool solvedOnce_ = false;
   bool timePhases_ = false;
+  std::chrono::steady_clock::time_point mark_;
   HybridPhaseTimes phaseTimes_;
 };
 

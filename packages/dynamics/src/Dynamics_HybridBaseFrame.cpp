@@ -71,10 +71,7 @@ Vec6 HybridDynamics::toWorld(int s, const Vec6& x) const
 void HybridDynamics::sendBaseState(int to, int parentBody)
 {
   double state[kBaseStateSize];
-  std::copy(kin_.R[parentBody].data(), kin_.R[parentBody].data() + 9, state);
-  std::copy(kin_.o[parentBody].data(), kin_.o[parentBody].data() + 3, state + 9);
-  std::copy(kin_.com[parentBody].data(), kin_.com[parentBody].data() + 3, state + 12);
-  std::copy(kin_.V[parentBody].data(), kin_.V[parentBody].data() + 6, state + 15);
+  kin_.getState(parentBody, state);
   link_.send(to, state);
 }
 
@@ -83,40 +80,44 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
   // in subchain order, proximal first: a state received here goes on at
   // once to a subchain further out, with O(1) work
   for (int s : remoteProximal_) {
-    double state[kBaseStateSize];
-    link_.receive(s, state);
-    SubchainData& d = data_[s];
-    const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
-    kin_.R[parentBody] = Eigen::Map<const Mat3>(state);
-    kin_.o[parentBody] = Eigen::Map<const Vec3>(state + 9);
-    kin_.com[parentBody] = Eigen::Map<const Vec3>(state + 12);
-    kin_.V[parentBody] = Eigen::Map<const Vec6>(state + 15);
-    if (!relativePoses_[s]) {
-      // swept from the parent's path state, which rounds differently from the
-      // proximal process's sweep: the base again from the state that process
-      // formed, so that both form the cut's geometry from the same bits (a
-      // complement chi of P is not continuous in P: eq. 32)
-      computeKinematicsBaseToTip(model_, q, v, d, kin_, 1);
+    if (relativePoses_[s]) {
+      receiveBaseStateInBaseFrame(s, q, v);
       continue;
     }
-    // the base in world, with its cut joint's geometry
-    computeMotionBaseToTip(model_, q, v, d, kin_, 1);
-    const int base = d.body[0];
-    const Mat3 Rb = kin_.R[base];
-    const Vec3 comb = kin_.com[base];
-    const Vec3 wb = Rb.transpose() * kin_.V[base].head<3>(), vb = Rb.transpose() * kin_.V[base].tail<3>();
-    // the world state of the parents of its distal cuts, for their processes
-    // and for the cut geometry here
-    for (int c : cuts_.subchains()[s].distalCuts) {
-      const model::CutJoint& cut = cuts_.cuts()[c];
-      relativeToWorld(cut.parentBody, rel_, Rb, comb, wb, vb, kin_);
-      if (!isOwned_[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
-    }
-    motionInBaseFrame(s, q, v);
-    for (int c : cuts_.subchains()[s].distalCuts)
-      if (need_[cuts_.cuts()[c].distal] & kNeedBase)
-        computeKinematicsBaseToTip(model_, q, v, data_[cuts_.cuts()[c].distal], kin_, 1);
+    double state[kBaseStateSize];
+    link_.receive(s, state);
+    const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
+    kin_.setState(parentBody, state);
+    // swept from the parent's path state, which rounds differently from the
+    // proximal process's sweep: the base again from the state that process
+    // formed, so that both form the cut's geometry from the same bits (a
+    // complement chi of P is not continuous in P: eq. 32)
+    computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
   }
+}
+
+void HybridDynamics::receiveBaseStateInBaseFrame(int s, const double* q, const double* v)
+{
+  double state[kBaseStateSize];
+  link_.receive(s, state);
+  SubchainData& d = data_[s];
+  kin_.setState(cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody, state);
+  // the base in world, with its cut joint's geometry
+  computeMotionBaseToTip(model_, q, v, d, kin_, 1);
+  const int base = d.body[0];
+  const Mat3 Rb = kin_.R[base];
+  const Vec3 comb = kin_.com[base];
+  const Vec3 wb = Rb.transpose() * kin_.V[base].head<3>(), vb = Rb.transpose() * kin_.V[base].tail<3>();
+  // the world state of the parents of its distal cuts, for their processes
+  // and for the cut geometry here
+  for (int c : cuts_.subchains()[s].distalCuts) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    relativeToWorld(cut.parentBody, rel_, Rb, comb, wb, vb, kin_);
+    if (!isOwned_[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
+  }
+  motionInBaseFrame(s, q, v);
+  for (int c : cuts_.subchains()[s].distalCuts)
+    if (need_[cuts_.cuts()[c].distal] & kNeedBase) formDistalBase(c, q, v);
 }
 
 }  // namespace catena::dynamics

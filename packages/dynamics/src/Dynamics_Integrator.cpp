@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include <boost/numeric/odeint.hpp>
@@ -11,13 +12,29 @@ namespace catena::dynamics {
 namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
 
+/// Odeint's range algebra with the error norm taken over all processes, so
+/// that each, integrating its share of the state, accepts and sizes every
+/// step alike.
+struct ProcessAlgebra : odeint::range_algebra {
+  std::function<double(double)> maxOverProcesses;
+  template <class S>
+  double norm_inf(const S& s) const
+  {
+    const double mine = odeint::range_algebra::norm_inf(s);
+    return maxOverProcesses ? maxOverProcesses(mine) : mine;
+  }
+};
+
 struct Integrator::Steppers {
-  odeint::runge_kutta4<State> rk4;
-  odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>> dopri;
-  explicit Steppers(const IntegratorOptions& o)
-      : dopri(odeint::default_error_checker<double, odeint::range_algebra,
-                                            odeint::default_operations>(o.absTol, o.relTol),
-              odeint::default_step_adjuster<double, double>(o.maxStep))
+  using RK4 = odeint::runge_kutta4<State, double, State, double, ProcessAlgebra>;
+  using Dopri = odeint::runge_kutta_dopri5<State, double, State, double, ProcessAlgebra>;
+  RK4 rk4;
+  odeint::controlled_runge_kutta<Dopri, odeint::default_error_checker<double, ProcessAlgebra, odeint::default_operations>>
+      dopri;
+  Steppers(const IntegratorOptions& o, const ProcessAlgebra& algebra)
+      : rk4(algebra),
+        dopri(odeint::default_error_checker<double, ProcessAlgebra, odeint::default_operations>(o.absTol, o.relTol),
+              odeint::default_step_adjuster<double, double>(o.maxStep), Dopri(algebra))
   {
   }
 };
@@ -31,10 +48,24 @@ IntegratorOptions::Method integrationMethodFromName(const std::string& name)
 }
 
 Integrator::Integrator(const Model& m, DynamicsEvaluator& dynamics, const IntegratorOptions& o)
-    : model_(m), dynamics_(dynamics), options_(o), scratch_(m.nq() + m.nv()), qdot_(7),
-      trialStep_(o.timeStep), steppers_(new Steppers(o))
+    : Integrator(m, dynamics, o, StatePartition(m), {})
 {
-  for (int k = 0; k < m.nbody(); ++k) {
+}
+
+Integrator::Integrator(const Model& m, DynamicsEvaluator& dynamics, const IntegratorOptions& o, StatePartition share,
+                       std::function<double(double)> maxOverProcesses)
+    : model_(m), dynamics_(dynamics), options_(o), share_(std::move(share)), scratch_(share_.size()),
+      trialStep_(o.timeStep)
+{
+  ProcessAlgebra algebra;
+  algebra.maxOverProcesses = std::move(maxOverProcesses);
+  steppers_ = new Steppers(o, algebra);
+  if (!share_.whole()) {
+    q_.assign(m.nq(), 0.0);
+    v_.assign(m.nv(), 0.0);
+    qdd_.assign(m.nv(), 0.0);
+  }
+  for (int k : share_.bodies()) {
     hasQuaternions_ |= !model::hasScalarCoordinates(m.joint(k).type);
     hasPrescribed_ |= m.isPrescribed(k);
   }
@@ -44,31 +75,42 @@ Integrator::~Integrator() { delete steppers_; }
 
 void Integrator::applyPrescribed(double t, std::vector<double>& x) const
 {
-  for (int k = 0; k < model_.nbody(); ++k) {
+  for (std::size_t i = 0; i < share_.bodies().size(); ++i) {
+    const int k = share_.bodies()[i];
     if (!model_.isPrescribed(k)) continue;
     const auto& f = model_.prescribed()[k].coordinate;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      x[model_.qAdr(k) + i] = f[i].value(t);
-      x[model_.nq() + model_.vAdr(k) + i] = f[i].rate(t);
+    for (std::size_t j = 0; j < f.size(); ++j) {
+      x[share_.qAdr(static_cast<int>(i)) + j] = f[j].value(t);
+      x[share_.vAdr(static_cast<int>(i)) + j] = f[j].rate(t);
     }
   }
 }
 
 void Integrator::derivative(const State& x, State& dxdt, double t)
 {
-  const int nq = model_.nq();
-  const double* xq = x.data();
+  const double* xs = x.data();
   if (hasPrescribed_) {
     // the specified joints follow their functions whatever the integrator carries
     scratch_ = x;
     applyPrescribed(t, scratch_);
-    xq = scratch_.data();
+    xs = scratch_.data();
   }
-  const double* xv = xq + nq;
-  for (int k = 0; k < model_.nbody(); ++k)
-    model::coordinateRates(model_.joint(k).type, xq + model_.qAdr(k), xv + model_.vAdr(k),
-                           dxdt.data() + model_.qAdr(k));
-  dynamics_.accelerations(t, xq, xv, dxdt.data() + nq);
+  const double *q = xs, *v = xs + share_.nq();
+  double* qdd = dxdt.data() + share_.nq();
+  if (!share_.whole()) {
+    share_.scatter(xs, q_.data(), v_.data());
+    q = q_.data();
+    v = v_.data();
+    qdd = qdd_.data();
+  }
+  const std::vector<int>& bodies = share_.bodies();
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const int k = bodies[i];
+    model::coordinateRates(model_.joint(k).type, q + model_.qAdr(k), v + model_.vAdr(k),
+                           dxdt.data() + share_.qAdr(static_cast<int>(i)));
+  }
+  dynamics_.accelerations(t, q, v, qdd);
+  if (!share_.whole()) share_.gatherSpeeds(qdd_.data(), dxdt.data() + share_.nq());
   ++stats_.evaluations;
 }
 
@@ -99,8 +141,8 @@ void Integrator::advance(double& t, State& x, double tEnd)
     }
     ++stats_.steps;
     if (hasQuaternions_)
-      for (int k = 0; k < model_.nbody(); ++k)
-        model::normalizeCoordinates(model_.joint(k).type, x.data() + model_.qAdr(k));
+      for (std::size_t i = 0; i < share_.bodies().size(); ++i)
+        model::normalizeCoordinates(model_.joint(share_.bodies()[i]).type, x.data() + share_.qAdr(static_cast<int>(i)));
     if (hasPrescribed_) applyPrescribed(t, x);
     if (hook_) hook_(t, x);
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "Dynamics_Evaluator.hpp"
+#include "Dynamics_StatePartition.hpp"
 
 namespace catena::dynamics {
 
@@ -33,20 +34,29 @@ struct IntegratorStats {
 
 /// Integrates one model with one dynamics evaluator. The state vector layout
 /// is [q (nq); v (nv)], model order, so a subchain owns contiguous slices of
-/// each half.
+/// each half; or, with a StatePartition, one process's share of it, the
+/// dynamics being evaluated by all processes together (HybridDynamics with a
+/// distributed state). Every process then takes the same steps: Dormand-
+/// Prince's error norm is the largest over the processes.
 class Integrator {
 public:
   Integrator(const Model& m, DynamicsEvaluator& dynamics, const IntegratorOptions& options);
+  /// \param maxOverProcesses the largest of a value over all processes
+  ///   (collective; every process calls it with its own)
+  Integrator(const Model& m, DynamicsEvaluator& dynamics, const IntegratorOptions& options, StatePartition share,
+             std::function<double(double)> maxOverProcesses);
   ~Integrator();
 
-  /// Advances (t, x) to exactly tEnd.
+  /// Advances (t, x) to exactly tEnd; x is the share (share().size()).
   void advance(double& t, std::vector<double>& x, double tEnd);
 
   /// dx/dt at (t, x): the right-hand side handed to Odeint.
   void derivative(const std::vector<double>& x, std::vector<double>& dxdt, double t);
 
-  /// Overwrites the coordinates and speeds of specified joints with their values at t.
+  /// Overwrites the share's coordinates and speeds of specified joints with their values at t.
   void applyPrescribed(double t, std::vector<double>& x) const;
+
+  const StatePartition& share() const { return share_; }
 
   /// Called after every accepted step with the new (t, x), e.g. to project
   /// the state onto loop constraints.
@@ -59,8 +69,11 @@ private:
   const Model& model_;
   DynamicsEvaluator& dynamics_;
   IntegratorOptions options_;
+  StatePartition share_;
   IntegratorStats stats_;
-  std::vector<double> scratch_, qdot_;
+  /// the share's specified joints at t (x's copy), and the share in the
+  /// model's layout with its accelerations (a share short of the whole)
+  std::vector<double> scratch_, q_, v_, qdd_;
   double trialStep_;
   bool hasQuaternions_ = false, hasPrescribed_ = false;
   Steppers* steppers_;

@@ -1,6 +1,8 @@
 #include "Dynamics_PathState.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "Spatial_SinCos.hpp"
 
@@ -17,9 +19,12 @@ Lane load(const double* x) { return Eigen::Map<const Lane>(x); }
 
 }  // namespace
 
-BodyPathState::BodyPathState(const Model& m, int body) : model_(m), body_(body)
+BodyPathState::BodyPathState(const Model& m, int body, int from) : model_(m), body_(body), from_(from)
 {
-  for (int k = body; k >= 0; k = m.parent(k)) path_.push_back(k);
+  for (int k = body; k != from; k = m.parent(k)) {
+    if (k < 0) throw std::invalid_argument("BodyPathState: body " + std::to_string(from) + " is not an ancestor of body " + std::to_string(body));
+    path_.push_back(k);
+  }
   std::reverse(path_.begin(), path_.end());
   const int n = static_cast<int>(path_.size());
   steps_ = (n + kL - 1) / kL;
@@ -137,10 +142,16 @@ void BodyPathState::scan(BodyKinematics& kin)
     }
     for (int e = 0; e < 9; ++e) R[e] = Rn[e];
   }
-  // the runs chained from the ground: F is the frame a run starts from,
-  // with its world pose (RF, xF), angular velocity and origin velocity
+  // the runs chained from the ground or from_: F is the frame a run starts
+  // from, with its world pose (RF, xF), angular velocity and origin velocity
   Mat3 RF = Mat3::Identity();
   Vec3 xF = Vec3::Zero(), wF = Vec3::Zero(), vF = Vec3::Zero();
+  if (from_ >= 0) {
+    RF = kin.R[from_];
+    xF = kin.o[from_];
+    wF = kin.V[from_].head<3>();
+    vF = kin.V[from_].tail<3>() + wF.cross(xF - kin.com[from_]);
+  }
   for (int l = 0; l < kL; ++l) {
     Mat3 Rr;
     Vec3 orr, wr, vr;

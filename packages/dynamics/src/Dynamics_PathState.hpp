@@ -24,9 +24,14 @@ namespace catena::dynamics {
 
 class BodyPathState {
 public:
-  BodyPathState(const Model& m, int body);
+  /// \param from an ancestor of `body` whose world state compute() finds in
+  ///   its kin (the path then starts below it), or -1: the ground
+  BodyPathState(const Model& m, int body, int from = -1);
   int body() const { return body_; }
-  /// kin.R, o, com and V of body() at (q, v); nothing else of kin is read or written.
+  int from() const { return from_; }
+  /// kin.R, o, com and V of body() at (q, v), from kin's state of from();
+  /// nothing else of kin is read or written, and of q and v only the
+  /// coordinates and speeds of the path's joints are read.
   void compute(const double* q, const double* v, BodyKinematics& kin);
 
   static constexpr int kLanes = 8;
@@ -36,8 +41,8 @@ private:
   void scan(BodyKinematics& kin);
 
   const Model& model_;
-  int body_;
-  std::vector<int> path_;  ///< root first
+  int body_, from_;
+  std::vector<int> path_;  ///< first below from_ first
   int steps_ = 0;          ///< path bodies per lane (the last lanes padded with identities)
   bool allRevolute_ = true;
   /// per step, lane-interleaved: the joints' tree poses (R by rows, p), constant

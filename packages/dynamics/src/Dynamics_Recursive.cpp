@@ -309,6 +309,12 @@ RecursiveDynamics::RecursiveDynamics(const Model& m)
   }
 }
 
+const BodyKinematics& RecursiveDynamics::kinematicsAt(const double* q, const double* v)
+{
+  for (SubchainData& d : data_) computePosesAndTwistsBaseToTip(model_, q, v, d, kin_);
+  return kin_;
+}
+
 void RecursiveDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
   for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);

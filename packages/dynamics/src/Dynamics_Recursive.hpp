@@ -89,6 +89,9 @@ public:
   const std::vector<double>& drivingForces() const override { return drive_; }
 
   const std::vector<SubchainData>& subchainData() const { return data_; }
+  /// Every body's world pose and twist at (q, v), without the dynamics (for
+  /// the output of a run whose processes evaluated only their shares).
+  const BodyKinematics& kinematicsAt(const double* q, const double* v);
 
 private:
   const Model& model_;

@@ -31,7 +31,23 @@ void expectPathStatesMatchTheSweep(const model::Model& m, unsigned seed)
     EXPECT_LT((kin.o[k] - ref.o[k]).norm(), tol * (1.0 + ref.o[k].norm())) << "body " << k;
     EXPECT_LT((kin.com[k] - ref.com[k]).norm(), tol * (1.0 + ref.com[k].norm())) << "body " << k;
     EXPECT_LT((kin.V[k] - ref.V[k]).norm(), tol * (1.0 + ref.V[k].norm())) << "body " << k;
+    // from an ancestor halfway up, its state taken as given (a subchain's
+    // base's parent, on the process that sweeps the subchain)
+    int from = m.parent(k);
+    for (int up = 1; from >= 0 && up < depth / 2; ++up) from = m.parent(from);
+    if (from < 0) continue;
+    BodyPathState below(m, k, from);
+    BodyKinematics given(m.nbody());
+    given.R[from] = ref.R[from];
+    given.o[from] = ref.o[from];
+    given.com[from] = ref.com[from];
+    given.V[from] = ref.V[from];
+    below.compute(q.data(), v.data(), given);
+    EXPECT_LT((given.R[k] - ref.R[k]).norm(), tol) << "body " << k << " from " << from;
+    EXPECT_LT((given.com[k] - ref.com[k]).norm(), tol * (1.0 + ref.com[k].norm())) << "body " << k << " from " << from;
+    EXPECT_LT((given.V[k] - ref.V[k]).norm(), tol * (1.0 + ref.V[k].norm())) << "body " << k << " from " << from;
   }
+  EXPECT_THROW(BodyPathState(m, 0, m.nbody() - 1 > 0 ? m.nbody() - 1 : 5), std::invalid_argument);
 }
 
 }  // namespace

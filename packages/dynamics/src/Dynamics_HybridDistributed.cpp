@@ -1,0 +1,120 @@
+// HybridDynamics with the state distributed over the processes: each reads
+// the coordinates and speeds of its own subchains alone, and only cut-joint
+// quantities cross (Dynamics_Hybrid.hpp, the constructor).
+#include <algorithm>
+
+#include "Dynamics_Hybrid.hpp"
+#include "Dynamics_Recursive.hpp"
+
+namespace catena::dynamics {
+
+std::vector<int> HybridDynamics::ownedBodies() const
+{
+  std::vector<int> bodies;
+  for (int s : owned_) bodies.insert(bodies.end(), cuts_.subchains()[s].bodies.begin(), cuts_.subchains()[s].bodies.end());
+  std::sort(bodies.begin(), bodies.end());
+  return bodies;
+}
+
+void HybridDynamics::distributedKinematics(const double* q, const double* v)
+{
+  // the owned bases' cut joints' state first, to the processes of their
+  // parents, which form the cuts' geometry too (they need it only after
+  // their own sweep)
+  for (int s : remoteProximal_) {
+    const int c = cuts_.subchains()[s].baseCut, k = cuts_.cuts()[c].joint;
+    double state[BaseLink::kCutStateSize];
+    std::copy(q + model_.qAdr(k), q + model_.qAdr(k) + model_.qNum(k), state);
+    std::copy(v + model_.vAdr(k), v + model_.vAdr(k) + model_.vNum(k), state + model_.qNum(k));
+    link_.sendCutState(c, state);
+  }
+  for (int s : owned_)
+    if (relativePoses_[s]) startInBaseFrame(s, q, v);
+  phaseEnds(phaseTimes_.kinematicsNs);
+  // proximal first: a subchain's base's parent is in kin_ once its process
+  // has it. The parents of the cuts to other processes go out before the
+  // sweep, from their paths (a few ns per body), as the distal processes
+  // wait for them.
+  for (int s : owned_) {
+    if (relativePoses_[s]) {
+      receiveBaseStateInBaseFrame(s, q, v);
+      phaseEnds(phaseTimes_.baseStateNs);
+      continue;
+    }
+    const int base = cuts_.subchains()[s].baseCut;
+    if (base >= 0 && cuts_.cuts()[base].proximal >= 0 && !isOwned_[cuts_.cuts()[base].proximal]) {
+      double state[kBaseStateSize];
+      link_.receive(s, state);
+      kin_.setState(cuts_.cuts()[base].parentBody, state);
+      phaseEnds(phaseTimes_.baseStateNs);
+    }
+    for (RemoteDistal& r : remoteDistal_[s]) {
+      r.path.compute(q, v, kin_);
+      kin_.getState(r.path.body(), r.state);
+      link_.send(cuts_.cuts()[r.cut].distal, r.state);
+    }
+    computeKinematicsBaseToTip(model_, q, v, data_[s], kin_);
+  }
+  // the distal bases from the parents' states sent, which round differently
+  // from the sweep's: both processes form the cut's geometry from the same
+  // bits (a complement chi of P is not continuous in P: eq. 32)
+  for (int s : owned_)
+    for (RemoteDistal& r : remoteDistal_[s]) {
+      const int parent = r.path.body();
+      double swept[kBaseStateSize];
+      kin_.getState(parent, swept);
+      kin_.setState(parent, r.state);
+      formDistalBase(r.cut, q, v);
+      kin_.setState(parent, swept);
+    }
+  kinComplete_ = true;  // kinematics() is of the own bodies alone
+  phaseEnds(phaseTimes_.kinematicsNs);
+}
+
+void HybridDynamics::formDistalBase(int c, const double* q, const double* v)
+{
+  const model::CutJoint& cut = cuts_.cuts()[c];
+  if (distributed_) {
+    const int k = cut.joint, nq = model_.qNum(k);
+    double state[BaseLink::kCutStateSize];
+    link_.receiveCutState(c, state);
+    std::copy(state, state + nq, ghostQ_.begin() + model_.qAdr(k));
+    std::copy(state + nq, state + nq + model_.vNum(k), ghostV_.begin() + model_.vAdr(k));
+    q = ghostQ_.data();
+    v = ghostV_.data();
+  }
+  computeKinematicsBaseToTip(model_, q, v, data_[cut.distal], kin_, 1);
+}
+
+void HybridDynamics::distributedResults(double* qdd)
+{
+  // the parent's share of each cut joint's qdd to the distal process first
+  // (eq. 31), then the owned speeds, a cut joint's adding the two shares in
+  // the order the gathered results do (the same bits)
+  for (int s : owned_)
+    for (int c : cuts_.subchains()[s].distalCuts) {
+      const model::CutJoint& cut = cuts_.cuts()[c];
+      if (!isOwned_[cut.distal] && model_.vNum(cut.joint) > 0) link_.sendShare(c, shares_[c].parent.data());
+    }
+  for (int s : owned_) {
+    const SubchainData& d = data_[s];
+    const std::vector<int>& speeds = speedOf_[s];
+    const int n = static_cast<int>(speeds.size()), first = d.nv - n;
+    for (int i = 0; i < n; ++i) qdd[speeds[i]] = d.eta[first + i];
+    if (hasPrescribed_)
+      for (int i = 0; i < n; ++i) drive_[speeds[i]] = d.drive[first + i];
+    const int c = cuts_.subchains()[s].baseCut;
+    if (c < 0) continue;
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    const int nu = model_.vNum(cut.joint), adr = model_.vAdr(cut.joint);
+    if (nu == 0) continue;
+    double parent[BaseLink::kShareSize] = {0, 0, 0, 0, 0, 0};
+    if (cut.proximal >= 0 && isOwned_[cut.proximal])
+      std::copy(shares_[c].parent.data(), shares_[c].parent.data() + nu, parent);
+    else if (cut.proximal >= 0)
+      link_.receiveShare(c, parent);
+    for (int i = 0; i < nu; ++i) qdd[adr + i] = shares_[c].child[i] + parent[i];
+  }
+}
+
+}  // namespace catena::dynamics
