@@ -8,6 +8,7 @@ rank, and `catena run` on P ranks must write the same trajectory and cut loads
 as on one rank, to the solver tolerance. Prints 'N passed, N failed'.
 """
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -48,27 +49,44 @@ for d in hybrid_decks:
         check(f"accel {d} on {np_} ranks == uncut recursion", got.shape == want.shape and
               np.abs(got - want).max() / scale < 1e-9, r.stderr[-300:])
 
-# a run on 2, 3 and 4 ranks writes what 1 rank writes
-deck = os.path.join(DECKS, "spatial-chain-32-hybrid.xml")
-runs = {}
-for np_ in (1, 2, 3, 4):
-    out = os.path.join(TMP, f"hybrid-np{np_}.h5")
-    r = mpirun(np_, "run", deck, "--output", out, "--quiet")
-    check(f"run on {np_} ranks", r.returncode == 0, r.stderr[-400:])
-    if r.returncode == 0:
-        with h5py.File(out, "r") as f:
-            runs[np_] = {k: f[k][:] for k in ("time", "q", "v", "cuts/loads")}
-            check(f"run on {np_} ranks: complete", f.attrs["status"] in ("complete", b"complete"))
-for np_ in (2, 3, 4):
-    if 1 in runs and np_ in runs:
-        a, b = runs[1], runs[np_]
-        same = all(a[k].shape == b[k].shape for k in a)
-        check(f"{np_} ranks: same rows as 1 rank", same)
-        if same:
-            dq = np.abs(a["q"] - b["q"]).max()
-            dl = np.abs(a["cuts/loads"] - b["cuts/loads"]).max() / max(1.0, np.abs(a["cuts/loads"]).max())
-            check(f"{np_} ranks: q agrees with 1 rank", dq < 1e-9, dq)
-            check(f"{np_} ranks: F_c agrees with 1 rank", dl < 1e-9, dl)
+def shortened(deck, final_time):
+    """A copy of the deck that ends at final_time."""
+    with open(os.path.join(DECKS, deck)) as f:
+        text = f.read()
+    text = re.sub(r'(<Parameter name="Final Time" type="double" value=")[^"]*"', rf'\g<1>{final_time}"', text)
+    path = os.path.join(TMP, "short-" + deck)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+# a run on 2, 3 and 4 ranks writes what 1 rank writes: each rank integrates
+# its own subchains' share of the state (the deck's header line says so),
+# rank 0 gathers the rows
+for d, final_time, counts in (("spatial-chain-32-hybrid.xml", 2.0, (2, 3, 4)),
+                              ("branched-tree-cut.xml", 0.4, (2, 3)),
+                              ("spatial-chain-32-descriptor.xml", 0.3, (2, 3))):
+    deck = shortened(d, final_time)
+    runs = {}
+    for np_ in (1,) + counts:
+        out = os.path.join(TMP, f"{d}-np{np_}.h5")
+        r = mpirun(np_, "run", deck, "--output", out)
+        check(f"run {d} on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+        if np_ > 1:
+            check(f"run {d} on {np_} ranks: state distributed", "state distributed" in r.stderr, r.stderr[:300])
+        if r.returncode == 0:
+            with h5py.File(out, "r") as f:
+                runs[np_] = {k: f[k][:] for k in ("time", "q", "v", "qdd", "cuts/loads", "energy/total")}
+                check(f"run {d} on {np_} ranks: complete", f.attrs["status"] in ("complete", b"complete"))
+    for np_ in counts:
+        if 1 in runs and np_ in runs:
+            a, b = runs[1], runs[np_]
+            same = all(a[k].shape == b[k].shape for k in a)
+            check(f"{d}, {np_} ranks: same rows as 1 rank", same)
+            if same:
+                for k in ("q", "v", "qdd", "cuts/loads", "energy/total"):
+                    diff = np.abs(a[k] - b[k]).max() / max(1.0, np.abs(a[k]).max())
+                    check(f"{d}, {np_} ranks: {k} agrees with 1 rank", diff < 1e-9, diff)
 
 # closed loops: qdd and a short run agree across rank counts (more ranks than
 # subchains included), and the loop violation stays small on every count
@@ -91,8 +109,10 @@ for d in ("four-bar.xml", "tree-with-loops.xml"):
     loops = {}
     for np_ in (1, 2):
         out = os.path.join(TMP, f"{d}-np{np_}.h5")
-        r = mpirun(np_, "run", short, "--output", out, "--quiet")
+        r = mpirun(np_, "run", short, "--output", out)
         check(f"run {d} on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+        if np_ > 1:  # loop joints join the ranks' subchains: the state stays whole on every rank
+            check(f"run {d} on {np_} ranks: state on every rank", "state on every rank" in r.stderr, r.stderr[:300])
         if r.returncode == 0:
             with h5py.File(out, "r") as f:
                 loops[np_] = f["q"][:]
