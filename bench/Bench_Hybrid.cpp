@@ -2,10 +2,12 @@
 //
 //   catena-bench-hybrid cuts  [--bodies N] [--out FILE]   cost per evaluation vs number of cuts (one rank)
 //   mpirun -np P catena-bench-hybrid ranks [--bodies N] [--handle-cost H] [--pose-cost P] [--relative-poses 0|1]
-//                                          [--out FILE] [--phases-out FILE]
-//                         one evaluation with P subchains on P ranks vs the uncut chain on one rank,
-//                         and where each rank's time goes (PHASES FILE); --relative-poses 1 sweeps every
-//                         subchain it can in its base's frame (default: where HybridDynamics' costs say)
+//                                          [--state distributed|replicated] [--out FILE] [--phases-out FILE]
+//                         one evaluation and one RK4 step with P subchains on P ranks vs the uncut chain
+//                         on one rank, and where each rank's time goes (PHASES FILE); --relative-poses 1
+//                         sweeps every subchain it can in its base's frame (default: where
+//                         HybridDynamics' costs say); --state replicated gives every rank the whole
+//                         state (as with loop joints), each forming its base's parent's state itself
 //
 // (Iterations per solve vs hold order and preconditioner: catena-bench-paper iterations.)
 // Each mode appends CSV rows to FILE (default bench/results/hybrid-<mode>.csv).
@@ -21,7 +23,9 @@
 #include "CutJoint_Parallel.hpp"
 #include "CutJoint_Solver.hpp"
 #include "Decks_Deck.hpp"
+#include "Dynamics_Integrator.hpp"
 #include "Dynamics_Recursive.hpp"
+#include "Dynamics_StatePartition.hpp"
 
 using namespace catena;
 
@@ -57,31 +61,57 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
 }
 
 // P balanced subchains on P ranks vs the uncut chain on one rank
-void ranks(int n, double handleCost, double poseCost, bool relative, const std::string& out, const std::string& phasesOut,
-           const cutjoint::ParallelSession& session)
+/// One fixed RK4 step of 10 us from (t, x), as `catena run` takes it.
+dynamics::IntegratorOptions rk4Step()
+{
+  dynamics::IntegratorOptions o;
+  o.method = dynamics::IntegratorOptions::Method::RungeKutta4;
+  o.timeStep = 1e-5;
+  return o;
+}
+
+void ranks(int n, double handleCost, double poseCost, bool relative, bool distributed, const std::string& out,
+           const std::string& phasesOut, const cutjoint::ParallelSession& session)
 {
   const decks::Deck d = bench::fig4Chain(n);
   std::vector<double> qdd(d.model.nv());
+  std::vector<double> x0 = d.q0;
+  x0.insert(x0.end(), d.v0.begin(), d.v0.end());
   // the uncut chain on rank 0 alone: the other ranks sleep meanwhile (a
   // rank polling in MPI slowed this baseline by up to 30 % on 2 cores)
-  double uncut = 0.0;
+  double uncut = 0.0, uncutStep = 0.0;
   if (session.rank() == 0) {
     dynamics::RecursiveDynamics rec(d.model);
     // the first timing of a process runs cold (clock ramp, first touches):
     // up to 25 % slower than the second, which is the one kept
     for (int pass = 0; pass < 2; ++pass)
       uncut = bench::timeCall([&] { rec.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }).medianNs;
+    dynamics::Integrator serial(d.model, rec, rk4Step());
+    std::vector<double> x = x0;
+    double t = 0.0;
+    uncutStep = bench::timeCall([&] { serial.advance(t, x, t + 1e-5); }).medianNs;
   }
   session.quietBarrier();
   const model::CutSet cs = model::CutSet::balanced(d.model, session.size(), handleCost, poseCost);
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
-  dynamics::HybridDynamics::BaseLink link = session.baseLink(cs, dist);
+  dynamics::HybridDynamics::BaseLink link = session.baseLink(cs, dist, distributed);
   link.alwaysRelativePoses = relative;
   dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger(), link);
   // every rank runs the same number of calls: the evaluation is collective
   const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }, 21, 0.0);
+  // one RK4 step, each rank integrating its share of the state
+  double hybridStep = 0.0;
+  {
+    const dynamics::StatePartition share = hyb.distributedState() ? dynamics::StatePartition(d.model, hyb.ownedBodies())
+                                                                  : dynamics::StatePartition(d.model);
+    dynamics::Integrator parallel(d.model, hyb, rk4Step(), share, [&](double v) { return session.max(v); });
+    std::vector<double> x(share.size());
+    share.gather(d.q0.data(), d.v0.data(), x.data());
+    double ts = 0.0;
+    hybridStep = bench::timeCall([&] { parallel.advance(ts, x, ts + 1e-5); }, 21, 0.0).medianNs;
+  }
   // where each rank's time goes: the phases of 200 more calls
   hyb.setPhaseTiming(true);
   for (int i = 0; i < 200; ++i) hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data());
@@ -100,8 +130,9 @@ void ranks(int n, double handleCost, double poseCost, bool relative, const std::
   std::vector<double> med = {t.medianNs};
   session.sum(med);  // keep ranks in step; rank 0 reports its own timing
   if (session.rank() == 0) {
-    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,pose_cost,relative_poses,rank,bodies_on_rank,relative_pose_subchains,kinematics_ns,"
-                                         "base_state_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
+    const char* state = hyb.distributedState() ? "distributed" : "replicated";
+    FILE* ph = bench::openCsv(phasesOut, "bodies,ranks,state,pose_cost,relative_poses,rank,bodies_on_rank,relative_pose_subchains,"
+                                         "kinematics_ns,base_state_ns,sweep_ns,solve_ns,backsub_ns,gather_ns");
     for (int r = 0; r < np; ++r) {
       const double* p = phases.data() + kPhases * r;
       std::printf("  rank %d [ns]: kinematics %.0f, base state %.0f, sweep %.0f, solve %.0f, back-substitution %.0f, "
@@ -109,19 +140,21 @@ void ranks(int n, double handleCost, double poseCost, bool relative, const std::
                   r, p[0], p[1], p[2], p[3], p[4], p[5]);
       std::size_t bodies = 0;
       for (int s : cutjoint::distribute(cs, np, r).owned) bodies += cs.subchains()[s].bodies.size();
-      std::fprintf(ph, "%d,%d,%.2f,%d,%d,%zu,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, poseCost, relative ? 1 : 0, r, bodies,
+      std::fprintf(ph, "%d,%d,%s,%.2f,%d,%d,%zu,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f\n", n, np, state, poseCost, relative ? 1 : 0, r, bodies,
                    static_cast<int>(framed[r]), p[0], p[1], p[2], p[3], p[4], p[5]);
     }
     std::fclose(ph);
-    FILE* csv = bench::openCsv(
-        out, "bodies,ranks,cuts,handle_cost,pose_cost,relative_poses,tip_bodies,ns_uncut_1rank,ns_hybrid,speedup");
+    FILE* csv = bench::openCsv(out, "bodies,ranks,cuts,state,handle_cost,pose_cost,relative_poses,tip_bodies,ns_uncut_1rank,"
+                                    "ns_hybrid,speedup,ns_step_uncut_1rank,ns_step_hybrid,step_speedup");
     const std::size_t tip = cs.subchains().back().bodies.size();
-    std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts, handle cost %.2f, pose cost %.2f, %zu bodies "
-                "in the tip subchain%s) %.0f ns, speedup %.2f\n",
-                n, uncut, session.size(), cs.cuts().size(), handleCost, poseCost, tip,
-                relative ? ", relative poses" : "", t.medianNs, uncut / t.medianNs);
-    std::fprintf(csv, "%d,%d,%zu,%.2f,%.2f,%d,%zu,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(), handleCost,
-                 poseCost, relative ? 1 : 0, tip, uncut, t.medianNs, uncut / t.medianNs);
+    std::printf("%d bodies: uncut 1 rank %.0f ns, hybrid %d ranks (%zu cuts, state %s, handle cost %.2f, pose cost %.2f, "
+                "%zu bodies in the tip subchain%s) %.0f ns, speedup %.2f; RK4 step %.0f vs %.0f ns, speedup %.2f\n",
+                n, uncut, session.size(), cs.cuts().size(), state, handleCost, poseCost, tip,
+                relative ? ", relative poses" : "", t.medianNs, uncut / t.medianNs, uncutStep, hybridStep,
+                uncutStep / hybridStep);
+    std::fprintf(csv, "%d,%d,%zu,%s,%.2f,%.2f,%d,%zu,%.0f,%.0f,%.3f,%.0f,%.0f,%.3f\n", n, session.size(), cs.cuts().size(),
+                 state, handleCost, poseCost, relative ? 1 : 0, tip, uncut, t.medianNs, uncut / t.medianNs, uncutStep,
+                 hybridStep, uncutStep / hybridStep);
     std::fclose(csv);
   }
 }
@@ -137,8 +170,8 @@ int main(int argc, char** argv)
   }
   const std::string mode = argv[1];
   int n = 1024;
-  double handleCost = model::CutSet::kHandleCost, poseCost = model::CutSet::kPoseCost;
-  bool relative = false;
+  double handleCost = model::CutSet::kHandleCost, poseCost = -1.0;
+  bool relative = false, distributed = true;
   std::string out = "bench/results/hybrid-" + mode + ".csv", phasesOut = "bench/results/hybrid-ranks-phases.csv";
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bodies")) n = std::atoi(argv[i + 1]);
@@ -147,9 +180,14 @@ int main(int argc, char** argv)
     else if (!std::strcmp(argv[i], "--pose-cost")) poseCost = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--relative-poses")) relative = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--phases-out")) phasesOut = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--state")) distributed = std::strcmp(argv[i + 1], "replicated") != 0;
   }
+  // the driver's defaults: with the state distributed the distal rank waits
+  // for its base's parent's state while the proximal one forms it, and the
+  // balance does not move; with it on every rank, the distal rank forms it
+  if (poseCost < 0.0) poseCost = distributed ? 0.0 : model::CutSet::kPoseCost;
   if (mode == "cuts") cuts(n, out, session);
-  else if (mode == "ranks") ranks(n, handleCost, poseCost, relative, out, phasesOut, session);
+  else if (mode == "ranks") ranks(n, handleCost, poseCost, relative, distributed, out, phasesOut, session);
   else {
     std::fprintf(stderr, "unknown mode '%s'\n", mode.c_str());
     return 2;

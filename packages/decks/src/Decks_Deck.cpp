@@ -223,8 +223,9 @@ const ParameterList& validCutJoints()
     c.set("Joints", Teuchos::Array<std::string>{}, "List: the names of the joints to cut");
     c.set("Subchains", 0, "Balanced: number of subchains, 0 = one per MPI rank");
     c.set("Handle Cost", model::CutSet::kHandleCost, "Balanced: extra work per body of a subchain with distal cuts");
-    c.set("Pose Cost", model::CutSet::kPoseCost,
-          "Balanced with Subchains = 0 (one per MPI rank): extra work per proximal body of a floating-base subchain");
+    c.set("Pose Cost", 0.0,
+          "Balanced with Subchains = 0 (one per MPI rank): extra work per proximal body of a floating-base subchain "
+          "(0 with the state distributed; 0.06 with it on every rank)");
     c.set("Ordering", std::string("Reverse Cuthill-McKee"), "cut joint numbering: Reverse Cuthill-McKee or Natural");
     return c;
   }();
@@ -293,8 +294,11 @@ model::CutSet CutOptions::cutSet(const model::Model& m, int ranks) const
     case Method::All: s = model::CutSet::all(m); break;
     case Method::List: s = model::CutSet::joints(m, joints); break;
     case Method::Balanced: {
-      // one subchain per rank: each floating base's rank forms the proximal
-      // poses (with an explicit count the cuts stay the same on any rank count)
+      // one subchain per rank: a floating base's rank waits for its parent's
+      // state (with the state distributed: the proximal rank pays as much to
+      // form it, and the balance does not move) or forms it from the path
+      // (with the state on every rank); with an explicit count the cuts stay
+      // the same on any rank count
       const bool perRank = subchains == 0 && ranks > 1;
       s = model::CutSet::balanced(m, perRank ? ranks : std::max(subchains, 1), handleCost, perRank ? poseCost : 0.0);
       break;

@@ -25,7 +25,7 @@ struct CutOptions {
   std::vector<int> joints;  ///< model joint indices (List)
   int subchains = 0;        ///< Balanced: subchains wanted, 0 = one per MPI rank
   double handleCost = model::CutSet::kHandleCost;  ///< Balanced: extra work per body of a subchain with distal cuts
-  double poseCost = model::CutSet::kPoseCost;      ///< Balanced, a rank per subchain: extra work per proximal body of a floating base
+  double poseCost = 0.0;  ///< Balanced, a rank per subchain: extra work per proximal body of a floating base (docs/input-decks.md)
   bool reverseCuthillMcKee = true;
 
   /// The cut set for this model; `ranks` stands in for Subchains = 0.

@@ -57,7 +57,9 @@ public:
   /// pass (riding in the triangularization) costs about 15 ns per body on
   /// its path (bench/results/hybrid-ranks-phases-0520.csv) and the path
   /// state 5.5 ns per body (bench/results/recursion-passes.csv, "tip
-  /// state"); decks apply kPoseCost with one subchain per rank.
+  /// state"), which is what a pose costs where every rank holds the whole
+  /// state; with it distributed, the proximal rank forms that state and the
+  /// distal one waits for it, and decks apply no pose cost.
   static constexpr double kHandleCost = 0.15, kPoseCost = 0.06;
 
   const std::vector<Subchain>& subchains() const { return subchains_; }
