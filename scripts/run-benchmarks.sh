@@ -24,13 +24,15 @@ rm -f "$out/hybrid-cuts.csv"
 "$bin/catena-bench-hybrid" cuts --bodies 1024 --out "$out/hybrid-cuts.csv"
 
 echo "== one cut on 2 ranks vs the uncut chain on 1 rank (3 repetitions: MPI timings on 2 shared cores scatter)"
-# the default split (pose cost 0.06: the distal rank forms its base's parent's
-# state from the path), one without the pose cost, and the distal rank sweeping
-# in its base's frame instead, alternately
+# the driver's way (each rank integrates its share of the state; the proximal
+# rank forms the cut's parent state first and the distal one waits for it),
+# the state on every rank (the distal rank forms that state from the path,
+# pose cost 0.06), and the distal rank sweeping in its base's frame
+# meanwhile, alternately
 rm -f "$out/hybrid-ranks.csv" "$out/hybrid-ranks-phases.csv"
 for rep in 1 2 3; do
   for n in 1024 4096; do
-    for variant in "--pose-cost 0.06" "--pose-cost 0" "--pose-cost 0 --relative-poses 1"; do
+    for variant in "--state distributed" "--state replicated" "--relative-poses 1"; do
       # shellcheck disable=SC2086
       "${mpirun_bound[@]}" -np 2 "$bin/catena-bench-hybrid" ranks --bodies "$n" $variant \
         --out "$out/hybrid-ranks.csv" --phases-out "$out/hybrid-ranks-phases.csv"

@@ -144,12 +144,15 @@ public:
   void accelerations(double t, const double* q, const double* v, double* qdd) override;
   /// All bodies' kinematics of the last call; on a process that needs only
   /// some subchains, the others are formed here, on the first call after
-  /// each evaluation (for output, energies).
+  /// each evaluation (for output, energies). With a distributed state, only
+  /// the bodies of this process's subchains and its distal neighbours' bases.
   const BodyKinematics& kinematics() const override;
   const std::vector<double>& drivingForces() const override { return drive_; }
 
   const CutSet& cutSet() const { return cuts_; }
-  /// F_c of the last call: the load measure numbers, rowCount() entries.
+  /// F_c of the last call: the load measure numbers, rowCount() entries
+  /// (with a distributed state, current only in the rows of the cuts this
+  /// process's subchains touch).
   const std::vector<double>& cutLoads() const { return lambda_; }
   /// The constraint load on the child of cut c, world, about its mass center: chi^T lambda_c.
   Vec6 cutLoad(int c) const;
