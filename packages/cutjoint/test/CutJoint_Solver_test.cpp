@@ -255,6 +255,31 @@ Model loadedTree(int nbody, unsigned seed, double branching, std::vector<int>* s
   return test::withSpecifiedMotion(m, 3, *specified);
 }
 
+Teuchos::ParameterList listWith(const std::string& name, const std::string& value)
+{
+  Teuchos::ParameterList l;
+  l.set(name, value);
+  return l;
+}
+
+// The hybrid method with the sparse direct solve, asking for a distributed state.
+struct DirectDistributed {
+  DirectDistributed(const Model& m, const CutSet& cuts, const Distributed& dist, bool relative = false)
+      : solver(cuts, dist.cutOwner, listWith("Solver Type", "Direct"), listWith("Type", "NONE")),
+        hyb(m, cuts, solver, dist.owned, dist.exchange, link(dist, relative))
+  {
+  }
+  static dynamics::HybridDynamics::BaseLink link(const Distributed& dist, bool relative)
+  {
+    dynamics::HybridDynamics::BaseLink l = dist.link;
+    l.distributedState = true;
+    l.alwaysRelativePoses = relative;
+    return l;
+  }
+  cutjoint::TrilinosCutSolver solver;
+  dynamics::HybridDynamics hyb;
+};
+
 // Every rank's owned entries summed into one vector (each is owned once).
 std::vector<double> sumOfShares(const std::vector<double>& x, const std::vector<char>& owned)
 {
@@ -287,15 +312,8 @@ TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
     rec.accelerations(0.4, q.data(), v.data(), ref.data());
     for (const CutSet& cuts : {CutSet::balanced(m, std::max(P, 3)), CutSet::all(m)})
       for (bool relative : {false, true}) {
-        Distributed dist = distribute(cuts);
-        Teuchos::ParameterList ls, pc;
-        ls.set("Solver Type", std::string("Direct"));
-        pc.set("Type", std::string("NONE"));
-        cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-        dynamics::HybridDynamics::BaseLink link = dist.link;
-        link.distributedState = true;
-        link.alwaysRelativePoses = relative;
-        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
+        DirectDistributed run(m, cuts, distribute(cuts), relative);
+        dynamics::HybridDynamics& hyb = run.hyb;
         const std::string what = "variant " + std::to_string(variant) + ", " + std::to_string(cuts.cuts().size()) +
                                  " cuts" + (relative ? ", base frame" : "");
         EXPECT_EQ(hyb.distributedState(), P > 1) << what;
@@ -341,14 +359,8 @@ TEST(TrilinosCutSolver, DistributedIntegrationFollowsTheSerialOne)
   serial.advance(t, want, 0.3);
 
   const CutSet cuts = CutSet::balanced(m, 4);
-  Distributed dist = distribute(cuts);
-  Teuchos::ParameterList ls, pc;
-  ls.set("Solver Type", std::string("Direct"));
-  pc.set("Type", std::string("NONE"));
-  cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
-  dynamics::HybridDynamics::BaseLink link = dist.link;
-  link.distributedState = true;
-  dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
+  DirectDistributed run(m, cuts, distribute(cuts));
+  dynamics::HybridDynamics& hyb = run.hyb;
   const int P = Tpetra::getDefaultComm()->getSize();
   const dynamics::StatePartition share = hyb.distributedState() ? dynamics::StatePartition(m, hyb.ownedBodies())
                                                                 : dynamics::StatePartition(m);

@@ -104,9 +104,9 @@ public:
   ///   the bases of the subchains distal to them, the subchains of loop
   ///   joints and point-to-point elements touching them, and, without a
   ///   link, the subchains proximal to its own (their bases' motion comes from
-  ///   there). qdd and the driving forces come back complete on every process
-  ///   through `exchange`: each sends what it computed (see
-  ///   transferSection()), half the bytes of a sum.
+  ///   there). Unless the state is distributed (below), qdd and the driving
+  ///   forces come back complete on every process through `exchange`: each
+  ///   sends what it computed (see transferSection()), half the bytes of a sum.
   /// \param link given (on every process, each subchain owned by exactly one),
   ///   a process that sweeps a floating-base subchain whose proximal
   ///   neighbour it does not own forms the state of the base's parent from

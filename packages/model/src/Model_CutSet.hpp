@@ -55,7 +55,7 @@ public:
   static CutSet balanced(const Model& m, int subchains, double handleCost = kHandleCost, double poseCost = 0.0);
   /// Against a sweep of about 88 ns per body in quiet minutes, the handle
   /// pass (riding in the triangularization) costs about 15 ns per body on
-  /// its path (bench/results/hybrid-ranks-phases-0520.csv) and the path
+  /// its path (bench/results/hybrid-ranks-phases-0839.csv) and the path
   /// state 5.5 ns per body (bench/results/recursion-passes.csv, "tip
   /// state"), which is what a pose costs where every rank holds the whole
   /// state; with it distributed, the proximal rank forms that state and the
