@@ -5,9 +5,8 @@
 // existing file is refused before any work is done; on an error or an
 // interrupt the rows already flushed stay readable and /status says why.
 // Under mpirun every rank sweeps its subchains and integrates their share
-// of the state (or all of it, where loop joints or point-to-point elements
-// join different ranks' subchains); rank 0 gathers the shares at output
-// times and writes the file.
+// of the state (all of it where the deck projects onto loop constraints);
+// rank 0 gathers the shares at output times and writes the file.
 #include <unistd.h>
 
 #include <atomic>
@@ -94,10 +93,16 @@ struct SolverWindow {
   long long solves = 0, iterations = 0;
 };
 
-void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& ev, const std::vector<double>& lambda,
+/// F_c and the loop violations of every rank, and the solver's statistics.
+struct SolverColumns {
+  std::vector<double> lambda;
+  double positionViolation = 0.0, velocityViolation = 0.0;
+};
+
+void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& ev, const SolverColumns& c,
                         SolverWindow& window)
 {
-  if (s.loads >= 0) w.set(s.loads, lambda.data());
+  if (s.loads >= 0) w.set(s.loads, c.lambda.data());
   if (ev.trilinos) {
     const cutjoint::SolveStats& st = ev.trilinos->stats();
     const long long solves = st.solves - window.solves, its = st.totalIterations - window.iterations;
@@ -110,8 +115,8 @@ void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& e
   }
   if (s.singular >= 0) w.set(s.singular, double(ev.cutSolver->singularSolves()));
   if (s.positionViolation >= 0) {
-    w.set(s.positionViolation, ev.hybrid->positionViolation());
-    w.set(s.velocityViolation, ev.hybrid->velocityViolation());
+    w.set(s.positionViolation, c.positionViolation);
+    w.set(s.velocityViolation, c.velocityViolation);
   }
 }
 
@@ -143,7 +148,12 @@ public:
     share_.scatter(x.data(), x_.q.data(), x_.v.data());
     dyn.accelerations(t, x_.q.data(), x_.v.data(), x_.qdd.data());
     x_.drive = dyn.drivingForces();
-    if (ev_.hybrid) x_.lambda = ev_.hybrid->cutLoads();
+    if (ev_.hybrid) {
+      x_.lambda = ev_.hybrid->cutLoads();
+      // each rank's over the loop joints its subchains touch
+      solver_.positionViolation = session_.max(ev_.hybrid->positionViolation());
+      solver_.velocityViolation = session_.max(ev_.hybrid->velocityViolation());
+    }
     const dynamics::BodyKinematics* kin = &dyn.kinematics();
     if (ev_.distributed) {
       gatherShares(session_, m_, *ev_.cuts, owned_, ev_.hybrid->ownedRowCuts(), x_);
@@ -164,7 +174,8 @@ private:
   {
     results::ResultsWriter& w = *w_;
     w.beginRow();
-    writeSolverColumns(w, s_, ev_, x_.lambda, window_);
+    solver_.lambda = x_.lambda;
+    writeSolverColumns(w, s_, ev_, solver_, window_);
     w.set(s_.time, t);
     w.set(s_.q, x_.q.data());
     w.set(s_.v, x_.v.data());
@@ -192,6 +203,7 @@ private:
   SharedInstant x_;
   std::vector<int> owned_;
   std::unique_ptr<dynamics::RecursiveDynamics> whole_;  ///< rank 0's kinematics of every body (distributed)
+  SolverColumns solver_;
   SolverWindow window_;
 };
 
@@ -214,7 +226,9 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   const bool root = session.rank() == 0;
   const bool quiet = cl.has("quiet") || deck.output.progressInterval <= 0.0 || !root;
 
-  Evaluator ev = makeEvaluator(deck, cl.value("method", "auto"), session, /*distributeState=*/true);
+  // the projection onto the loop constraints moves the whole state at once
+  const bool projects = deck.constraints.project && !m.loopJoints().empty();
+  Evaluator ev = makeEvaluator(deck, cl.value("method", "auto"), session, /*distributeState=*/!projects);
 
   // rank 0 creates the file first: an existing one is refused before any work
   results::ResultsWriter::Options wo;
@@ -242,7 +256,6 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   dynamics::Integrator integ(m, *ev.dynamics, deck.integration, share, maxOverRanks);
   dynamics::LoopProjector projector(m);
   if (deck.constraints.project && !m.loopJoints().empty()) {
-    // (loop joints keep the state on every rank)
     if (!share.whole()) throw std::logic_error("loop projection needs the whole state on every rank");
     integ.setStepHook([&](double, std::vector<double>& xs) {
       projector.project(xs.data(), xs.data() + m.nq(), deck.constraints.projectionTolerance);

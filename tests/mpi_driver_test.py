@@ -90,7 +90,7 @@ for d, final_time, counts in (("spatial-chain-32-hybrid.xml", 2.0, (2, 3, 4)),
 
 # closed loops: qdd and a short run agree across rank counts (more ranks than
 # subchains included), and the loop violation stays small on every count
-for d in ("four-bar.xml", "tree-with-loops.xml"):
+for d in ("four-bar.xml", "slider-crank.xml", "tree-with-loops.xml"):
     deck = os.path.join(DECKS, d)
     base = mpirun(1, "accel", deck)
     want = values(base.stdout) if base.returncode == 0 else np.array([])
@@ -111,8 +111,8 @@ for d in ("four-bar.xml", "tree-with-loops.xml"):
         out = os.path.join(TMP, f"{d}-np{np_}.h5")
         r = mpirun(np_, "run", short, "--output", out)
         check(f"run {d} on {np_} ranks", r.returncode == 0, r.stderr[-400:])
-        if np_ > 1:  # loop joints join the ranks' subchains: the state stays whole on every rank
-            check(f"run {d} on {np_} ranks: state on every rank", "state on every rank" in r.stderr, r.stderr[:300])
+        if np_ > 1:  # the loop joints' bodies' states travel between the ranks
+            check(f"run {d} on {np_} ranks: state distributed", "state distributed" in r.stderr, r.stderr[:300])
         if r.returncode == 0:
             with h5py.File(out, "r") as f:
                 loops[np_] = f["q"][:]

@@ -187,13 +187,20 @@ dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std
 {
   using Link = dynamics::HybridDynamics::BaseLink;
   const int ns = static_cast<int>(cuts.subchains().size()), nc = static_cast<int>(cuts.cuts().size());
+  int nbody = 0;
+  for (const model::Subchain& s : cuts.subchains()) nbody += static_cast<int>(s.bodies.size());
   struct Channels {
-    Channel states, cutStates;
+    Channel states, cutStates, bodyStates;
     std::vector<int> owner, source;     ///< per subchain: its rank, and that of its proximal subchain
     std::vector<int> proximal, distal;  ///< per cut: the ranks of its subchains (-1: ground)
-    Channels(int ns, int nc) : states(Link::kStateSize, ns), cutStates(Link::kCutStateSize, 2 * nc) {}
+    std::vector<int> ownerOfBody;
+    Channels(int ns, int nc, int nb)
+        : states(Link::kStateSize, ns), cutStates(Link::kCutStateSize, 2 * nc), bodyStates(Link::kStateSize, nb)
+    {
+    }
   };
-  auto ch = std::make_shared<Channels>(ns, std::max(nc, 1));
+  auto ch = std::make_shared<Channels>(ns, std::max(nc, 1), std::max(nbody, 1));
+  for (int b = 0; b < nbody; ++b) ch->ownerOfBody.push_back(ownerOfSubchain.at(cuts.subchainOf(b)));
   ch->owner = ownerOfSubchain;
   ch->source.assign(ns, -1);
   for (int s = 0; s < ns; ++s) {
@@ -221,6 +228,8 @@ dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std
     ch->cutStates.receive(ch->proximal.at(c), 2 * c + 1, padded);
     std::copy(padded, padded + Link::kShareSize, share);
   };
+  link.sendBodyState = [ch](int to, int body, const double* state) { ch->bodyStates.send(ch->owner.at(to), body, state); };
+  link.receiveBodyState = [ch](int body, double* state) { ch->bodyStates.receive(ch->ownerOfBody.at(body), body, state); };
   return link;
 }
 

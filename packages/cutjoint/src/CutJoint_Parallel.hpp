@@ -56,7 +56,8 @@ dynamics::HybridDynamics::ProcessExchange worldExchange();
 /// communicator of its own, a parent's state from the rank of the cut's
 /// proximal subchain to that of its distal one tagged with the distal
 /// subchain, a cut joint's state and the parent's share of its qdd tagged
-/// with the cut (2c and 2c + 1). \param ownerOfSubchain the rank of every subchain.
+/// with the cut (2c and 2c + 1), a loop joint's or point-to-point element's
+/// body's state tagged with the body. \param ownerOfSubchain the rank of every subchain.
 dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain);
 
 /// Which rank sweeps which subchain: contiguous runs of subchains with

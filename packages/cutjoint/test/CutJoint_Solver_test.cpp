@@ -3,6 +3,7 @@
 // recursion to the solver tolerance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -215,9 +216,9 @@ TEST(TrilinosCutSolver, RelativePosesMatchTheUncutRecursion)
 namespace {
 
 // A model with joint springs, dampers, constant and tabulated forces on
-// every third joint (cut joints among them), a body load and a
-// point-to-point element from the ground: loads a distributed state must
-// still evaluate from its share alone.
+// every third joint (cut joints among them), a body load, a point-to-point
+// element from the ground and one between bodies far apart: loads a
+// distributed state must still evaluate from its share alone.
 Model loadedTree(int nbody, unsigned seed, double branching, std::vector<int>* specified = nullptr)
 {
   test::RandomTreeOptions o;
@@ -250,6 +251,13 @@ Model loadedTree(int nbody, unsigned seed, double branching, std::vector<int>* s
   tether.stiffness = 30.0;
   tether.damping = 0.5;
   b.addPointToPoint(tether);
+  model::PointToPointElement strut;  // between bodies far apart: on two ranks once cut
+  strut.bodyA = 2;
+  strut.bodyB = nbody - 3;
+  strut.freeLength = 0.5;
+  strut.stiffness = 20.0;
+  strut.damping = 0.3;
+  b.addPointToPoint(strut);
   const Model m = b.build();
   if (!specified) return m;
   return test::withSpecifiedMotion(m, 3, *specified);
@@ -340,6 +348,60 @@ TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
   }
   Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &baseFrames, &baseFrames);
   if (P > 1) EXPECT_GT(baseFrames, 0);
+}
+
+// Loop joints with the state distributed: their bodies' states travel
+// between the ranks, and qdd, F_c and the violations (off the constraints,
+// with Baumgarte's terms) equal one process's.
+TEST(TrilinosCutSolver, DistributedStateClosesLoopsAcrossRanks)
+{
+  const int P = Tpetra::getDefaultComm()->getSize();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  test::RandomTreeOptions o;
+  o.nbody = 30;
+  o.seed = 17;
+  o.newRoot = 0.0;
+  o.loads = false;
+  std::vector<double> q, v;
+  const Model m = test::randomClosedLoops(o, {model::JointType::Spherical, model::JointType::Revolute}, 5, q);
+  test::randomState(m, 6, q, v);  // off the constraints: their violations enter Psi
+  const dynamics::BaumgarteGains gains{5.0, 4.0};
+  for (const CutSet& cuts : {CutSet::balanced(m, std::max(P, 3)), CutSet::all(m)}) {
+    dynamics::DenseCutSolver dense;
+    dense.setWarningSink({});
+    dynamics::HybridDynamics serial(m, cuts, dense);
+    serial.setBaumgarte(gains);
+    std::vector<double> ref(m.nv());
+    serial.accelerations(0.1, q.data(), v.data(), ref.data());
+    DirectDistributed run(m, cuts, distribute(cuts));
+    dynamics::HybridDynamics& hyb = run.hyb;
+    hyb.setBaumgarte(gains);
+    EXPECT_EQ(hyb.distributedState(), P > 1);
+    const dynamics::StatePartition share = hyb.distributedState() ? dynamics::StatePartition(m, hyb.ownedBodies())
+                                                                  : dynamics::StatePartition(m);
+    std::vector<double> x(share.size()), qs(m.nq(), nan), vs(m.nv(), nan), qdd(m.nv(), nan);
+    share.gather(q.data(), v.data(), x.data());
+    share.scatter(x.data(), qs.data(), vs.data());
+    std::vector<char> ownedSpeed(m.nv(), 0);
+    for (int k : share.bodies())
+      for (int i = 0; i < m.vNum(k); ++i) ownedSpeed[m.vAdr(k) + i] = 1;
+    hyb.accelerations(0.1, qs.data(), vs.data(), qdd.data());
+    const std::string what = std::to_string(cuts.cuts().size()) + " cuts";
+    EXPECT_LT(test::relativeDifference(sumOfShares(qdd, ownedSpeed), ref), 1e-9) << what;
+    for (int l = 0; l < static_cast<int>(m.loopJoints().size()); ++l) {
+      const model::CutJoint& cut = cuts.cuts()[cuts.loopCutAt(l)];
+      std::vector<double> mine(cut.rows, 0.0), all(cut.rows);
+      if (std::find(hyb.ownedRowCuts().begin(), hyb.ownedRowCuts().end(), cuts.loopCutAt(l)) != hyb.ownedRowCuts().end())
+        for (int r = 0; r < cut.rows; ++r) mine[r] = hyb.cutLoads()[cut.rowAdr + r];
+      Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, cut.rows, mine.data(), all.data());
+      for (int r = 0; r < cut.rows; ++r)
+        EXPECT_NEAR(all[r], serial.cutLoads()[cut.rowAdr + r], 1e-8 * (1.0 + std::abs(all[r]))) << what << ", loop " << l;
+    }
+    double pv = hyb.positionViolation(), worst = pv;
+    Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_MAX, 1, &pv, &worst);
+    EXPECT_GT(serial.positionViolation(), 1e-6);
+    EXPECT_NEAR(worst, serial.positionViolation(), 1e-12) << what;
+  }
 }
 
 // The distributed integration takes the steps the serial one takes: the same

@@ -29,17 +29,31 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
   }
   isOwned_.assign(ns, false);
   for (int s : owned_) isOwned_.at(s) = true;
-  // a distributed state, where asked for and possible: every process forms
-  // the world kinematics of its own subchains alone, so a loop joint or a
-  // point-to-point element may not join two processes' subchains (decided
-  // from the ownership of every subchain, so all processes agree)
+  // a distributed state, where asked for: every process forms the world
+  // kinematics of its own subchains alone; the bodies of loop joints and
+  // point-to-point elements that join two processes' subchains travel as
+  // states between them
   if (link_ && link_.distributedState) {
-    const std::vector<int>& owner = link_.ownerOfSubchain;
-    if (static_cast<int>(owner.size()) != ns) throw std::invalid_argument("HybridDynamics: the link's ownerOfSubchain needs one rank per subchain");
-    distributed_ = std::none_of(cuts_.cuts().begin(), cuts_.cuts().end(), [](const model::CutJoint& c) { return c.isLoop(); });
-    for (const model::PointToPointElement& e : m.pointToPoint())
-      if (e.bodyA >= 0 && e.bodyB >= 0)
-        distributed_ = distributed_ && owner[cuts_.subchainOf(e.bodyA)] == owner[cuts_.subchainOf(e.bodyB)];
+    if (static_cast<int>(link_.ownerOfSubchain.size()) != ns)
+      throw std::invalid_argument("HybridDynamics: the link's ownerOfSubchain needs one rank per subchain");
+    distributed_ = true;
+    std::vector<std::pair<int, int>> sent;  // (body, rank)
+    auto interact = [&](int a, int b) {
+      if (a < 0 || b < 0) return;
+      for (int pass = 0; pass < 2; ++pass, std::swap(a, b)) {
+        const int sa = cuts_.subchainOf(a), sb = cuts_.subchainOf(b);
+        if (!isOwned_[sa] || isOwned_[sb]) continue;
+        const std::pair<int, int> to{a, link_.ownerOfSubchain[sb]};
+        if (std::find(sent.begin(), sent.end(), to) == sent.end()) {
+          sent.push_back(to);
+          bodySends_.push_back({a, sb});
+        }
+        if (std::find(bodyReceives_.begin(), bodyReceives_.end(), b) == bodyReceives_.end()) bodyReceives_.push_back(b);
+      }
+    };
+    for (const model::CutJoint& c : cuts_.cuts())
+      if (c.isLoop()) interact(c.child, c.parentBody);
+    for (const model::PointToPointElement& e : m.pointToPoint()) interact(e.bodyA, e.bodyB);
   }
   // the owned subchains whose base's parent state comes from another
   // process (with a link, every one of them receives it, so that sender and
@@ -101,12 +115,12 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       else
         markProximal(s, kNeedAll);
     }
+    // (distributed: the partners' states come by message)
     for (const model::CutJoint& c : cuts_.cuts())
-      if (c.isLoop() && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
+      if (c.isLoop() && !distributed_ && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
         markProximal(c.distal, kNeedPoses);
         if (c.proximal >= 0) markProximal(c.proximal, kNeedPoses);
       }
-    // (distributed: each element's bodies are another process's, or owned)
     for (const model::PointToPointElement& e : m.pointToPoint())
       for (int b : {e.bodyA, e.bodyB})
         if (b >= 0 && !distributed_) markProximal(cuts_.subchainOf(b), kNeedPoses);
@@ -132,7 +146,8 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
     const bool touches = isOwned_[cut.distal] || (cut.proximal >= 0 && isOwned_[cut.proximal]);
     if (touches) touchingCuts_.push_back(static_cast<int>(c));
     if (isOwned_[cut.distal]) ownedRowCuts_.push_back(static_cast<int>(c));
-    if (!distributed_ || cut.proximal < 0 || !isOwned_[cut.proximal] || isOwned_[cut.distal] || relativePoses_[cut.proximal])
+    if (!distributed_ || cut.isLoop() || cut.proximal < 0 || !isOwned_[cut.proximal] || isOwned_[cut.distal] ||
+        relativePoses_[cut.proximal])
       continue;
     // the parent's path from the proximal subchain's base's parent (the ground for a world subchain)
     remoteDistal_[cut.proximal].push_back({static_cast<int>(c), BodyPathState(m, cut.parentBody, m.parent(cuts_.subchains()[cut.proximal].bodies[0])), {}});
@@ -263,7 +278,7 @@ const BodyKinematics& HybridDynamics::kinematics() const
 double HybridDynamics::positionViolation() const
 {
   double worst = 0.0;
-  for (std::size_t c = 0; c < cutKin_.size(); ++c)
+  for (int c : touchingCuts_)
     if (cuts_.cuts()[c].isLoop()) worst = std::max(worst, cutKin_[c].positionError.norm());
   return worst;
 }
@@ -271,7 +286,7 @@ double HybridDynamics::positionViolation() const
 double HybridDynamics::velocityViolation() const
 {
   double worst = 0.0;
-  for (std::size_t c = 0; c < cutKin_.size(); ++c)
+  for (int c : touchingCuts_)
     if (cuts_.cuts()[c].isLoop()) worst = std::max(worst, cutKin_[c].velocityError.norm());
   return worst;
 }
@@ -548,7 +563,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   if (distributed_)
     for (int c : touchingCuts_) {
       const model::CutJoint& cut = cuts_.cuts()[c];
-      if (isOwned_[cut.distal]) continue;
+      if (cut.isLoop() || isOwned_[cut.distal]) continue;
       std::fill_n(loads_.tau.begin() + model_.vAdr(cut.joint), model_.vNum(cut.joint), 0.0);
       addJointLoad(model_, cut.joint, t, ghostQ_.data(), ghostV_.data(), loads_.tau.data());
     }

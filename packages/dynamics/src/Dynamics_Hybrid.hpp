@@ -27,6 +27,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "Dynamics_CutSystem.hpp"
@@ -60,7 +61,9 @@ struct HybridPhaseTimes {
 /// distal one. With the state distributed (each process integrating only
 /// its own subchains' coordinates), the cut joint's coordinates and speeds
 /// go the other way (kCutStateSize doubles: q, then v), and the parent's
-/// share of its accelerations (kShareSize) back to the distal process.
+/// share of its accelerations (kShareSize) back to the distal process; the
+/// bodies of a loop joint or a point-to-point element on two processes
+/// swap their states.
 struct HybridBaseLink {
   static constexpr int kStateSize = BodyKinematics::kStateSize, kCutStateSize = 13, kShareSize = 6;
   std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
@@ -69,6 +72,9 @@ struct HybridBaseLink {
   std::function<void(int cut, double* state)> receiveCutState;      ///< from that of its distal one (blocking)
   std::function<void(int cut, const double* share)> sendShare;      ///< to the process of the cut's distal subchain
   std::function<void(int cut, double* share)> receiveShare;         ///< from that of its proximal one (blocking)
+  /// a loop joint's or point-to-point element's body's world state (kStateSize)
+  std::function<void(int toSubchain, int body, const double* state)> sendBodyState;  ///< to the process of `toSubchain`
+  std::function<void(int body, double* state)> receiveBodyState;  ///< from the process of its subchain (blocking)
   /// the process of every subchain
   std::vector<int> ownerOfSubchain;
   /// ask for a distributed state: q, v and qdd then hold only this process's
@@ -123,14 +129,15 @@ public:
   ///   (they need world kinematics early); with loop joints in the system,
   ///   the proximal subchains' poses are formed as without a link.
   ///
-  /// With `link.distributedState` asked for, and no loop joints or
-  /// point-to-point elements between subchains of different processes, the
-  /// state is distributed: accelerations() reads of q and v only the
+  /// With `link.distributedState` asked for, the state is distributed:
+  /// accelerations() reads of q and v only the
   /// coordinates and speeds of ownedBodies() and writes only their entries of
   /// qdd and the driving forces; F_c holds the rows this process's subchains
   /// touch, and kinematics() only their bodies. Only cut-joint quantities
   /// cross processes then: the parent's state, the cut joint's q and v, the
-  /// Gamma F_c = Psi solve and the parent's share of the cut joint's qdd.
+  /// Gamma F_c = Psi solve and the parent's share of the cut joint's qdd;
+  /// and, for a loop joint or point-to-point element between two
+  /// processes' subchains, its bodies' states.
   /// A process that sweeps a subchain with distal cuts on other processes
   /// forms their parents' states first, from its base's (Dynamics_PathState.hpp),
   /// and sends them before its own sweep; one whose proximal neighbour is
@@ -178,7 +185,8 @@ public:
   /// Stabilization of the loop-closing joints' drift (default: none).
   void setBaumgarte(const BaumgarteGains& gains) { baumgarte_ = gains; }
   /// Largest loop-constraint violations of the last call: |chi e| [rad, m]
-  /// and |chi V_rel| [rad/s, m/s] over the loop joints (0 without loops).
+  /// and |chi V_rel| [rad/s, m/s] over the loop joints this process's
+  /// subchains touch (0 without loops).
   double positionViolation() const;
   double velocityViolation() const;
 
@@ -267,7 +275,11 @@ private:
   /// layout, only those entries), and the cuts this process touches
   std::vector<double> ghostQ_, ghostV_;
   std::vector<int> touchingCuts_, ownedRowCuts_;
-  std::vector<int> formedCuts_;  ///< the cuts whose geometry this process forms: all, or those it touches (distributed)
+  std::vector<int> formedCuts_;
+  /// distributed: owned bodies whose states other processes need (with a
+  /// subchain of the process each goes to), and the bodies whose states come
+  std::vector<std::pair<int, int>> bodySends_;
+  std::vector<int> bodyReceives_;  ///< the cuts whose geometry this process forms: all, or those it touches (distributed)
   std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms
   mutable bool kinComplete_ = true;
   std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)

@@ -67,6 +67,19 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
       formDistalBase(r.cut, q, v);
       kin_.setState(parent, swept);
     }
+  // the bodies of loop joints and point-to-point elements between processes:
+  // each side's swept state to the other, so both form the loop joint's
+  // geometry from the same bits
+  for (const auto& [body, to] : bodySends_) {
+    double state[kBaseStateSize];
+    kin_.getState(body, state);
+    link_.sendBodyState(to, body, state);
+  }
+  for (int body : bodyReceives_) {
+    double state[kBaseStateSize];
+    link_.receiveBodyState(body, state);
+    kin_.setState(body, state);
+  }
   kinComplete_ = true;  // kinematics() is of the own bodies alone
   phaseEnds(phaseTimes_.kinematicsNs);
 }
