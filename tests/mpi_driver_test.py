@@ -122,6 +122,32 @@ for d in ("four-bar.xml", "slider-crank.xml", "tree-with-loops.xml"):
         dq = np.abs(loops[1] - loops[2]).max() if loops[1].shape == loops[2].shape else np.inf
         check(f"run {d}: 2 ranks agree with 1 rank", dq < 1e-9, dq)
 
+# projecting onto the loop constraints moves the whole state at once: it
+# stays whole on every rank, and the run agrees with one rank's
+with open(os.path.join(DECKS, "four-bar.xml")) as f:
+    text = f.read().replace('<Parameter name="Final Time" type="double" value="10.0"/>',
+                            '<Parameter name="Final Time" type="double" value="1.0"/>')
+text = text.replace('<ParameterList name="Catena">', '<ParameterList name="Catena">\n'
+                    '  <ParameterList name="Constraint Stabilization">\n'
+                    '    <Parameter name="Projection" type="string" value="Positions and Velocities"/>\n'
+                    '  </ParameterList>', 1)
+projected = os.path.join(TMP, "four-bar-projected.xml")
+with open(projected, "w") as f:
+    f.write(text)
+qs = {}
+for np_ in (1, 2):
+    out = os.path.join(TMP, f"projected-np{np_}.h5")
+    r = mpirun(np_, "run", projected, "--output", out)
+    check(f"run four-bar with projection on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+    if np_ > 1:
+        check("four-bar with projection on 2 ranks: state on every rank", "state on every rank" in r.stderr, r.stderr[:300])
+    if r.returncode == 0:
+        with h5py.File(out, "r") as f:
+            qs[np_] = f["q"][:]
+if 1 in qs and 2 in qs:
+    dq = np.abs(qs[1] - qs[2]).max() if qs[1].shape == qs[2].shape else np.inf
+    check("four-bar with projection: 2 ranks agree with 1 rank", dq < 1e-9, dq)
+
 # bad solver settings fail on every rank count with one line
 with open(os.path.join(DECKS, "spatial-chain-32-hybrid.xml")) as f:
     text = f.read().replace('value="Direct"', 'value="Conjugate Gradient Pro"')
