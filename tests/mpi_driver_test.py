@@ -49,6 +49,18 @@ for d in hybrid_decks:
         check(f"accel {d} on {np_} ranks == uncut recursion", got.shape == want.shape and
               np.abs(got - want).max() / scale < 1e-9, r.stderr[-300:])
 
+def run_on(np_, deck, name, keys):
+    """`catena run` on np_ ranks: (the process, the results' keys, or None)."""
+    out = os.path.join(TMP, f"{name}-np{np_}.h5")
+    r = mpirun(np_, "run", deck, "--output", out)
+    check(f"run {name} on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+    if r.returncode != 0:
+        return r, None
+    with h5py.File(out, "r") as f:
+        check(f"run {name} on {np_} ranks: complete", f.attrs["status"] in ("complete", b"complete"))
+        return r, {k: f[k][:] for k in keys}
+
+
 def shortened(deck, final_time):
     """A copy of the deck that ends at final_time."""
     with open(os.path.join(DECKS, deck)) as f:
@@ -69,15 +81,11 @@ for d, final_time, counts in (("spatial-chain-32-hybrid.xml", 2.0, (2, 3, 4)),
     deck = shortened(d, final_time)
     runs = {}
     for np_ in (1,) + counts:
-        out = os.path.join(TMP, f"{d}-np{np_}.h5")
-        r = mpirun(np_, "run", deck, "--output", out)
-        check(f"run {d} on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+        r, got = run_on(np_, deck, d, ("time", "q", "v", "qdd", "cuts/loads", "energy/total"))
         if np_ > 1:
             check(f"run {d} on {np_} ranks: state distributed", "state distributed" in r.stderr, r.stderr[:300])
-        if r.returncode == 0:
-            with h5py.File(out, "r") as f:
-                runs[np_] = {k: f[k][:] for k in ("time", "q", "v", "qdd", "cuts/loads", "energy/total")}
-                check(f"run {d} on {np_} ranks: complete", f.attrs["status"] in ("complete", b"complete"))
+        if got:
+            runs[np_] = got
     for np_ in counts:
         if 1 in runs and np_ in runs:
             a, b = runs[1], runs[np_]
@@ -108,16 +116,13 @@ for d in ("four-bar.xml", "slider-crank.xml", "tree-with-loops.xml"):
         f.write(text)
     loops = {}
     for np_ in (1, 2):
-        out = os.path.join(TMP, f"{d}-np{np_}.h5")
-        r = mpirun(np_, "run", short, "--output", out)
-        check(f"run {d} on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+        r, got = run_on(np_, short, d, ("q", "constraints/position_violation"))
         if np_ > 1:  # the loop joints' bodies' states travel between the ranks
             check(f"run {d} on {np_} ranks: state distributed", "state distributed" in r.stderr, r.stderr[:300])
-        if r.returncode == 0:
-            with h5py.File(out, "r") as f:
-                loops[np_] = f["q"][:]
-                viol = f["constraints/position_violation"][:].max()
-                check(f"run {d} on {np_} ranks: loop violation {viol:.2g} < 1e-8", viol < 1e-8)
+        if got:
+            loops[np_] = got["q"]
+            viol = got["constraints/position_violation"].max()
+            check(f"run {d} on {np_} ranks: loop violation {viol:.2g} < 1e-8", viol < 1e-8)
     if 1 in loops and 2 in loops:
         dq = np.abs(loops[1] - loops[2]).max() if loops[1].shape == loops[2].shape else np.inf
         check(f"run {d}: 2 ranks agree with 1 rank", dq < 1e-9, dq)
@@ -136,14 +141,11 @@ with open(projected, "w") as f:
     f.write(text)
 qs = {}
 for np_ in (1, 2):
-    out = os.path.join(TMP, f"projected-np{np_}.h5")
-    r = mpirun(np_, "run", projected, "--output", out)
-    check(f"run four-bar with projection on {np_} ranks", r.returncode == 0, r.stderr[-400:])
+    r, got = run_on(np_, projected, "four-bar with projection", ("q",))
     if np_ > 1:
         check("four-bar with projection on 2 ranks: state on every rank", "state on every rank" in r.stderr, r.stderr[:300])
-    if r.returncode == 0:
-        with h5py.File(out, "r") as f:
-            qs[np_] = f["q"][:]
+    if got:
+        qs[np_] = got["q"]
 if 1 in qs and 2 in qs:
     dq = np.abs(qs[1] - qs[2]).max() if qs[1].shape == qs[2].shape else np.inf
     check("four-bar with projection: 2 ranks agree with 1 rank", dq < 1e-9, dq)

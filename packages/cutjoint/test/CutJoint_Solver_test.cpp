@@ -288,6 +288,26 @@ struct DirectDistributed {
   dynamics::HybridDynamics hyb;
 };
 
+// This rank's share of (q, v) in the model's layout, NaN elsewhere, and
+// which speeds are its own.
+struct ShareOfState {
+  ShareOfState(const Model& m, const dynamics::HybridDynamics& hyb, const std::vector<double>& qAll,
+               const std::vector<double>& vAll)
+      : q(m.nq(), std::numeric_limits<double>::quiet_NaN()), v(m.nv(), std::numeric_limits<double>::quiet_NaN()),
+        ownedSpeed(m.nv(), 0)
+  {
+    const dynamics::StatePartition share = hyb.distributedState() ? dynamics::StatePartition(m, hyb.ownedBodies())
+                                                                  : dynamics::StatePartition(m);
+    std::vector<double> x(share.size());
+    share.gather(qAll.data(), vAll.data(), x.data());
+    share.scatter(x.data(), q.data(), v.data());
+    for (int k : share.bodies())
+      for (int i = 0; i < m.vNum(k); ++i) ownedSpeed[m.vAdr(k) + i] = 1;
+  }
+  std::vector<double> q, v;
+  std::vector<char> ownedSpeed;
+};
+
 // Every rank's owned entries summed into one vector (each is owned once).
 std::vector<double> sumOfShares(const std::vector<double>& x, const std::vector<char>& owned)
 {
@@ -327,14 +347,10 @@ TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
         EXPECT_EQ(hyb.distributedState(), P > 1) << what;
         if (!hyb.distributedState()) continue;
         baseFrames += hyb.relativePoseSubchains();
-        // this rank's share, NaN elsewhere
-        const dynamics::StatePartition share(m, hyb.ownedBodies());
-        std::vector<double> x(share.size()), qs(m.nq(), nan), vs(m.nv(), nan), qdd(m.nv(), nan);
-        share.gather(q.data(), v.data(), x.data());
-        share.scatter(x.data(), qs.data(), vs.data());
-        std::vector<char> ownedSpeed(m.nv(), 0);
-        for (int k : share.bodies())
-          for (int i = 0; i < m.vNum(k); ++i) ownedSpeed[m.vAdr(k) + i] = 1;
+        const ShareOfState mine(m, hyb, q, v);
+        const std::vector<double>&qs = mine.q, &vs = mine.v;
+        const std::vector<char>& ownedSpeed = mine.ownedSpeed;
+        std::vector<double> qdd(m.nv(), nan);
         for (int call = 0; call < 2; ++call) {  // the second call reuses every buffer and message
           hyb.accelerations(0.4, qs.data(), vs.data(), qdd.data());
           for (int i = 0; i < m.nv(); ++i)
@@ -377,15 +393,10 @@ TEST(TrilinosCutSolver, DistributedStateClosesLoopsAcrossRanks)
     dynamics::HybridDynamics& hyb = run.hyb;
     hyb.setBaumgarte(gains);
     EXPECT_EQ(hyb.distributedState(), P > 1);
-    const dynamics::StatePartition share = hyb.distributedState() ? dynamics::StatePartition(m, hyb.ownedBodies())
-                                                                  : dynamics::StatePartition(m);
-    std::vector<double> x(share.size()), qs(m.nq(), nan), vs(m.nv(), nan), qdd(m.nv(), nan);
-    share.gather(q.data(), v.data(), x.data());
-    share.scatter(x.data(), qs.data(), vs.data());
-    std::vector<char> ownedSpeed(m.nv(), 0);
-    for (int k : share.bodies())
-      for (int i = 0; i < m.vNum(k); ++i) ownedSpeed[m.vAdr(k) + i] = 1;
-    hyb.accelerations(0.1, qs.data(), vs.data(), qdd.data());
+    const ShareOfState mine(m, hyb, q, v);
+    const std::vector<char>& ownedSpeed = mine.ownedSpeed;
+    std::vector<double> qdd(m.nv(), nan);
+    hyb.accelerations(0.1, mine.q.data(), mine.v.data(), qdd.data());
     const std::string what = std::to_string(cuts.cuts().size()) + " cuts";
     EXPECT_LT(test::relativeDifference(sumOfShares(qdd, ownedSpeed), ref), 1e-9) << what;
     for (int l = 0; l < static_cast<int>(m.loopJoints().size()); ++l) {
