@@ -150,7 +150,8 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
         relativePoses_[cut.proximal])
       continue;
     // the parent's path from the proximal subchain's base's parent (the ground for a world subchain)
-    remoteDistal_[cut.proximal].push_back({static_cast<int>(c), BodyPathState(m, cut.parentBody, m.parent(cuts_.subchains()[cut.proximal].bodies[0])), {}});
+    const int from = m.parent(cuts_.subchains()[cut.proximal].bodies[0]);
+    remoteDistal_[cut.proximal].push_back({static_cast<int>(c), BodyPathState(m, cut.parentBody, from), {}});
   }
   if (distributed_) {
     ghostQ_.assign(m.nq(), 0.0);
