@@ -93,16 +93,15 @@ struct SolverWindow {
   long long solves = 0, iterations = 0;
 };
 
-/// F_c and the loop violations of every rank, and the solver's statistics.
-struct SolverColumns {
-  std::vector<double> lambda;
-  double positionViolation = 0.0, velocityViolation = 0.0;
+/// The largest loop violations over every rank's loop joints.
+struct LoopViolations {
+  double position = 0.0, velocity = 0.0;
 };
 
-void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& ev, const SolverColumns& c,
-                        SolverWindow& window)
+void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& ev, const std::vector<double>& lambda,
+                        const LoopViolations& violations, SolverWindow& window)
 {
-  if (s.loads >= 0) w.set(s.loads, c.lambda.data());
+  if (s.loads >= 0) w.set(s.loads, lambda.data());
   if (ev.trilinos) {
     const cutjoint::SolveStats& st = ev.trilinos->stats();
     const long long solves = st.solves - window.solves, its = st.totalIterations - window.iterations;
@@ -115,8 +114,8 @@ void writeSolverColumns(results::ResultsWriter& w, const Series& s, Evaluator& e
   }
   if (s.singular >= 0) w.set(s.singular, double(ev.cutSolver->singularSolves()));
   if (s.positionViolation >= 0) {
-    w.set(s.positionViolation, c.positionViolation);
-    w.set(s.velocityViolation, c.velocityViolation);
+    w.set(s.positionViolation, violations.position);
+    w.set(s.velocityViolation, violations.velocity);
   }
 }
 
@@ -151,8 +150,8 @@ public:
     if (ev_.hybrid) {
       x_.lambda = ev_.hybrid->cutLoads();
       // each rank's over the loop joints its subchains touch
-      solver_.positionViolation = session_.max(ev_.hybrid->positionViolation());
-      solver_.velocityViolation = session_.max(ev_.hybrid->velocityViolation());
+      violations_.position = session_.max(ev_.hybrid->positionViolation());
+      violations_.velocity = session_.max(ev_.hybrid->velocityViolation());
     }
     const dynamics::BodyKinematics* kin = &dyn.kinematics();
     if (ev_.distributed) {
@@ -174,8 +173,7 @@ private:
   {
     results::ResultsWriter& w = *w_;
     w.beginRow();
-    solver_.lambda = x_.lambda;
-    writeSolverColumns(w, s_, ev_, solver_, window_);
+    writeSolverColumns(w, s_, ev_, x_.lambda, violations_, window_);
     w.set(s_.time, t);
     w.set(s_.q, x_.q.data());
     w.set(s_.v, x_.v.data());
@@ -203,7 +201,7 @@ private:
   SharedInstant x_;
   std::vector<int> owned_;
   std::unique_ptr<dynamics::RecursiveDynamics> whole_;  ///< rank 0's kinematics of every body (distributed)
-  SolverColumns solver_;
+  LoopViolations violations_;
   SolverWindow window_;
 };
 

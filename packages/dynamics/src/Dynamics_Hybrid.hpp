@@ -173,8 +173,9 @@ public:
   /// The bodies of this process's subchains, ascending: the share of the
   /// state it integrates when the state is distributed.
   std::vector<int> ownedBodies() const;
-  /// The load measure numbers of the cut joints whose rows this process
-  /// owns (its subchains are their distal ones), with those cuts' ids.
+  /// The cut joints whose rows of F_c this process owns (its subchains are
+  /// their distal ones): where each row's value is current with a
+  /// distributed state.
   const std::vector<int>& ownedRowCuts() const { return ownedRowCuts_; }
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
   /// Starts (or stops) summing phaseTimes() from zero; off by default, as
