@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <memory>
 
+#include "CutJoint_Gather.hpp"
 #include "Decks_Deck.hpp"
 #include "Driver_Commands.hpp"
 #include "Driver_Evaluators.hpp"
-#include "Driver_Gather.hpp"
 
 namespace catena::driver {
 
@@ -25,8 +25,8 @@ int accelCommand(const CommandLine& cl, const ParallelSession& session)
   dyn->accelerations(0.0, deck.q0.data(), deck.v0.data(), qdd.data());
   if (e.distributed) {
     // each rank has its share of qdd: rank 0 gathers them
-    SharedInstant x{deck.q0, deck.v0, qdd, dyn->drivingForces(), e.hybrid->cutLoads()};
-    gatherShares(session, deck.model, *e.cuts, e.hybrid->ownedBodies(), e.hybrid->ownedRowCuts(), x);
+    cutjoint::SharedInstant x{deck.q0, deck.v0, qdd, dyn->drivingForces(), e.hybrid->cutLoads()};
+    cutjoint::gatherShares(session, deck.model, *e.cuts, e.hybrid->ownedBodies(), e.hybrid->ownedRowCuts(), x);
     qdd = x.qdd;
   }
   if (session.rank() == 0)

@@ -17,11 +17,11 @@
 #include <functional>
 #include <memory>
 
+#include "CutJoint_Gather.hpp"
 #include "CutJoint_Parallel.hpp"
 #include "Decks_Deck.hpp"
 #include "Driver_Commands.hpp"
 #include "Driver_Evaluators.hpp"
-#include "Driver_Gather.hpp"
 #include "Dynamics_Integrator.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_LoopProjection.hpp"
@@ -155,7 +155,7 @@ public:
     }
     const dynamics::BodyKinematics* kin = &dyn.kinematics();
     if (ev_.distributed) {
-      gatherShares(session_, m_, *ev_.cuts, owned_, ev_.hybrid->ownedRowCuts(), x_);
+      cutjoint::gatherShares(session_, m_, *ev_.cuts, owned_, ev_.hybrid->ownedRowCuts(), x_);
       if (whole_) kin = &whole_->kinematicsAt(x_.q.data(), x_.v.data());
     }
     double energy = 0.0;
@@ -198,7 +198,7 @@ private:
   Evaluator& ev_;
   const dynamics::StatePartition& share_;
   const ParallelSession& session_;
-  SharedInstant x_;
+  cutjoint::SharedInstant x_;
   std::vector<int> owned_;
   std::unique_ptr<dynamics::RecursiveDynamics> whole_;  ///< rank 0's kinematics of every body (distributed)
   LoopViolations violations_;

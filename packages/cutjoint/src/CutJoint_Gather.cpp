@@ -1,12 +1,12 @@
-#include "Driver_Gather.hpp"
+#include "CutJoint_Gather.hpp"
 
 #include <algorithm>
 
 #include "Dynamics_StatePartition.hpp"
 
-namespace catena::driver {
+namespace catena::cutjoint {
 
-void gatherShares(const cutjoint::ParallelSession& session, const model::Model& m, const model::CutSet& cuts,
+void gatherShares(const ParallelSession& session, const model::Model& m, const model::CutSet& cuts,
                   const std::vector<int>& ownedBodies, const std::vector<int>& ownedRowCuts, SharedInstant& x)
 {
   if (session.size() == 1) return;
@@ -51,4 +51,4 @@ void gatherShares(const cutjoint::ParallelSession& session, const model::Model& 
   }
 }
 
-}  // namespace catena::driver
+}  // namespace catena::cutjoint
