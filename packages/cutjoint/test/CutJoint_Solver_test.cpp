@@ -93,7 +93,9 @@ TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
         // cut everywhere on several ranks, some bases' parents' states come from their paths
         int paths = hyb.pathStates();
         Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &paths, &paths);
-        if (Tpetra::getDefaultComm()->getSize() > 1 && static_cast<int>(cuts.cuts().size()) == nbody) EXPECT_GT(paths, 0);
+        if (Tpetra::getDefaultComm()->getSize() > 1 && static_cast<int>(cuts.cuts().size()) == nbody) {
+          EXPECT_GT(paths, 0);
+        }
         // Gamma's condition number scales the error in F_c, and qdd's with it
         EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8)
             << solver.description() << ", " << cuts.cuts().size() << " cuts, " << nbody << " bodies";
@@ -209,7 +211,9 @@ TEST(TrilinosCutSolver, RelativePosesMatchTheUncutRecursion)
     Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &relative, &relative);
     // every subchain but the root is the distal neighbour of another rank's
     // when the ranks own one run each, unless a body load keeps it in world
-    if (P > 1 && variant != 3) EXPECT_GT(relative, 0) << "variant " << variant;
+    if (P > 1 && variant != 3) {
+      EXPECT_GT(relative, 0) << "variant " << variant;
+    }
   }
 }
 
@@ -356,14 +360,17 @@ TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
           for (int i = 0; i < m.nv(); ++i)
             EXPECT_EQ(std::isnan(qdd[i]), !ownedSpeed[i]) << what << ": speed " << i << " written by the wrong rank";
           EXPECT_LT(test::relativeDifference(sumOfShares(qdd, ownedSpeed), ref), 1e-9) << what << ", call " << call;
-          if (!specified.empty())
+          if (!specified.empty()) {
             EXPECT_LT(test::relativeDifference(sumOfShares(hyb.drivingForces(), ownedSpeed), rec.drivingForces()), 1e-9)
                 << what;
+          }
         }
       }
   }
   Teuchos::reduceAll(*Tpetra::getDefaultComm(), Teuchos::REDUCE_SUM, 1, &baseFrames, &baseFrames);
-  if (P > 1) EXPECT_GT(baseFrames, 0);
+  if (P > 1) {
+    EXPECT_GT(baseFrames, 0);
+  }
 }
 
 // Loop joints with the state distributed: their bodies' states travel

@@ -226,7 +226,9 @@ TEST(RecursiveDynamics, SplitSweepsEqualTheWholeSweep)
         EXPECT_LT((parts.U[i] - whole.U[i]).norm(), 1e-12 * (1.0 + whole.U[i].norm()));
         EXPECT_NEAR(parts.u[i], whole.u[i], 1e-10 * (1.0 + std::abs(whole.u[i])));
       }
-      if (whole.floatingBase) EXPECT_LT((parts.Pcut - whole.Pcut).norm(), 1e-13);
+      if (whole.floatingBase) {
+        EXPECT_LT((parts.Pcut - whole.Pcut).norm(), 1e-13);
+      }
     }
   }
 }
