@@ -134,10 +134,7 @@ public:
     x_.qdd.assign(m.nv(), 0.0);
     x_.drive.assign(m.nv(), 0.0);
     if (ev.hybrid) x_.lambda.assign(ev.cuts->rowCount(), 0.0);
-    if (ev.distributed) {
-      owned_ = ev.hybrid->ownedBodies();
-      if (session.rank() == 0) whole_ = std::make_unique<dynamics::RecursiveDynamics>(m);
-    }
+    if (ev.distributed && session.rank() == 0) whole_ = std::make_unique<dynamics::RecursiveDynamics>(m);
   }
 
   bool write(double t, const std::vector<double>& x, const dynamics::IntegratorStats& st, double wall,
@@ -155,7 +152,7 @@ public:
     }
     const dynamics::BodyKinematics* kin = &dyn.kinematics();
     if (ev_.distributed) {
-      cutjoint::gatherShares(session_, m_, *ev_.cuts, owned_, ev_.hybrid->ownedRowCuts(), x_);
+      cutjoint::gatherShares(session_, m_, *ev_.cuts, share_.bodies(), ev_.hybrid->ownedRowCuts(), x_);
       if (whole_) kin = &whole_->kinematicsAt(x_.q.data(), x_.v.data());
     }
     double energy = 0.0;
@@ -199,7 +196,6 @@ private:
   const dynamics::StatePartition& share_;
   const ParallelSession& session_;
   cutjoint::SharedInstant x_;
-  std::vector<int> owned_;
   std::unique_ptr<dynamics::RecursiveDynamics> whole_;  ///< rank 0's kinematics of every body (distributed)
   LoopViolations violations_;
   SolverWindow window_;
