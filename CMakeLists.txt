@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
-project(Catena VERSION 0.1.0 LANGUAGES C CXX)
+project(Catena VERSION 0.2.0 LANGUAGES C CXX
+        DESCRIPTION "Hybrid direct/iterative multibody dynamics on Trilinos")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -7,17 +8,25 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
 endif()
-option(CATENA_NATIVE "tune the small 6x6 kernels for this CPU (-march=native)" ON)
+# Portable by default: every compile option a consumer must share (the
+# Eigen alignment that -march=native changes) travels in the exported
+# targets, so an outside project built with default flags is ABI-safe either way.
+option(CATENA_NATIVE "tune the small 6x6 kernels for this CPU (-march=native); consumers inherit the flag" OFF)
+option(BUILD_SHARED_LIBS "build Catena's libraries shared (OFF: static)" ON)
 option(CATENA_BUILD_TESTS "build the unit and regression tests" ON)
 option(CATENA_BUILD_BENCH "build the benchmarks in bench/" ON)
+option(CATENA_BUILD_EXAMPLES "build examples/ in the tree (CTest also builds them against an install)" ON)
 option(CATENA_PEERS "build bench/peers: the benchmark against MuJoCo, Simbody, DART, KDL, Bullet" OFF)
 
+include(GNUInstallDirs)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
-if(CATENA_NATIVE)
-  add_compile_options(-march=native)
-endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# the installed driver and libraries find each other relative to themselves
+file(RELATIVE_PATH CATENA_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/${CATENA_BIN_TO_LIB}")
 
-# Dependencies: Debian packages only (scripts/install-deps.sh).
+# Dependencies: Debian packages only (scripts/install-deps.sh). The same
+# list is found again for consumers by cmake/CatenaConfig.cmake.in.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C CXX)
@@ -37,8 +46,36 @@ endif()
 
 # Teuchos as one imported target, so packages name it like any other.
 add_library(catena_teuchos INTERFACE)
+set_target_properties(catena_teuchos PROPERTIES EXPORT_NAME teuchos)
 target_include_directories(catena_teuchos SYSTEM INTERFACE ${Teuchos_INCLUDE_DIRS} ${Teuchos_TPL_INCLUDE_DIRS})
 target_link_libraries(catena_teuchos INTERFACE ${Teuchos_LIBRARIES} ${Teuchos_TPL_LIBRARIES} MPI::MPI_CXX)
+
+# <catena/version.hpp> and <catena/catena.hpp>, generated; installed beside
+# the packages' headers in include/catena.
+set(CATENA_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
+configure_file(cmake/version.hpp.in ${CATENA_GENERATED_INCLUDE}/catena/version.hpp @ONLY)
+
+# catena_package_target(TARGET NAME): one of Catena's libraries, exported as
+# Catena::NAME, its headers installed in include/catena.
+set_property(GLOBAL PROPERTY CATENA_EXPORTED catena_teuchos)
+function(catena_package_target target export_name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+  target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_property(GLOBAL APPEND PROPERTY CATENA_EXPORTED ${target})
+  file(GLOB headers ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp)
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/catena)
+  # in the build tree, <catena/NAME.hpp> forwards to the source (for
+  # add_subdirectory users and the in-tree examples)
+  foreach(header ${headers})
+    get_filename_component(name ${header} NAME)
+    set(forward ${CATENA_GENERATED_INCLUDE}/catena/${name})
+    if(NOT EXISTS ${forward})
+      file(WRITE ${forward} "#include \"${header}\"\n")
+    endif()
+  endforeach()
+  target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${CATENA_GENERATED_INCLUDE}>)
+endfunction()
 
 if(CATENA_BUILD_TESTS)
   enable_testing()
@@ -47,13 +84,47 @@ if(CATENA_BUILD_TESTS)
   set(CATENA_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
 endif()
 
-# Layering: spatial <- model <- dynamics <- decks, results <- driver.
-foreach(dir packages/spatial packages/model packages/dynamics packages/cutjoint packages/decks packages/results
-            src examples tests bench)
-  if(dir STREQUAL "tests" AND NOT CATENA_BUILD_TESTS)
+# Layering: spatial <- model <- dynamics <- cutjoint, decks, results
+#           <- component (the facade, Thyra, Pike) <- driver.
+foreach(dir spatial model dynamics cutjoint decks results component)
+  add_subdirectory(packages/${dir})
+endforeach()
+
+# Catena::catena: every package
+add_library(catena_all INTERFACE)
+set_target_properties(catena_all PROPERTIES EXPORT_NAME catena)
+target_link_libraries(catena_all INTERFACE catena_component catena_decks catena_results catena_cutjoint
+                                           catena_dynamics catena_model catena_spatial)
+target_include_directories(catena_all INTERFACE $<BUILD_INTERFACE:${CATENA_GENERATED_INCLUDE}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+add_library(Catena::catena ALIAS catena_all)
+
+add_subdirectory(src)
+foreach(dir examples tests bench)
+  if((dir STREQUAL "tests" AND NOT CATENA_BUILD_TESTS) OR (dir STREQUAL "bench" AND NOT CATENA_BUILD_BENCH)
+     OR (dir STREQUAL "examples" AND NOT CATENA_BUILD_EXAMPLES))
     continue()
   endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()
+
+# The installed package: lib/cmake/Catena/CatenaConfig.cmake and
+# CatenaConfigVersion.cmake, relocatable.
+include(CMakePackageConfigHelpers)
+get_property(CATENA_EXPORTED GLOBAL PROPERTY CATENA_EXPORTED)
+install(TARGETS ${CATENA_EXPORTED} catena_all EXPORT CatenaTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${CATENA_GENERATED_INCLUDE}/catena/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/catena)
+set(CATENA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Catena)
+install(EXPORT CatenaTargets NAMESPACE Catena:: DESTINATION ${CATENA_CMAKE_DIR})
+configure_package_config_file(cmake/CatenaConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/CatenaConfig.cmake
+                              INSTALL_DESTINATION ${CATENA_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/CatenaConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/CatenaConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/CatenaConfigVersion.cmake
+        DESTINATION ${CATENA_CMAKE_DIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY input-decks/ DESTINATION ${CMAKE_INSTALL_DATADIR}/catena/input-decks)

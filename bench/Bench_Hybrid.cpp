@@ -49,7 +49,7 @@ void cuts(int n, const std::string& out, const cutjoint::ParallelSession& sessio
     const model::CutSet cs = model::CutSet::joints(d.model, joints);
     for (const char* type : {"Direct", "Pseudo Block CG"}) {
       const bench::SolverLists s = bench::solverLists(type, 1, 1e-10);
-      cutjoint::TrilinosCutSolver solver(cs, std::vector<int>(cs.cuts().size(), 0), s.linear, s.prec);
+      cutjoint::TrilinosCutSolver solver(cs, std::vector<int>(cs.cuts().size(), 0), s.linear, s.prec, session.comm());
       dynamics::HybridDynamics hyb(d.model, cs, solver);
       const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); });
       std::printf("%6d %5d %-10s %14.0f %10.2f\n", n, k, type[0] == 'D' ? "direct" : "cg", t.medianNs, t.medianNs / base.medianNs);
@@ -95,7 +95,7 @@ void ranks(int n, double handleCost, double poseCost, bool relative, bool distri
   const model::CutSet cs = model::CutSet::balanced(d.model, session.size(), handleCost, poseCost);
   const cutjoint::Distribution dist = cutjoint::distribute(cs, session.size(), session.rank());
   const bench::SolverLists s = bench::solverLists("Direct");
-  cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec);
+  cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec, session.comm());
   dynamics::HybridDynamics::BaseLink link = session.baseLink(cs, dist, distributed);
   link.alwaysRelativePoses = relative;
   dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger(), link);

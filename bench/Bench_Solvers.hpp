@@ -14,6 +14,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 #include <Teuchos_ParameterList.hpp>
+#include <Tpetra_Core.hpp>
 
 #include "CutJoint_Solver.hpp"
 #include "CutJoint_WarmStart.hpp"
@@ -107,11 +108,11 @@ private:
   std::vector<int> iterations_;
 };
 
-/// Catena's TrilinosCutSolver, recorded.
+/// Catena's TrilinosCutSolver, recorded (on the benchmark process's ranks).
 class TimedCutSolver : public RecordingSolver {
 public:
   TimedCutSolver(const model::CutSet& cuts, std::vector<int> owner, const SolverLists& lists)
-      : solver_(cuts, std::move(owner), lists.linear, lists.prec)
+      : solver_(cuts, std::move(owner), lists.linear, lists.prec, Tpetra::getDefaultComm())
   {
   }
   const cutjoint::SolveStats& stats() const { return solver_.stats(); }

@@ -5,15 +5,15 @@ target_link_libraries(catena-bench-recursion PRIVATE catena_decks catena_dynamic
 
 add_executable(catena-bench-hybrid Bench_Hybrid.cpp)
 target_include_directories(catena-bench-hybrid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(catena-bench-hybrid PRIVATE catena_decks catena_cutjoint catena_dynamics catena_teuchos)
+target_link_libraries(catena-bench-hybrid PRIVATE catena_component catena_decks catena_cutjoint catena_dynamics catena_teuchos)
 
 add_executable(catena-bench-paper Bench_Paper.cpp)
 target_include_directories(catena-bench-paper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(catena-bench-paper PRIVATE catena_decks catena_cutjoint catena_dynamics catena_teuchos)
+target_link_libraries(catena-bench-paper PRIVATE catena_component catena_decks catena_cutjoint catena_dynamics catena_teuchos)
 
 add_executable(catena-bench-fig5 Bench_Fig5.cpp)
 target_include_directories(catena-bench-fig5 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(catena-bench-fig5 PRIVATE catena_decks catena_cutjoint catena_dynamics catena_teuchos)
+target_link_libraries(catena-bench-fig5 PRIVATE catena_component catena_decks catena_cutjoint catena_dynamics catena_teuchos)
 
 add_executable(catena-bench-pingpong Bench_PingPong.cpp)
 target_link_libraries(catena-bench-pingpong PRIVATE MPI::MPI_CXX)

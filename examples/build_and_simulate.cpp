@@ -4,10 +4,10 @@
 //   ./build/examples/build_and_simulate
 #include <cstdio>
 
-#include "Dynamics_Integrator.hpp"
-#include "Dynamics_MassMatrix.hpp"
-#include "Dynamics_Recursive.hpp"
-#include "Model_Model.hpp"
+#include <catena/Dynamics_Integrator.hpp>
+#include <catena/Dynamics_MassMatrix.hpp>
+#include <catena/Dynamics_Recursive.hpp>
+#include <catena/Model_Model.hpp>
 
 using namespace catena;
 

@@ -11,12 +11,12 @@
 
 #include <Teuchos_ParameterList.hpp>
 
-#include "CutJoint_Gather.hpp"
-#include "CutJoint_Parallel.hpp"
-#include "CutJoint_Solver.hpp"
-#include "Dynamics_Integrator.hpp"
-#include "Dynamics_Recursive.hpp"
-#include "Dynamics_StatePartition.hpp"
+#include <catena/CutJoint_Gather.hpp>
+#include <catena/CutJoint_Parallel.hpp>
+#include <catena/CutJoint_Solver.hpp>
+#include <catena/Dynamics_Integrator.hpp>
+#include <catena/Dynamics_Recursive.hpp>
+#include <catena/Dynamics_StatePartition.hpp>
 
 using namespace catena;
 
@@ -52,7 +52,7 @@ int main(int argc, char** argv)
   solverList.set("Hold Order", 2);  // warm start from the last three solutions
   preconditionerList.set("Type", std::string("RELAXATION"));
   preconditionerList.set("relaxation: type", std::string("Jacobi"));
-  cutjoint::TrilinosCutSolver solver(cuts, dist.ownerOfCut, solverList, preconditionerList);
+  cutjoint::TrilinosCutSolver solver(cuts, dist.ownerOfCut, solverList, preconditionerList, session.comm());
   dynamics::HybridDynamics hybrid(m, cuts, solver, dist.owned, session.exchanger(),
                                   session.baseLink(cuts, dist, /*distributeState=*/true));
 

@@ -46,7 +46,12 @@ int infoCommand(const CommandLine& cl, const ParallelSession& session);   ///< c
 int compareCommand(const CommandLine& cl, const ParallelSession& session);  ///< catena compare DECK.xml
 int plotCommand(const CommandLine& cl);                                    ///< catena plot RESULTS.h5
 
-/// Reads the deck on rank 0 and parses the same text on every rank.
+/// Reads the deck on rank 0 and parses the same text on every rank
+/// (catena::readDeckFile: Belos and Ifpack2 parameters checked too).
 decks::Deck readDeckEverywhere(const std::string& file, const ParallelSession& session);
+
+/// A helper script installed beside the driver: DIR/../share/catena/NAME,
+/// DIR the folder of the running executable (the build tree has the same layout).
+std::string scriptPath(const std::string& name);
 
 }  // namespace catena::driver

@@ -34,11 +34,15 @@
 #include "Decks_Validation.hpp"
 #include "Driver_Commands.hpp"
 #include "Driver_Compare.hpp"
-#include "Driver_Evaluators.hpp"
+#include "Catena_Evaluator.hpp"
 #include "Dynamics_Integrator.hpp"
 #include "Dynamics_Recursive.hpp"
 
 namespace catena::driver {
+
+using component::Evaluator;
+using component::makeEvaluator;
+using component::makeHybridEvaluator;
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "Driver_Commands.hpp"
 #include "Driver_Compare.hpp"
 
 extern char** environ;
@@ -127,7 +128,7 @@ void writeCsv(std::ostream& f, const std::string& path, const std::vector<Config
 
 void plotCsv(const std::string& csv, const std::string& png)
 {
-  const std::string script = std::string(CATENA_SCRIPTS_DIR) + "/plot_compare.py";
+  const std::string script = scriptPath("plot_compare.py");
   std::vector<std::string> args = {CATENA_PYTHON, script, csv, "-o", png};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

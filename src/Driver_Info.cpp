@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <map>
 
+#include <iostream>
+
+#include <Teuchos_XMLParameterListHelpers.hpp>
+
+#include "Catena_Simulation.hpp"
 #include "CutJoint_Parallel.hpp"
 #include "Decks_Deck.hpp"
 #include "Driver_Commands.hpp"
@@ -11,6 +16,11 @@ namespace catena::driver {
 
 int infoCommand(const CommandLine& cl, const ParallelSession& session)
 {
+  if (cl.has("valid-parameters")) {
+    if (!cl.args.empty()) throw UsageError{"info --valid-parameters takes no deck"};
+    if (session.rank() == 0) Teuchos::writeParameterListToXmlOStream(*Simulation::validParameters(), std::cout);
+    return 0;
+  }
   if (cl.args.size() != 1) throw UsageError{"info needs one deck file"};
   const decks::Deck deck = readDeckEverywhere(cl.args[0], session);
   if (session.rank() != 0) return 0;

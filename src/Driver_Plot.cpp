@@ -15,7 +15,7 @@ namespace catena::driver {
 int plotCommand(const CommandLine& cl)
 {
   if (cl.args.size() != 1) throw UsageError{"plot needs one results file"};
-  const std::string script = std::string(CATENA_SCRIPTS_DIR) + "/plot_results.py";
+  const std::string script = scriptPath("plot_results.py");
   std::vector<std::string> args = {CATENA_PYTHON, script, cl.args[0]};
   if (cl.has("output")) args.insert(args.end(), {"-o", cl.value("output")});
   if (cl.has("coords")) args.insert(args.end(), {"--coords", cl.value("coords")});

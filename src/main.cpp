@@ -3,6 +3,8 @@
 #include <cstring>
 #include <exception>
 
+#include <catena/version.hpp>
+
 #include "CutJoint_Parallel.hpp"
 #include "Driver_Commands.hpp"
 
@@ -15,11 +17,14 @@ const char* kUsage =
     "  accel DECK.xml [--method M] [--repeat K]\n"
     "                          print qdd at the initial state (deck joint order)\n"
     "  info DECK.xml           summarize the model\n"
+    "  info --valid-parameters print every deck parameter with its default and doc (XML)\n"
     "  compare DECK.xml [--out FILE.csv] [--plot FILE.png] [--no-plot] [--quiet]\n"
     "                          run the deck's Compare solver configurations on one\n"
     "                          trajectory: iterations, times, errors (table, CSV, PNG)\n"
     "  plot RESULTS.h5 [-o OUT.png] [--coords a.q0,b.q0]\n"
     "                          plot energy and coordinates to PNG\n"
+    "  --version, -h, --help\n"
+    "Decks are Teuchos ParameterList XML, or YAML (DECK.yaml, DECK.yml).\n"
     "methods: auto (default: hybrid when the deck cuts joints or under mpirun),\n"
     "         recursive (sequential O(n)), mass-matrix (O(n^3)), hybrid (cut joints)\n";
 
@@ -32,7 +37,8 @@ catena::driver::CommandLine parse(int argc, char** argv)
     const std::string a = argv[i];
     if (a.rfind("--", 0) == 0 || a == "-o") {
       const std::string name = a == "-o" ? "output" : a.substr(2);
-      const bool flag = name == "overwrite" || name == "quiet" || name == "help" || name == "no-plot";
+      const bool flag = name == "overwrite" || name == "quiet" || name == "help" || name == "no-plot" ||
+                        name == "valid-parameters" || name == "version";
       if (flag) {
         cl.options.emplace_back(name, "");
       } else {
@@ -55,8 +61,12 @@ int main(int argc, char** argv)
   const bool printer = session.rank() == 0;
   try {
     const CommandLine cl = parse(argc, argv);
-    if (cl.command == "help" || cl.command == "--help" || cl.has("help")) {
-      std::fputs(kUsage, stdout);
+    if (cl.command == "--version" || cl.command == "version") {
+      if (printer) std::printf("catena %s\n", CATENA_VERSION_STRING);
+      return 0;
+    }
+    if (cl.command == "help" || cl.command == "--help" || cl.command == "-h" || cl.has("help")) {
+      if (printer) std::fputs(kUsage, stdout);
       return 0;
     }
     if (cl.command == "run") return runCommand(cl, session);

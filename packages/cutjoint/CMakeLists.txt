@@ -7,7 +7,7 @@ find_package(Amesos2 REQUIRED)
 
 add_library(catena_cutjoint src/CutJoint_WarmStart.cpp src/CutJoint_Solver.cpp src/CutJoint_Parallel.cpp
   src/CutJoint_Gather.cpp)
-target_include_directories(catena_cutjoint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+catena_package_target(catena_cutjoint cutjoint)
 target_include_directories(catena_cutjoint SYSTEM PRIVATE
   ${Tpetra_INCLUDE_DIRS} ${Belos_INCLUDE_DIRS} ${Ifpack2_INCLUDE_DIRS} ${Amesos2_INCLUDE_DIRS}
   ${Tpetra_TPL_INCLUDE_DIRS} ${Belos_TPL_INCLUDE_DIRS} ${Ifpack2_TPL_INCLUDE_DIRS} ${Amesos2_TPL_INCLUDE_DIRS})

@@ -6,7 +6,7 @@ add_library(catena_decks
   src/Decks_Generators.cpp
   src/Decks_Deck.cpp
   src/Decks_Compare.cpp)
-target_include_directories(catena_decks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+catena_package_target(catena_decks decks)
 target_link_libraries(catena_decks PUBLIC catena_dynamics PRIVATE catena_teuchos)
 
 if(CATENA_BUILD_TESTS)

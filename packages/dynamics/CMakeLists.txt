@@ -15,7 +15,7 @@ add_library(catena_dynamics
   src/Dynamics_HybridDistributed.cpp
   src/Dynamics_StatePartition.cpp
   src/Dynamics_Integrator.cpp)
-target_include_directories(catena_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+catena_package_target(catena_dynamics dynamics)
 target_link_libraries(catena_dynamics PUBLIC catena_model Boost::boost)
 
 if(CATENA_BUILD_TESTS)

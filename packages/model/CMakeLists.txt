@@ -1,6 +1,6 @@
 # Model and topology: bodies, joints, loads. No MPI, Tpetra or HDF5.
 add_library(catena_model src/Model_Joint.cpp src/Model_Loads.cpp src/Model_Model.cpp src/Model_CutSet.cpp)
-target_include_directories(catena_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+catena_package_target(catena_model model)
 target_link_libraries(catena_model PUBLIC catena_spatial PRIVATE Boost::boost)
 
 if(CATENA_BUILD_TESTS)

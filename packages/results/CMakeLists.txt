@@ -2,7 +2,7 @@
 # (Debian's Open MPI build of HDF5, used serially through the sec2 driver).
 # HDF5 stays private: the public headers have no HDF5 types.
 add_library(catena_results src/Results_Writer.cpp src/Results_Reader.cpp src/Results_Hdf5.cpp)
-target_include_directories(catena_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+catena_package_target(catena_results results)
 target_include_directories(catena_results SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(catena_results PRIVATE ${HDF5_DEFINITIONS})
 if(CMAKE_PROJECT_VERSION)

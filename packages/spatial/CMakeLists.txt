@@ -1,7 +1,12 @@
 # Spatial algebra: 6x6 shift operator, rotations, many sines at once.
 # Header-only: Eigen, and glibc's vector math library for Spatial_SinCos.hpp.
 add_library(catena_spatial INTERFACE)
-target_include_directories(catena_spatial INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+catena_package_target(catena_spatial spatial)
+if(CATENA_NATIVE)
+  # travels with every target that uses the 6x6 kernels, consumers' too: the
+  # Eigen types' alignment must be the same on both sides of a call
+  target_compile_options(catena_spatial INTERFACE -march=native)
+endif()
 find_library(CATENA_MVEC mvec)
 target_link_libraries(catena_spatial INTERFACE Eigen3::Eigen $<$<BOOL:${CATENA_MVEC}>:${CATENA_MVEC}>)
 

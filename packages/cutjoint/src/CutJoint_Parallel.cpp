@@ -9,15 +9,28 @@
 #include <stdexcept>
 #include <thread>
 
+#include <optional>
+
 #include <Teuchos_CommHelpers.hpp>
+#include <Teuchos_DefaultMpiComm.hpp>
 #include <Tpetra_Core.hpp>
 
 namespace catena::cutjoint {
 
 struct ParallelSession::Impl {
-  Tpetra::ScopeGuard guard;
+  std::optional<Tpetra::ScopeGuard> guard;  ///< only where the session started MPI and Kokkos
   Teuchos::RCP<const Teuchos::Comm<int>> comm;
-  Impl(int* argc, char*** argv) : guard(argc, argv), comm(Tpetra::getDefaultComm()) {}
+  MPI_Comm raw = MPI_COMM_SELF;  ///< comm's MPI communicator (MPI_COMM_SELF for a serial one)
+
+  void adopt(Teuchos::RCP<const Teuchos::Comm<int>> c)
+  {
+    if (c.is_null()) throw std::invalid_argument("catena: the communicator is null");
+    comm = std::move(c);
+    if (auto mpi = Teuchos::rcp_dynamic_cast<const Teuchos::MpiComm<int>>(comm); !mpi.is_null())
+      raw = *mpi->getRawMpiComm();
+    else if (comm->getSize() > 1)
+      throw std::invalid_argument("catena: a communicator of several ranks must be a Teuchos::MpiComm");
+  }
 };
 
 namespace {
@@ -35,9 +48,20 @@ int raiseEagerLimit()
 
 }  // namespace
 
-ParallelSession::ParallelSession(int* argc, char*** argv)
-    : impl_((raiseEagerLimit(), std::make_unique<Impl>(argc, argv))) {}
+ParallelSession::ParallelSession(int* argc, char*** argv) : impl_(std::make_unique<Impl>())
+{
+  raiseEagerLimit();
+  impl_->guard.emplace(argc, argv);
+  impl_->adopt(Tpetra::getDefaultComm());
+}
+
+ParallelSession::ParallelSession(const Teuchos::RCP<const Teuchos::Comm<int>>& comm) : impl_(std::make_unique<Impl>())
+{
+  impl_->adopt(comm);
+}
+
 ParallelSession::~ParallelSession() = default;
+const Teuchos::RCP<const Teuchos::Comm<int>>& ParallelSession::comm() const { return impl_->comm; }
 int ParallelSession::rank() const { return impl_->comm->getRank(); }
 int ParallelSession::size() const { return impl_->comm->getSize(); }
 
@@ -58,6 +82,11 @@ std::string ParallelSession::broadcast(const std::string& s) const
   return out;
 }
 
+void ParallelSession::broadcast(std::vector<double>& x) const
+{
+  if (size() > 1 && !x.empty()) Teuchos::broadcast(*impl_->comm, 0, static_cast<int>(x.size()), x.data());
+}
+
 int ParallelSession::max(int value) const
 {
   int out = value;
@@ -68,7 +97,7 @@ int ParallelSession::max(int value) const
 double ParallelSession::max(double value) const
 {
   double out = value;
-  if (size() > 1) MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  if (size() > 1) MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, impl_->raw);
   return out;
 }
 
@@ -80,19 +109,19 @@ void ParallelSession::gatherToRoot(const std::vector<double>& mine, std::vector<
   }
   const int n = static_cast<int>(mine.size()), root = rank() == 0;
   std::vector<int> counts(root ? size() : 0), displs(root ? size() : 0);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, impl_->raw);
   if (root) {
     for (int r = 1; r < size(); ++r) displs[r] = displs[r - 1] + counts[r - 1];
     all.resize(displs.back() + counts.back());
   }
-  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, impl_->raw);
 }
 
 void ParallelSession::quietBarrier() const
 {
   if (size() == 1) return;
   MPI_Request request;
-  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  MPI_Ibarrier(impl_->raw, &request);
   for (int done = 0;;) {
     MPI_Test(&request, &done, MPI_STATUS_IGNORE);
     if (done) return;
@@ -103,42 +132,43 @@ void ParallelSession::quietBarrier() const
 dynamics::HybridDynamics::ProcessExchange ParallelSession::exchanger() const
 {
   if (size() == 1) return {};
-  return worldExchange();
+  return allGatherExchange(*this);
 }
 
 dynamics::HybridDynamics::BaseLink ParallelSession::baseLink(const model::CutSet& cuts, const Distribution& dist,
                                                             bool distributeState) const
 {
   if (size() == 1) return {};
-  dynamics::HybridDynamics::BaseLink link = cutjoint::baseLink(cuts, dist.ownerOfSubchain);
+  dynamics::HybridDynamics::BaseLink link = cutjoint::baseLink(*this, cuts, dist.ownerOfSubchain);
   link.distributedState = distributeState;
   return link;
 }
 
-dynamics::HybridDynamics::ProcessExchange worldExchange()
+dynamics::HybridDynamics::ProcessExchange allGatherExchange(const ParallelSession& session)
 {
+  const MPI_Comm comm = session.impl().raw;
   struct Layout {
     std::vector<int> counts, displs;
     int total = 0;
   };
   auto layout = std::make_shared<Layout>();
-  return [layout](const std::vector<double>& mine, std::vector<double>& all) {
+  return [layout, comm](const std::vector<double>& mine, std::vector<double>& all) {
     Layout& l = *layout;
     int size = 0, rank = 0;
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(comm, &size);
+    MPI_Comm_rank(comm, &rank);
     const int n = static_cast<int>(mine.size());
     if (l.counts.empty()) {
       l.counts.resize(size);
       l.displs.assign(size, 0);
-      MPI_Allgather(&n, 1, MPI_INT, l.counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+      MPI_Allgather(&n, 1, MPI_INT, l.counts.data(), 1, MPI_INT, comm);
       for (int r = 1; r < size; ++r) l.displs[r] = l.displs[r - 1] + l.counts[r - 1];
       l.total = l.displs[size - 1] + l.counts[size - 1];
     }
-    if (n != l.counts[rank]) throw std::logic_error("worldExchange: a packet changed its size");
+    if (n != l.counts[rank]) throw std::logic_error("allGatherExchange: a packet changed its size");
     all.resize(l.total);
     MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), l.counts.data(), l.displs.data(), MPI_DOUBLE,
-                   MPI_COMM_WORLD);
+                   comm);
   };
 }
 
@@ -148,9 +178,10 @@ namespace {
 /// tag: a buffer is reused only once its last send has completed.
 class Channel {
 public:
-  Channel(int n, int tags) : n_(n), out_(static_cast<std::size_t>(n) * tags), pending_(tags, MPI_REQUEST_NULL)
+  Channel(MPI_Comm parent, int n, int tags)
+      : n_(n), out_(static_cast<std::size_t>(n) * tags), pending_(tags, MPI_REQUEST_NULL)
   {
-    MPI_Comm_dup(MPI_COMM_WORLD, &comm_);
+    MPI_Comm_dup(parent, &comm_);
   }
   ~Channel()
   {
@@ -183,8 +214,10 @@ private:
 
 }  // namespace
 
-dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain)
+dynamics::HybridDynamics::BaseLink baseLink(const ParallelSession& session, const model::CutSet& cuts,
+                                            const std::vector<int>& ownerOfSubchain)
 {
+  const MPI_Comm comm = session.impl().raw;
   using Link = dynamics::HybridDynamics::BaseLink;
   const int ns = static_cast<int>(cuts.subchains().size()), nc = static_cast<int>(cuts.cuts().size());
   int nbody = 0;
@@ -194,12 +227,13 @@ dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std
     std::vector<int> owner, source;     ///< per subchain: its rank, and that of its proximal subchain
     std::vector<int> proximal, distal;  ///< per cut: the ranks of its subchains (-1: ground)
     std::vector<int> ownerOfBody;
-    Channels(int ns, int nc, int nb)
-        : states(Link::kStateSize, ns), cutStates(Link::kCutStateSize, 2 * nc), bodyStates(Link::kStateSize, nb)
+    Channels(MPI_Comm comm, int ns, int nc, int nb)
+        : states(comm, Link::kStateSize, ns), cutStates(comm, Link::kCutStateSize, 2 * nc),
+          bodyStates(comm, Link::kStateSize, nb)
     {
     }
   };
-  auto ch = std::make_shared<Channels>(ns, std::max(nc, 1), std::max(nbody, 1));
+  auto ch = std::make_shared<Channels>(comm, ns, std::max(nc, 1), std::max(nbody, 1));
   for (int b = 0; b < nbody; ++b) ch->ownerOfBody.push_back(ownerOfSubchain.at(cuts.subchainOf(b)));
   ch->owner = ownerOfSubchain;
   ch->source.assign(ns, -1);

@@ -8,21 +8,42 @@
 
 #include "Dynamics_Hybrid.hpp"
 
+namespace Teuchos {
+template <class T>
+class RCP;
+template <class Ordinal>
+class Comm;
+}  // namespace Teuchos
+
 namespace catena::cutjoint {
 
 struct Distribution;
 
-/// Starts MPI (and Kokkos) for the process's lifetime, as Tpetra::ScopeGuard.
+/// The communicator a Catena simulation runs on, and the collectives it
+/// needs. Every MPI call in Catena goes through one of these.
 class ParallelSession {
 public:
+  /// For a program that Catena owns (the driver, the benchmarks): starts MPI
+  /// and Kokkos for the process's lifetime, as Tpetra::ScopeGuard, and runs
+  /// on MPI_COMM_WORLD.
   ParallelSession(int* argc, char*** argv);
+  /// For an application that owns MPI: runs on `comm` (an MPI or serial
+  /// Teuchos communicator; a sub-communicator is fine) and starts nothing.
+  /// MPI must be running where `comm` has several ranks.
+  explicit ParallelSession(const Teuchos::RCP<const Teuchos::Comm<int>>& comm);
   ~ParallelSession();
+  ParallelSession(const ParallelSession&) = delete;
+  ParallelSession& operator=(const ParallelSession&) = delete;
   int rank() const;
   int size() const;
+  /// The communicator (for Tpetra objects built on the same ranks).
+  const Teuchos::RCP<const Teuchos::Comm<int>>& comm() const;
   /// Sums x over all ranks, in place; every rank gets the same bits.
   void sum(std::vector<double>& x) const;
   /// Rank 0's string on every rank.
   std::string broadcast(const std::string& s) const;
+  /// Rank 0's x on every rank (every rank's x must have rank 0's size).
+  void broadcast(std::vector<double>& x) const;
   /// The largest value over all ranks (e.g. an error flag).
   int max(int value) const;
   double max(double value) const;
@@ -41,24 +62,29 @@ public:
   dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const Distribution& dist,
                                               bool distributeState = false) const;
 
+  struct Impl;  ///< the communicator and its raw MPI handle (CutJoint_Parallel.cpp)
+  const Impl& impl() const { return *impl_; }
+
 private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
-/// An MPI_Allgatherv over MPI_COMM_WORLD of one packet per rank (MPI must be
-/// running). The packet sizes are gathered on the first call and kept: each
-/// rank's packet must keep its size from call to call.
-dynamics::HybridDynamics::ProcessExchange worldExchange();
+/// An MPI_Allgatherv over the session's ranks of one packet per rank. The
+/// packet sizes are gathered on the first call and kept: each rank's packet
+/// must keep its size from call to call. It keeps the session's MPI
+/// communicator, which must stay valid while it is used.
+dynamics::HybridDynamics::ProcessExchange allGatherExchange(const ParallelSession& session);
 
-/// HybridDynamics' link over MPI_COMM_WORLD (MPI must be running;
-/// collective: every rank calls it): each message goes by MPI_Isend on a
+/// HybridDynamics' link over the session's ranks (collective: every rank
+/// calls it; it keeps the session's MPI communicator, which must stay
+/// valid while it is used): each message goes by MPI_Isend on a
 /// communicator of its own, a parent's state from the rank of the cut's
 /// proximal subchain to that of its distal one tagged with the distal
 /// subchain, a cut joint's state and the parent's share of its qdd tagged
 /// with the cut (2c and 2c + 1), a loop joint's or point-to-point element's
 /// body's state tagged with the body. \param ownerOfSubchain the rank of every subchain.
-dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain);
+dynamics::HybridDynamics::BaseLink baseLink(const ParallelSession& session, const model::CutSet& cuts,
+                                            const std::vector<int>& ownerOfSubchain);
 
 /// Which rank sweeps which subchain: contiguous runs of subchains with
 /// balanced body counts; a cut's rows belong to its distal subchain's rank.

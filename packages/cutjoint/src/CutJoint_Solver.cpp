@@ -1,5 +1,7 @@
 #include "CutJoint_Solver.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -11,6 +13,7 @@
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
 #include <Ifpack2_Factory.hpp>
+#include <Ifpack2_Parameters.hpp>
 #include <Teuchos_ParameterList.hpp>
 #include <Tpetra_Core.hpp>
 #include <Tpetra_CrsMatrix.hpp>
@@ -104,7 +107,8 @@ struct TrilinosCutSolver::Impl {
   /// Minimum-norm solve of the assembled Gamma (dense: Gamma must not be huge).
   Eigen::VectorXd solveMinimumNorm(const model::CutSet& cuts, dynamics::GammaConditioning& cond) const;
 
-  Impl(std::vector<int> own, const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc)
+  Impl(std::vector<int> own, const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc,
+       const Teuchos::RCP<const Teuchos::Comm<int>>& c)
       : owner(std::move(own)), linear(ls), precond(pc),
         solverType(valueOr<std::string>(ls, "Solver Type", "Pseudo Block CG")),
         precType(valueOr<std::string>(pc, "Type", "RELAXATION")),
@@ -113,7 +117,8 @@ struct TrilinosCutSolver::Impl {
   {
     for (const char* k : kOwnKeys) linear.remove(k, false);
     precond.remove("Type", false);
-    comm = Tpetra::getDefaultComm();
+    if (c.is_null()) throw std::invalid_argument("TrilinosCutSolver: the communicator is null");
+    comm = c;
   }
 
   void initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
@@ -124,8 +129,9 @@ struct TrilinosCutSolver::Impl {
 
 TrilinosCutSolver::TrilinosCutSolver(const model::CutSet& cuts, std::vector<int> cutOwner,
                                      const Teuchos::ParameterList& linearSolver,
-                                     const Teuchos::ParameterList& preconditioner)
-    : impl_(std::make_unique<Impl>(std::move(cutOwner), linearSolver, preconditioner))
+                                     const Teuchos::ParameterList& preconditioner,
+                                     const Teuchos::RCP<const Teuchos::Comm<int>>& comm)
+    : impl_(std::make_unique<Impl>(std::move(cutOwner), linearSolver, preconditioner, comm))
 {
   if (impl_->owner.size() != cuts.cuts().size())
     throw std::invalid_argument("TrilinosCutSolver: one owner rank per cut joint is needed");
@@ -152,6 +158,126 @@ void TrilinosCutSolver::setDefaults(Teuchos::ParameterList& ls, Teuchos::Paramet
   ls.get<double>("Convergence Tolerance", 1e-10);
   ls.get<int>("Maximum Iterations", 1000);
   pc.get<std::string>("Type", "RELAXATION");
+}
+
+namespace {
+
+/// The closest of `names` to `key` by edit distance, for did-you-mean.
+std::string closest(const std::string& key, const std::vector<std::string>& names)
+{
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1,
+                           diag + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1)});
+        diag = up;
+      }
+    }
+    return row[b.size()];
+  };
+  std::string best;
+  std::size_t bestDistance = std::max<std::size_t>(3, key.size() / 3) + 1;
+  for (const std::string& n : names)
+    if (const std::size_t d = distance(key, n); d < bestDistance) {
+      best = n;
+      bestDistance = d;
+    }
+  return best;
+}
+
+std::vector<std::string> namesOf(const Teuchos::ParameterList& pl)
+{
+  std::vector<std::string> names;
+  for (auto it = pl.begin(); it != pl.end(); ++it) names.push_back(pl.name(it));
+  return names;
+}
+
+[[noreturn]] void unknownKey(const std::string& list, const std::string& key, const std::string& whose,
+                             const Teuchos::ParameterList& valid)
+{
+  const std::string near = closest(key, namesOf(valid));
+  throw std::invalid_argument(list + ": '" + key + "' is not a parameter of " + whose +
+                              (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+}
+
+bool isOwnKey(const std::string& key)
+{
+  return std::find(std::begin(kOwnKeys), std::end(kOwnKeys), key) != std::end(kOwnKeys);
+}
+
+Teuchos::RCP<const Teuchos::ParameterList> belosValidParameters(const std::string& type)
+{
+  Belos::SolverFactory<SC, mv_type, op_type> factory;
+  return factory.create(type, Teuchos::null)->getValidParameters();
+}
+
+}  // namespace
+
+void TrilinosCutSolver::validate(const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc)
+{
+  const std::string type = valueOr<std::string>(ls, "Solver Type", "Pseudo Block CG");
+  if (type != "Direct" && type != "Dense") {
+    Belos::SolverFactory<SC, mv_type, op_type> factory;
+    if (!factory.isSupported(type)) {
+      Teuchos::Array<std::string> names = factory.supportedSolverNames();
+      const std::string near = closest(type, std::vector<std::string>(names.begin(), names.end()));
+      throw std::invalid_argument("Linear Solver: 'Solver Type' = '" + type +
+                                  "' is not Direct, Dense or a Belos solver" +
+                                  (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+    }
+    const Teuchos::RCP<const Teuchos::ParameterList> valid = belosValidParameters(type);
+    for (auto it = ls.begin(); it != ls.end(); ++it) {
+      const std::string& key = ls.name(it);
+      if (isOwnKey(key)) continue;
+      if (!valid->isParameter(key)) unknownKey("Linear Solver", key, "Catena or Belos' " + type, *valid);
+      const Teuchos::ParameterEntry& given = ls.entry(it);
+      const Teuchos::ParameterEntry& expected = *valid->getEntryPtr(key);
+      const bool intForDouble = expected.isType<double>() && given.isType<int>();
+      if (given.getAny(false).type() != expected.getAny(false).type() && !intForDouble)
+        throw std::invalid_argument("Linear Solver: '" + key + "' must be of type " +
+                                    expected.getAny(false).typeName() + " for Belos' " + type + ", got " +
+                                    given.getAny(false).typeName());
+    }
+  }
+  if (pc.isParameter("Type")) {
+    if (!pc.isType<std::string>("Type")) throw std::invalid_argument("Preconditioner: 'Type' must be a string");
+    const std::string prec = pc.get<std::string>("Type");
+    if (prec != "NONE" && !Ifpack2::Factory::isSupported<crs_type>(prec))
+      throw std::invalid_argument("Preconditioner: 'Type' = '" + prec + "' is not an Ifpack2 preconditioner (RELAXATION, "
+                                  "BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, ... or NONE)");
+  }
+  Teuchos::ParameterList ifpack2;
+  Ifpack2::getValidParameters(ifpack2);
+  for (auto it = pc.begin(); it != pc.end(); ++it) {
+    const std::string& key = pc.name(it);
+    if (key != "Type" && !ifpack2.isParameter(key)) unknownKey("Preconditioner", key, "Ifpack2", ifpack2);
+  }
+}
+
+void TrilinosCutSolver::validParameters(Teuchos::ParameterList& ls, Teuchos::ParameterList& pc,
+                                        const std::string& belosSolver)
+{
+  ls.set("Solver Type", std::string("Pseudo Block CG"),
+         "Direct, Dense, or a Belos solver: Pseudo Block CG, Block CG, GMRES, MINRES, TFQMR, BiCGStab, ...");
+  ls.set("Hold Order", 1, "warm start: 0, 1 or 2 (zero-, first-, second-order hold of earlier F_c)");
+  ls.set("Direct Solver", std::string("Sparse LDLT"),
+         "Solver Type = Direct: Sparse LDLT (any ranks) or an Amesos2 solver such as KLU2 (one rank)");
+  const Teuchos::RCP<const Teuchos::ParameterList> belos = belosValidParameters(belosSolver);
+  for (auto it = belos->begin(); it != belos->end(); ++it)
+    if (!ls.isParameter(belos->name(it))) ls.setEntry(belos->name(it), belos->entry(it));
+  ls.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance (Catena's default)");
+  ls.set("Maximum Iterations", 1000, "Belos iteration limit (Catena's default)");
+  pc.set("Type", std::string("RELAXATION"),
+         "an Ifpack2 preconditioner: RELAXATION, BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, or NONE");
+  Teuchos::ParameterList ifpack2;
+  Ifpack2::getValidParameters(ifpack2);
+  for (auto it = ifpack2.begin(); it != ifpack2.end(); ++it)
+    if (!pc.isParameter(ifpack2.name(it))) pc.setEntry(ifpack2.name(it), ifpack2.entry(it));
 }
 
 void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values)

@@ -18,7 +18,11 @@
 
 namespace Teuchos {
 class ParameterList;
-}
+template <class T>
+class RCP;
+template <class Ordinal>
+class Comm;
+}  // namespace Teuchos
 
 namespace catena::cutjoint {
 
@@ -45,9 +49,12 @@ public:
   ///   name: "RELAXATION", "BLOCK_RELAXATION", "ILUT", "RILUK", "CHEBYSHEV",
   ///   "SCHWARZ", or "NONE"); everything else goes to Ifpack2 unchanged.
   ///   BLOCK_RELAXATION gets one block per cut joint unless a partition is given.
+  /// \param comm      the ranks of the simulation (ParallelSession::comm()); Gamma's
+  ///   rows are distributed over them
   TrilinosCutSolver(const model::CutSet& cuts, std::vector<int> cutOwner,
                     const Teuchos::ParameterList& linearSolver,
-                    const Teuchos::ParameterList& preconditioner);
+                    const Teuchos::ParameterList& preconditioner,
+                    const Teuchos::RCP<const Teuchos::Comm<int>>& comm);
   ~TrilinosCutSolver() override;
 
   void solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
@@ -59,6 +66,19 @@ public:
 
   /// The defaults of Catena's own keys in "Linear Solver" (for decks and docs).
   static void setDefaults(Teuchos::ParameterList& linearSolver, Teuchos::ParameterList& preconditioner);
+
+  /// Checks the two lists as the solver will read them: "Solver Type" names
+  /// Direct, Dense or a Belos solver, every other key of "Linear Solver" is
+  /// Catena's or that Belos solver's (with its type), "Type" names an Ifpack2
+  /// preconditioner and every other key of "Preconditioner" is Ifpack2's.
+  /// Throws std::invalid_argument "List: 'key' what" (one line) otherwise.
+  static void validate(const Teuchos::ParameterList& linearSolver, const Teuchos::ParameterList& preconditioner);
+
+  /// Catena's keys of "Linear Solver" with the Belos solver `belosSolver`'s
+  /// valid parameters, and "Type" with every Ifpack2 parameter: for
+  /// getValidParameters() and `catena info --valid-parameters`.
+  static void validParameters(Teuchos::ParameterList& linearSolver, Teuchos::ParameterList& preconditioner,
+                              const std::string& belosSolver = "Pseudo Block CG");
 
 private:
   struct Impl;

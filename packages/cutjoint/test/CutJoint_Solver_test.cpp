@@ -46,8 +46,9 @@ Distributed distribute(const CutSet& cuts)
   }
   for (const auto& c : cuts.cuts()) d.cutOwner.push_back(ownerOf[c.distal]);
   if (P > 1) {
-    d.exchange = cutjoint::worldExchange();
-    d.link = cutjoint::baseLink(cuts, ownerOf);
+    const cutjoint::ParallelSession session(comm);
+    d.exchange = cutjoint::allGatherExchange(session);
+    d.link = cutjoint::baseLink(session, cuts, ownerOf);
   }
   return d;
 }
@@ -87,7 +88,7 @@ TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
         pc.set("Type", sc.preconditioner);
         if (!sc.direct.empty()) ls.set("Direct Solver", sc.direct);
         if (sc.preconditioner == "RELAXATION") pc.set("relaxation: type", std::string("Jacobi"));
-        cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+        cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
         dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
         hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
         // cut everywhere on several ranks, some bases' parents' states come from their paths
@@ -135,7 +136,7 @@ TEST(TrilinosCutSolver, SpecifiedMotionAndGroundCutsOnEveryRank)
       ls.set("Solver Type", std::string(type));
       ls.set("Convergence Tolerance", 1e-13);
       pc.set("Type", std::string("NONE"));
-      cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+      cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
       dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
       hyb.accelerations(0.3, q.data(), v.data(), qdd.data());
       EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8) << type << ", " << cuts.cuts().size() << " cuts";
@@ -193,7 +194,7 @@ TEST(TrilinosCutSolver, RelativePosesMatchTheUncutRecursion)
     Teuchos::ParameterList ls, pc;
     ls.set("Solver Type", std::string("Direct"));
     pc.set("Type", std::string("NONE"));
-    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
     dynamics::HybridDynamics::BaseLink link = dist.link;
     link.alwaysRelativePoses = true;
     dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
@@ -277,7 +278,7 @@ Teuchos::ParameterList listWith(const std::string& name, const std::string& valu
 // The hybrid method with the sparse direct solve, asking for a distributed state.
 struct DirectDistributed {
   DirectDistributed(const Model& m, const CutSet& cuts, const Distributed& dist, bool relative = false)
-      : solver(cuts, dist.cutOwner, listWith("Solver Type", "Direct"), listWith("Type", "NONE")),
+      : solver(cuts, dist.cutOwner, listWith("Solver Type", "Direct"), listWith("Type", "NONE"), Tpetra::getDefaultComm()),
         hyb(m, cuts, solver, dist.owned, dist.exchange, link(dist, relative))
   {
   }
@@ -487,7 +488,7 @@ TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
     ls.set("Convergence Tolerance", 1e-10);
     pc.set("Type", std::string("RELAXATION"));
     pc.set("relaxation: type", std::string("Jacobi"));
-    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
     dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
     dynamics::IntegratorOptions io;
     io.method = dynamics::IntegratorOptions::Method::RungeKutta4;
@@ -520,7 +521,7 @@ TEST(TrilinosCutSolver, UnknownSolverOrPreconditionerIsNamed)
     Teuchos::ParameterList ls, pc;
     ls.set("Solver Type", solverName);
     pc.set("Type", precName);
-    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc);
+    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
     dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
     try {
       hyb.accelerations(0.0, q.data(), v.data(), qdd.data());

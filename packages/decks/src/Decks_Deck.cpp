@@ -6,6 +6,7 @@
 
 #include <Teuchos_Array.hpp>
 #include <Teuchos_XMLParameterListHelpers.hpp>
+#include <Teuchos_YamlParameterListHelpers.hpp>
 
 #include "Decks_Compare.hpp"
 #include "Decks_Sections.hpp"
@@ -308,15 +309,35 @@ model::CutSet CutOptions::cutSet(const model::Model& m, int ranks) const
   return s;
 }
 
-Deck parseDeck(const std::string& xml, const std::string& file)
+bool isYamlDeck(const std::string& file)
+{
+  auto endsWith = [&](const std::string& e) {
+    return file.size() >= e.size() && file.compare(file.size() - e.size(), e.size(), e) == 0;
+  };
+  return endsWith(".yaml") || endsWith(".yml");
+}
+
+const ParameterList& validDeckParameters() { return validDeck(); }
+
+Deck parseDeck(const std::string& text, const std::string& file)
 {
   Teuchos::RCP<ParameterList> top;
+  const bool yaml = isYamlDeck(file);
   try {
-    top = Teuchos::getParametersFromXmlString(xml);
+    top = yaml ? Teuchos::getParametersFromYamlString(text) : Teuchos::getParametersFromXmlString(text);
   } catch (const std::exception& e) {
-    throw DeckError(file + ": not a valid Teuchos ParameterList XML deck: " + firstLine(e.what()));
+    throw DeckError(file + ": not a valid Teuchos ParameterList " + (yaml ? "YAML" : "XML") +
+                    " deck: " + firstLine(e.what()));
   }
-  return parseList(*top, xml, file);
+  return parseList(*top, text, file);
+}
+
+Deck parseDeckList(const ParameterList& list, const std::string& source)
+{
+  ParameterList top(list);
+  std::ostringstream xml;
+  Teuchos::writeParameterListToXmlOStream(list, xml);
+  return parseList(top, xml.str(), source);
 }
 
 Deck readDeck(const std::string& file)
@@ -325,7 +346,7 @@ Deck readDeck(const std::string& file)
   if (!in) throw DeckError(file + ": cannot open the deck file for reading");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parseDeck(ss.str(), file);
+  return parseDeck(ss.str(), file);  // YAML or XML by the file's name
 }
 
 }  // namespace catena::decks

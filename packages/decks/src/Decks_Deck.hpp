@@ -68,10 +68,25 @@ struct Deck {
   std::shared_ptr<const CompareOptions> compare;
 };
 
-/// Reads and checks a deck file; throws DeckError with "<file>: <path>: <what>".
+/// Reads and checks a deck file (Teuchos XML; YAML where the name ends in
+/// .yaml or .yml); throws DeckError with "<file>: <path>: <what>".
 Deck readDeck(const std::string& file);
 
-/// The same for XML text already in memory; `file` names it in messages.
-Deck parseDeck(const std::string& xml, const std::string& file);
+/// The same for text already in memory; `file` names it in messages (and
+/// says by its ending whether the text is YAML).
+Deck parseDeck(const std::string& text, const std::string& file);
+
+/// The same for a ParameterList a program already holds (the deck's
+/// "Catena" list; its own name is not read); `source` names it in messages.
+/// Deck::text gets the list written as XML.
+Deck parseDeckList(const Teuchos::ParameterList& list, const std::string& source);
+
+/// Whether a deck file name says YAML (.yaml, .yml).
+bool isYamlDeck(const std::string& file);
+
+/// Every parameter of a deck with its default and doc string; the lists
+/// whose content other code checks ("Bodies", "Joints", ..., "Compare",
+/// "Linear Solver", "Preconditioner") are empty here (docs/input-decks.md).
+const Teuchos::ParameterList& validDeckParameters();
 
 }  // namespace catena::decks

@@ -63,14 +63,18 @@ void BodyKinematics::setState(int k, const double* state)
 }
 
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
-                          const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies)
+                          const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies,
+                          const ExternalLoads* external)
 {
   std::vector<Vec6>& R = out.R;
-  // gravity acts through each mass center (eq. 11)
+  // gravity acts through each mass center (eq. 11), and so do external forces
   const Vec3 g = m.gravity();
+  const bool externalBody = external && !external->body.empty();
+  const bool externalJoint = external && !external->joint.empty();
   auto weigh = [&](int k) {
     R[k].setZero();
     R[k].tail<3>() = m.body(k).mass * g;
+    if (externalBody) R[k] += external->body[k];
   };
   if (bodies) {
     for (int k : *bodies) weigh(k);
@@ -93,10 +97,15 @@ void evaluateAppliedLoads(const Model& m, double t, const double* q, const doubl
 
   std::vector<double>& tau = out.tau;
   std::fill(tau.begin(), tau.end(), 0.0);
+  auto addJoint = [&](int k) {
+    addJointLoad(m, k, t, q, v, tau.data());
+    if (externalJoint)
+      for (int i = m.vAdr(k); i < m.vAdr(k) + m.vNum(k); ++i) tau[i] += external->joint[i];
+  };
   if (bodies) {
-    for (int k : *bodies) addJointLoad(m, k, t, q, v, tau.data());
+    for (int k : *bodies) addJoint(k);
   } else {
-    for (int k = 0; k < m.nbody(); ++k) addJointLoad(m, k, t, q, v, tau.data());
+    for (int k = 0; k < m.nbody(); ++k) addJoint(k);
   }
 }
 

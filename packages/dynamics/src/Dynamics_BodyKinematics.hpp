@@ -48,13 +48,24 @@ struct AppliedLoads {
   std::vector<double> tau;
 };
 
-/// Evaluates gravity, body loads, point-to-point elements and joint loads.
+/// Loads a caller sets from outside the model before an evaluation (the
+/// hook a coupled code uses); either vector may be empty (no such loads).
+struct ExternalLoads {
+  /// [torque; force] on each body, the force acting at its mass center, world frame   (nbody)
+  std::vector<Vec6> body;
+  /// generalized forces along each speed, model order, added to the joints' own      (nv)
+  std::vector<double> joint;
+};
+
+/// Evaluates gravity, body loads, point-to-point elements and joint loads,
+/// and adds the external loads `external` (may be null).
 /// \param[in] kin world kinematics of all bodies at (q, v)
 /// \param bodies the bodies whose R and joint forces tau are wanted (null:
 ///   all; tau is zero at the others' speeds, whose q and v are not read);
 ///   they must include those of every body load and point-to-point element.
 void evaluateAppliedLoads(const Model& m, double t, const double* q, const double* v,
-                          const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies = nullptr);
+                          const BodyKinematics& kin, AppliedLoads& out, const std::vector<int>* bodies = nullptr,
+                          const ExternalLoads* external = nullptr);
 
 /// Adds joint k's spring, damper, constant and tabulated forces at (t, q, v)
 /// to tau (nv, model order).

@@ -22,6 +22,15 @@ public:
   /// motion in the last call (nv entries, zero for free joints): the paper's
   /// D-term loads.
   virtual const std::vector<double>& drivingForces() const = 0;
+
+  /// Loads from outside the model added at every later evaluation (null:
+  /// none). Not copied: `loads` must stay alive, and its vectors must be
+  /// empty or of size nbody (body) and nv (joint), while it is set.
+  void setExternalLoads(const ExternalLoads* loads) { external_ = loads; }
+  const ExternalLoads* externalLoads() const { return external_; }
+
+protected:
+  const ExternalLoads* external_ = nullptr;
 };
 
 }  // namespace catena::dynamics

@@ -321,7 +321,8 @@ void HybridDynamics::applyCutJointLoads()
   for (int c : formedCuts_) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
-    if (cut.isLoop() || ck.nu == 0 || !model_.jointLoads()[cut.joint].active()) continue;
+    const bool pushed = external_ && !external_->joint.empty();  // the caller's joint forces, maybe zero
+    if (cut.isLoop() || ck.nu == 0 || !(pushed || model_.jointLoads()[cut.joint].active())) continue;
     const Mat6x P = ck.P.leftCols(ck.nu);
     const Eigen::Map<const Eigen::VectorXd> tau(loads_.tau.data() + model_.vAdr(cut.joint), ck.nu);
     const Vec6 F = P * (P.transpose() * P).ldlt().solve(tau);
@@ -556,7 +557,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   } else {
     replicatedKinematics(q, v);
   }
-  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &loadBodies_);
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &loadBodies_, external_);
   // the cut joints of other processes' distal bases: their own springs and
   // dampers act on the parents here too (applyCutJointLoads()), from their
   // state by message (the body may be in loadBodies_, as a point-to-point
@@ -567,6 +568,9 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
       if (cut.isLoop() || isOwned_[cut.distal]) continue;
       std::fill_n(loads_.tau.begin() + model_.vAdr(cut.joint), model_.vNum(cut.joint), 0.0);
       addJointLoad(model_, cut.joint, t, ghostQ_.data(), ghostV_.data(), loads_.tau.data());
+      if (external_ && !external_->joint.empty())
+        for (int i = model_.vAdr(cut.joint); i < model_.vAdr(cut.joint) + model_.vNum(cut.joint); ++i)
+          loads_.tau[i] += external_->joint[i];
     }
   formCutKinematics();
   applyCutJointLoads();

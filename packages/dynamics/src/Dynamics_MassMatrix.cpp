@@ -212,7 +212,7 @@ void MassMatrixDynamics::assembleBias()
 void MassMatrixDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
   sweepKinematics(q, v);
-  evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, nullptr, external_);
   assembleMassMatrix();
   assembleBias();
 

@@ -318,7 +318,7 @@ const BodyKinematics& RecursiveDynamics::kinematicsAt(const double* q, const dou
 void RecursiveDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
   for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
-  evaluateAppliedLoads(model_, t, q, v, kin_, loads_);
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, nullptr, external_);
   for (std::size_t s = 0; s < data_.size(); ++s) {
     SubchainData& d = data_[s];
     triangularizeTipToBase(model_, t, loads_, kin_, d);

@@ -1,4 +1,4 @@
-#include "Driver_Evaluators.hpp"
+#include "Catena_Evaluator.hpp"
 
 #include <chrono>
 
@@ -7,7 +7,7 @@
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 
-namespace catena::driver {
+namespace catena::component {
 
 void TimedCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
                            bool discontinuity, std::vector<double>& lambda)
@@ -43,7 +43,8 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
     solver = std::make_unique<dynamics::DenseCutSolver>();
     e.description = "hybrid, dense LDL^T";
   } else {
-    auto t = std::make_unique<cutjoint::TrilinosCutSolver>(*e.cuts, dist.ownerOfCut, linearSolver, preconditioner);
+    auto t = std::make_unique<cutjoint::TrilinosCutSolver>(*e.cuts, dist.ownerOfCut, linearSolver, preconditioner,
+                                                    session.comm());
     e.trilinos = t.get();
     e.description = "hybrid, " + t->description();
     solver = std::move(t);
@@ -91,4 +92,4 @@ Evaluator makeEvaluator(const decks::Deck& deck, const std::string& method,
   return e;
 }
 
-}  // namespace catena::driver
+}  // namespace catena::component

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Driver_Evaluators.hpp
+/// \file Catena_Evaluator.hpp
 /// The formulation a run uses: the sequential O(n) recursion, the O(n^3)
 /// reference, or the hybrid cut-joint method with its Gamma F_c = Psi solver.
 #include <memory>
@@ -9,7 +9,7 @@
 #include "CutJoint_Solver.hpp"
 #include "Decks_Deck.hpp"
 
-namespace catena::driver {
+namespace catena::component {
 
 /// Forwards to another cut solver and adds up the wall time of its solves
 /// (assembly, preconditioner compute and solve), which SolveStats leaves out.
@@ -55,4 +55,4 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
                               const decks::ConstraintOptions& constraints,
                               const cutjoint::ParallelSession& session, bool distributeState = false);
 
-}  // namespace catena::driver
+}  // namespace catena::component

@@ -1,0 +1,398 @@
+#include "Catena_Simulation.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <Teuchos_DefaultComm.hpp>
+#include <Teuchos_ParameterList.hpp>
+#include <Teuchos_XMLParameterListHelpers.hpp>
+#include <Teuchos_YamlParameterListHelpers.hpp>
+
+#include "Catena_Evaluator.hpp"
+#include "Catena_Output.hpp"
+#include "CutJoint_Parallel.hpp"
+#include "Decks_Deck.hpp"
+#include "Decks_Validation.hpp"
+#include "Dynamics_LoopProjection.hpp"
+#include "Dynamics_Recursive.hpp"
+#include "Dynamics_StatePartition.hpp"
+#include "Results_Writer.hpp"
+
+namespace catena {
+
+struct Simulation::Impl {
+  cutjoint::ParallelSession session;
+  decks::Deck deck;
+  SimulationOptions options;
+  component::Evaluator ev;
+  std::unique_ptr<dynamics::StatePartition> share;
+  std::unique_ptr<dynamics::Integrator> integ;
+  std::unique_ptr<dynamics::LoopProjector> projector;
+  std::unique_ptr<dynamics::RecursiveDynamics> whole;  ///< every body's kinematics from the whole state
+  dynamics::ExternalLoads external;
+  std::vector<double> x;  ///< this rank's share of [q; v]
+  double t = 0.0;
+  // results: rank 0 writes
+  std::unique_ptr<results::ResultsWriter> writer;
+  std::unique_ptr<component::RowWriter> rows;
+  std::string resultsPath;
+  long long rowsWritten = 0;
+  double rowEnergy = 0.0;
+
+  Impl(decks::Deck d, Teuchos::RCP<const Teuchos::Comm<int>> comm, const SimulationOptions& o)
+      : session(comm), deck(std::move(d)), options(o)
+  {
+    const model::Model& m = deck.model;
+    validateSolverLists(deck);
+    // the projection onto the loop constraints moves the whole state at once
+    const bool projects = deck.constraints.project && !m.loopJoints().empty();
+    ev = component::makeEvaluator(deck, options.method, session, options.distributeState && !projects);
+    share = ev.distributed ? std::make_unique<dynamics::StatePartition>(m, ev.hybrid->ownedBodies())
+                           : std::make_unique<dynamics::StatePartition>(m);
+    std::function<double(double)> maxOverRanks;
+    if (ev.distributed) maxOverRanks = [this](double v) { return session.max(v); };
+    integ = std::make_unique<dynamics::Integrator>(m, *ev.dynamics, deck.integration, *share, maxOverRanks);
+    if (projects) {
+      projector = std::make_unique<dynamics::LoopProjector>(m);
+      integ->setStepHook([this](double, std::vector<double>& xs) {
+        projector->project(xs.data(), xs.data() + deck.model.nq(), deck.constraints.projectionTolerance);
+      });
+    }
+    ev.dynamics->setExternalLoads(&external);
+    whole = std::make_unique<dynamics::RecursiveDynamics>(m);
+    x.resize(share->size());
+    share->gather(deck.q0.data(), deck.v0.data(), x.data());
+    rows = std::make_unique<component::RowWriter>(nullptr, component::Series{}, m, ev, *share, session);
+  }
+
+  /// Each rank's entries of a model-layout vector, zero elsewhere, summed
+  /// over the ranks: the whole vector on every rank (exact: one term is not zero).
+  void complete(std::vector<double>& modelLayout) const
+  {
+    if (ev.distributed) session.sum(modelLayout);
+  }
+
+  void wholeState(std::vector<double>& q, std::vector<double>& v) const
+  {
+    q.assign(deck.model.nq(), 0.0);
+    v.assign(deck.model.nv(), 0.0);
+    share->scatter(x.data(), q.data(), v.data());
+    complete(q);
+    complete(v);
+  }
+};
+
+namespace {
+
+std::string deckSizeError(const char* what, std::size_t got, int want)
+{
+  return std::string("catena::Simulation: ") + what + " has " + std::to_string(got) + " entries, the model " +
+         std::to_string(want);
+}
+
+}  // namespace
+
+Simulation::Simulation(const Teuchos::ParameterList& deck, Teuchos::RCP<const Teuchos::Comm<int>> comm,
+                       const SimulationOptions& options, const std::string& source)
+    : Simulation(decks::parseDeckList(deck, source), std::move(comm), options)
+{
+}
+
+Simulation::Simulation(decks::Deck deck, Teuchos::RCP<const Teuchos::Comm<int>> comm, const SimulationOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(deck), std::move(comm), options))
+{
+}
+
+Simulation::~Simulation() = default;
+
+Teuchos::RCP<const Teuchos::ParameterList> Simulation::validParameters()
+{
+  auto valid = Teuchos::rcp(new Teuchos::ParameterList(decks::validDeckParameters()));
+  cutjoint::TrilinosCutSolver::validParameters(valid->sublist("Linear Solver"), valid->sublist("Preconditioner"));
+  return valid;
+}
+
+Teuchos::RCP<const Teuchos::ParameterList> Simulation::getValidParameters() const { return validParameters(); }
+
+Teuchos::RCP<const Teuchos::ParameterList> Simulation::getParameterList() const
+{
+  const decks::Deck& d = impl_->deck;
+  Teuchos::RCP<Teuchos::ParameterList> list = decks::isYamlDeck(d.file)
+                                                  ? Teuchos::getParametersFromYamlString(d.text)
+                                                  : Teuchos::getParametersFromXmlString(d.text);
+  decks::validateAndSetDefaults(*list, decks::validDeckParameters(), decks::DeckPath{d.file, "Catena"});
+  return list;
+}
+
+const model::Model& Simulation::model() const { return impl_->deck.model; }
+const decks::Deck& Simulation::deck() const { return impl_->deck; }
+const Teuchos::RCP<const Teuchos::Comm<int>>& Simulation::comm() const { return impl_->session.comm(); }
+int Simulation::rank() const { return impl_->session.rank(); }
+int Simulation::size() const { return impl_->session.size(); }
+std::string Simulation::description() const { return impl_->ev.description; }
+const model::CutSet& Simulation::cuts() const
+{
+  if (!impl_->ev.cuts) impl_->ev.cuts = std::make_unique<model::CutSet>(model::CutSet::none(model()));
+  return *impl_->ev.cuts;
+}
+bool Simulation::distributedState() const { return impl_->ev.distributed; }
+const dynamics::StatePartition& Simulation::stateLayout() const { return *impl_->share; }
+
+std::vector<int> Simulation::ownedCoordinates() const
+{
+  const model::Model& m = model();
+  const dynamics::StatePartition& s = *impl_->share;
+  std::vector<int> out(s.nq());
+  for (std::size_t i = 0; i < s.bodies().size(); ++i) {
+    const int k = s.bodies()[i];
+    for (int j = 0; j < m.qNum(k); ++j) out[s.qAdr(static_cast<int>(i)) + j] = m.qAdr(k) + j;
+  }
+  return out;
+}
+
+std::vector<int> Simulation::ownedSpeeds() const
+{
+  const model::Model& m = model();
+  const dynamics::StatePartition& s = *impl_->share;
+  std::vector<int> out(s.nv());
+  for (std::size_t i = 0; i < s.bodies().size(); ++i) {
+    const int k = s.bodies()[i];
+    for (int j = 0; j < m.vNum(k); ++j) out[s.vAdr(static_cast<int>(i)) - s.nq() + j] = m.vAdr(k) + j;
+  }
+  return out;
+}
+
+std::vector<double> Simulation::initialAccelerations()
+{
+  const decks::Deck& d = impl_->deck;
+  const model::Model& m = d.model;
+  std::vector<double> qdd(m.nv(), 0.0);
+  impl_->ev.dynamics->accelerations(0.0, d.q0.data(), d.v0.data(), qdd.data());
+  if (impl_->ev.distributed) {
+    // each rank has its share of qdd: rank 0 gathers them and tells everyone
+    cutjoint::SharedInstant x{d.q0, d.v0, qdd, impl_->ev.dynamics->drivingForces(), impl_->ev.hybrid->cutLoads()};
+    cutjoint::gatherShares(impl_->session, m, *impl_->ev.cuts, impl_->ev.hybrid->ownedBodies(),
+                           impl_->ev.hybrid->ownedRowCuts(), x);
+    qdd = x.qdd;
+    impl_->session.broadcast(qdd);
+  }
+  std::vector<double> out;
+  out.reserve(m.nv());
+  for (const int k : m.deckOrder())
+    for (int i = 0; i < m.vNum(k); ++i) out.push_back(qdd[m.vAdr(k) + i]);
+  return out;
+}
+
+void Simulation::accelerations(double t, const std::vector<double>& q, const std::vector<double>& v,
+                               std::vector<double>& qdd)
+{
+  const model::Model& m = model();
+  if (q.size() != static_cast<std::size_t>(m.nq())) throw std::invalid_argument(deckSizeError("q", q.size(), m.nq()));
+  if (v.size() != static_cast<std::size_t>(m.nv())) throw std::invalid_argument(deckSizeError("v", v.size(), m.nv()));
+  qdd.resize(m.nv());
+  impl_->ev.dynamics->accelerations(t, q.data(), v.data(), qdd.data());
+}
+
+std::vector<double> Simulation::cutLoads()
+{
+  const component::Evaluator& ev = impl_->ev;
+  if (!ev.hybrid) return {};
+  if (!ev.distributed) return ev.hybrid->cutLoads();
+  // each row from its owner, zero elsewhere, summed over the ranks
+  std::vector<double> all(ev.cuts->rowCount(), 0.0);
+  const std::vector<double>& mine = ev.hybrid->cutLoads();
+  for (int c : ev.hybrid->ownedRowCuts()) {
+    const model::CutJoint& cut = ev.cuts->cuts()[c];
+    std::copy_n(mine.begin() + cut.rowAdr, cut.rows, all.begin() + cut.rowAdr);
+  }
+  impl_->complete(all);
+  return all;
+}
+
+std::vector<double> Simulation::drivingForces()
+{
+  const std::vector<double>& mine = impl_->ev.dynamics->drivingForces();
+  if (!impl_->ev.distributed) return mine;
+  std::vector<double> share(impl_->share->nv()), all(model().nv(), 0.0);
+  impl_->share->gatherSpeeds(mine.data(), share.data());
+  impl_->share->scatterSpeeds(share.data(), all.data());
+  impl_->complete(all);
+  return all;
+}
+
+void Simulation::setBodyLoad(int body, const spatial::Vec3& force, const spatial::Vec3& torque)
+{
+  const model::Model& m = model();
+  if (body < 0 || body >= m.nbody())
+    throw std::out_of_range("catena::Simulation::setBodyLoad: no body " + std::to_string(body));
+  if (!force.allFinite() || !torque.allFinite())
+    throw std::invalid_argument("catena::Simulation::setBodyLoad: body '" + m.body(body).name + "': non-finite load");
+  dynamics::ExternalLoads& e = impl_->external;
+  if (e.body.empty()) e.body.assign(m.nbody(), spatial::Vec6::Zero());
+  e.body[body] << torque, force;
+}
+
+void Simulation::setJointForce(int joint, const std::vector<double>& force)
+{
+  const model::Model& m = model();
+  if (joint < 0 || joint >= m.nbody())
+    throw std::out_of_range("catena::Simulation::setJointForce: no joint " + std::to_string(joint));
+  if (force.size() != static_cast<std::size_t>(m.vNum(joint)))
+    throw std::invalid_argument("catena::Simulation::setJointForce: joint '" + m.joint(joint).name + "' has " +
+                                std::to_string(m.vNum(joint)) + " speeds, got " + std::to_string(force.size()) +
+                                " forces");
+  for (double f : force)
+    if (!std::isfinite(f))
+      throw std::invalid_argument("catena::Simulation::setJointForce: joint '" + m.joint(joint).name +
+                                  "': non-finite force");
+  dynamics::ExternalLoads& e = impl_->external;
+  if (e.joint.empty()) e.joint.assign(m.nv(), 0.0);
+  std::copy(force.begin(), force.end(), e.joint.begin() + m.vAdr(joint));
+}
+
+void Simulation::clearExternalLoads()
+{
+  impl_->external.body.clear();
+  impl_->external.joint.clear();
+}
+
+const dynamics::ExternalLoads& Simulation::externalLoads() const { return impl_->external; }
+
+double Simulation::time() const { return impl_->t; }
+const std::vector<double>& Simulation::state() const { return impl_->x; }
+
+void Simulation::setState(double t, const std::vector<double>& x)
+{
+  if (x.size() != impl_->x.size())
+    throw std::invalid_argument("catena::Simulation::setState: the share has " + std::to_string(impl_->x.size()) +
+                                " entries, got " + std::to_string(x.size()));
+  if (!std::isfinite(t)) throw std::invalid_argument("catena::Simulation::setState: non-finite time");
+  impl_->t = t;
+  impl_->x = x;
+}
+
+void Simulation::wholeState(std::vector<double>& q, std::vector<double>& v) const { impl_->wholeState(q, v); }
+
+void Simulation::stateDerivative(double t, const std::vector<double>& x, std::vector<double>& dxdt)
+{
+  if (x.size() != impl_->x.size())
+    throw std::invalid_argument("catena::Simulation::stateDerivative: the share has " +
+                                std::to_string(impl_->x.size()) + " entries, got " + std::to_string(x.size()));
+  dxdt.resize(x.size());
+  impl_->integ->derivative(x, dxdt, t);
+}
+
+void Simulation::advance(double tEnd)
+{
+  if (!(tEnd >= impl_->t)) throw std::invalid_argument("catena::Simulation::advance: the end time is before time()");
+  impl_->integ->advance(impl_->t, impl_->x, tEnd);
+}
+
+const dynamics::IntegratorStats& Simulation::integratorStats() const { return impl_->integ->stats(); }
+
+dynamics::Energy Simulation::energy() const
+{
+  std::vector<double> q, v;
+  impl_->wholeState(q, v);
+  return dynamics::computeEnergy(model(), q.data(), impl_->whole->kinematicsAt(q.data(), v.data()));
+}
+
+std::vector<spatial::Vec3> Simulation::bodyPositions() const
+{
+  std::vector<double> q, v;
+  impl_->wholeState(q, v);
+  return impl_->whole->kinematicsAt(q.data(), v.data()).com;
+}
+
+void Simulation::openResults(const std::string& path, bool overwrite)
+{
+  if (impl_->writer) throw std::logic_error("catena::Simulation::openResults: a results file is open");
+  const decks::Deck& d = impl_->deck;
+  results::ResultsWriter::Options wo;
+  wo.path = path;
+  wo.overwrite = overwrite;
+  wo.flushInterval = d.output.flushInterval;
+  std::string error;
+  if (rank() == 0) {
+    try {
+      impl_->writer = std::make_unique<results::ResultsWriter>(wo, d.model, d.text, d.file);
+    } catch (const std::exception& ex) {
+      error = ex.what();
+    }
+  }
+  error = impl_->session.broadcast(error);
+  if (!error.empty()) throw std::runtime_error(error);
+  if (impl_->writer) impl_->rows->setWriter(impl_->writer.get(), component::defineSeries(*impl_->writer, d.model, impl_->ev));
+  impl_->resultsPath = path;
+  impl_->rowsWritten = 0;
+}
+
+bool Simulation::writeRow(double wallSeconds)
+{
+  if (impl_->resultsPath.empty()) throw std::logic_error("catena::Simulation::writeRow: no results file is open");
+  const bool finite = impl_->rows->write(impl_->t, impl_->x, impl_->integ->stats(), wallSeconds, impl_->rowEnergy);
+  ++impl_->rowsWritten;
+  return finite;
+}
+
+double Simulation::lastRowEnergy() const { return impl_->rowEnergy; }
+
+void Simulation::closeResults(const std::string& status)
+{
+  if (impl_->writer) impl_->writer->close(status);
+  impl_->rows->setWriter(nullptr, component::Series{});
+  impl_->writer.reset();
+  impl_->resultsPath.clear();
+}
+
+long long Simulation::rowsWritten() const { return impl_->rowsWritten; }
+std::string Simulation::resultsPath() const { return impl_->resultsPath; }
+
+std::string Simulation::solverSummary() const
+{
+  const cutjoint::TrilinosCutSolver* s = impl_->ev.trilinos;
+  if (!s || s->stats().solves == 0) return "";
+  const cutjoint::SolveStats& ss = s->stats();
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%lld solves, %.2f iterations per solve, residual <= %.2g", ss.solves,
+                double(ss.totalIterations) / double(ss.solves), ss.maxResidual);
+  return buf;
+}
+
+void validateSolverLists(const decks::Deck& deck)
+{
+  try {
+    cutjoint::TrilinosCutSolver::validate(*deck.linearSolver, *deck.preconditioner);
+  } catch (const std::invalid_argument& e) {
+    throw decks::DeckError(deck.file + ": Catena/" + e.what());
+  }
+}
+
+decks::Deck readDeckFile(const std::string& file, const Teuchos::RCP<const Teuchos::Comm<int>>& comm)
+{
+  const cutjoint::ParallelSession session(comm);
+  decks::Deck deck;
+  if (session.size() == 1) {
+    deck = decks::readDeck(file);
+  } else {
+    // rank 0 reads, every rank parses the same text: the same model, the same errors
+    std::string text;
+    int readable = 1;
+    if (session.rank() == 0) {
+      std::ifstream in(file);
+      readable = in ? 1 : 0;
+      std::stringstream ss;
+      ss << in.rdbuf();
+      text = ss.str();
+    }
+    if (session.broadcast(readable ? "1" : "0") == "0")
+      throw decks::DeckError(file + ": cannot open the deck file for reading");
+    deck = decks::parseDeck(session.broadcast(text), file);
+  }
+  validateSolverLists(deck);
+  return deck;
+}
+
+}  // namespace catena
