@@ -120,7 +120,7 @@ install(FILES ${CATENA_GENERATED_INCLUDE}/catena/version.hpp DESTINATION ${CMAKE
 set(CATENA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Catena)
 install(EXPORT CatenaTargets NAMESPACE Catena:: DESTINATION ${CATENA_CMAKE_DIR})
 configure_package_config_file(cmake/CatenaConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/CatenaConfig.cmake
-                              INSTALL_DESTINATION ${CATENA_CMAKE_DIR})
+                              INSTALL_DESTINATION ${CATENA_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_BINDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/CatenaConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/CatenaConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/CatenaConfigVersion.cmake

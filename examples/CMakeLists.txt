@@ -23,6 +23,10 @@ set(mpiexec ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
 add_executable(build_and_simulate build_and_simulate.cpp)
 target_link_libraries(build_and_simulate PRIVATE Catena::catena)
 
+# The double pendulum deck built in code (the install test compares it with `catena accel`).
+add_executable(model_in_code model_in_code.cpp)
+target_link_libraries(model_in_code PRIVATE Catena::catena)
+
 # The hybrid method under MPI, each rank integrating its share of the state.
 add_executable(distributed_chain distributed_chain.cpp)
 target_link_libraries(distributed_chain PRIVATE Catena::catena)
@@ -40,9 +44,18 @@ foreach(np 1 2)
   set_tests_properties(example_rythmos_np${np} PROPERTIES LABELS "regression;mpi" PROCESSORS ${np} TIMEOUT 300)
 endforeach()
 
+# A DC motor's circuit (not Catena) coupled with a Catena arm through Pike,
+# every step: against the same system integrated as one model, at two
+# coupling steps (first order: the error halves with the step); and the
+# same coupling with the application's ranks split, Catena on two of them.
 foreach(example IN ITEMS pike_motor_crank pike_split_ranks)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${example}.cpp)
-    add_executable(${example} ${example}.cpp)
-    target_link_libraries(${example} PRIVATE Catena::catena)
-  endif()
+  add_executable(${example} ${example}.cpp)
+  target_link_libraries(${example} PRIVATE Catena::catena)
 endforeach()
+add_test(NAME example_pike_coupling_order
+         COMMAND ${CMAKE_COMMAND} -DCOUPLED=$<TARGET_FILE:pike_motor_crank> -DDECK=${CMAKE_CURRENT_SOURCE_DIR}/motor_crank.xml
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/pike_order.cmake)
+set_tests_properties(example_pike_coupling_order PROPERTIES LABELS regression TIMEOUT 300)
+add_test(NAME example_pike_split_ranks_np3
+         COMMAND ${mpiexec} -np 3 $<TARGET_FILE:pike_split_ranks> --deck=${CMAKE_CURRENT_SOURCE_DIR}/motor_crank.xml --dt=0.01)
+set_tests_properties(example_pike_split_ranks_np3 PROPERTIES LABELS "regression;mpi" PROCESSORS 3 TIMEOUT 300)

@@ -56,6 +56,7 @@
 #include <cstdio>
 #include <exception>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -350,15 +351,11 @@ double monolithicAngle(catena::Simulation& sim, int joint, const MotorParameters
 {
   const catena::model::Model& m = sim.model();
   const int nq = m.nq(), nv = m.nv();
-  TEUCHOS_TEST_FOR_EXCEPTION(nq != nv, std::invalid_argument,
-                             "the monolithic reference needs q-dot = v (no quaternion joints)");
   for (int k = 0; k < m.nbody(); ++k)
-    TEUCHOS_TEST_FOR_EXCEPTION(m.qNum(k) != m.vNum(k) || m.qAdr(k) != m.vAdr(k) ||
-                                   m.joint(k).type == catena::model::JointType::Spherical ||
-                                   m.joint(k).type == catena::model::JointType::Free,
-                               std::invalid_argument,
-                               "the monolithic reference needs q-dot = v; joint '" << m.joint(k).name
-                                                                                   << "' has quaternion coordinates");
+    if (m.qNum(k) != m.vNum(k) || m.qAdr(k) != m.vAdr(k) || m.joint(k).type == catena::model::JointType::Spherical ||
+        m.joint(k).type == catena::model::JointType::Free)
+      throw std::invalid_argument("the monolithic reference needs q-dot = v; joint '" + m.joint(k).name +
+                                  "' has quaternion coordinates");
   std::vector<double> q, v;
   sim.wholeState(q, v);
   std::vector<double> x(q);
@@ -444,8 +441,8 @@ int main(int argc, char** argv)
     // the coupled run: Catena and the motor, each its own Pike model
     const RCP<catena::Simulation> sim = rcp(new catena::Simulation(catena::readDeckFile(deckFile, comm), comm));
     const int k = sim->model().jointIndex(joint);
-    TEUCHOS_TEST_FOR_EXCEPTION(k < 0 || sim->model().vNum(k) != 1, std::invalid_argument,
-                               "the deck has no one-speed joint '" << joint << "'");
+    if (k < 0 || sim->model().vNum(k) != 1)
+      throw std::invalid_argument(deckFile + ": no joint '" + joint + "' with one speed for the motor to drive");
     c.begin = sim->time();
     const RCP<catena::pike::BlackBoxModelEvaluator> catenaModel =
         rcp(new catena::pike::BlackBoxModelEvaluator(sim, "Catena"));

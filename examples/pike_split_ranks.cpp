@@ -46,6 +46,7 @@
 #include <cstdio>
 #include <exception>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -350,15 +351,25 @@ void broadcastValues(const Teuchos::Comm<int>& comm, int root, std::vector<doubl
 /// Broadcasts a list of strings from `root` (sizes unknown elsewhere).
 std::vector<std::string> broadcastNames(const Teuchos::Comm<int>& comm, int root, const std::vector<std::string>& names)
 {
+  std::vector<int> sizes;
   std::string packed;
-  for (const std::string& n : names) packed += n + '\n';
-  int size = static_cast<int>(packed.size());
-  Teuchos::broadcast<int, int>(comm, root, 1, &size);
-  packed.resize(size);
-  if (size > 0) Teuchos::broadcast<int, char>(comm, root, size, &packed[0]);
+  for (const std::string& n : names) {
+    sizes.push_back(static_cast<int>(n.size()));
+    packed += n;
+  }
+  int count = static_cast<int>(sizes.size()), total = static_cast<int>(packed.size());
+  Teuchos::broadcast<int, int>(comm, root, 1, &count);
+  Teuchos::broadcast<int, int>(comm, root, 1, &total);
+  sizes.resize(count);
+  packed.resize(total);
+  if (count > 0) Teuchos::broadcast<int, int>(comm, root, count, sizes.data());
+  if (total > 0) Teuchos::broadcast<int, char>(comm, root, total, &packed[0]);
   std::vector<std::string> out;
-  for (std::size_t begin = 0, end; (end = packed.find('\n', begin)) != std::string::npos; begin = end + 1)
-    out.push_back(packed.substr(begin, end - begin));
+  std::size_t at = 0;
+  for (int size : sizes) {
+    out.push_back(packed.substr(at, size));
+    at += size;
+  }
   return out;
 }
 
@@ -606,9 +617,9 @@ int main(int argc, char** argv)
       const RCP<const Teuchos::Comm<int>> appComm = dist->getAppComm(catenaApp);
       sim = rcp(new catena::Simulation(catena::readDeckFile(deckFile, appComm), appComm));
       const int k = sim->model().jointIndex(joint);
-      TEUCHOS_TEST_FOR_EXCEPTION(k < 0 || sim->model().vNum(k) != 1, std::invalid_argument,
-                                 "the deck has no one-speed joint '" << joint << "'");
-      TEUCHOS_TEST_FOR_EXCEPTION(sim->time() != 0.0, std::invalid_argument, "the simulation does not start at t = 0");
+      if (k < 0 || sim->model().vNum(k) != 1)
+        throw std::invalid_argument(deckFile + ": no joint '" + joint + "' with one speed for the motor to drive");
+      if (sim->time() != 0.0) throw std::invalid_argument(deckFile + ": the simulation does not start at t = 0");
       catenaLocal = rcp(new catena::pike::BlackBoxModelEvaluator(sim, "Catena"));
     }
     if (dist->appExistsOnProcess(motorApp)) motorLocal = rcp(new MotorModel(motor, 0.0));
@@ -654,8 +665,8 @@ int main(int argc, char** argv)
         int steps1 = 0;
         long passes1 = 0;
         const pike::SolveStatus status1 = runCoupled(c, motor1, catena1, joint, self, steps1, passes1);
-        TEUCHOS_TEST_FOR_EXCEPTION(status1 != pike::CONVERGED, std::runtime_error,
-                                   "the coupled run on one process " << statusName(status1));
+        if (status1 != pike::CONVERGED)
+          throw std::runtime_error(std::string("the coupled run on one process ") + statusName(status1));
         reference = catena1->getResponse(catena1->getResponseIndex(angleName))[0];
         std::printf("one process: %s angle %.12f rad (%s)\n", joint.c_str(), reference, alone->description().c_str());
       } catch (const std::exception& e) {

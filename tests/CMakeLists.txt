@@ -30,3 +30,11 @@ add_test(NAME driver_compare_mpi
   COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
           ${MPIEXEC_EXECUTABLE})
 set_tests_properties(driver_compare_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)
+
+# The installed package: install into a fresh prefix, build examples/ as an
+# outside project against it with default flags and run its tests
+# (install_test.sh).
+add_test(NAME install_and_build_examples
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_build_examples PROPERTIES LABELS "regression;install;mpi" PROCESSORS 2 TIMEOUT 1500
+                     RUN_SERIAL TRUE)

@@ -5,10 +5,7 @@ add_library(catena_results src/Results_Writer.cpp src/Results_Reader.cpp src/Res
 catena_package_target(catena_results results)
 target_include_directories(catena_results SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(catena_results PRIVATE ${HDF5_DEFINITIONS})
-if(CMAKE_PROJECT_VERSION)
-  target_compile_definitions(catena_results PRIVATE CATENA_VERSION_STRING="${CMAKE_PROJECT_VERSION}")
-endif()
-target_link_libraries(catena_results PUBLIC catena_model PRIVATE ${HDF5_LIBRARIES} MPI::MPI_C)
+target_link_libraries(catena_results PUBLIC catena_model PRIVATE ${HDF5_LIBRARIES} MPI::MPI_CXX)
 
 if(CATENA_BUILD_TESTS)
   add_executable(results_test test/Results_Writer_test.cpp)

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <exception>
-#include <sstream>
 
 #include <Teuchos_Assert.hpp>
 #include <Teuchos_Comm.hpp>
@@ -193,7 +192,9 @@ int BlackBoxModelEvaluator::getResponseIndex(const std::string& rName) const
 
 Teuchos::ArrayView<const double> BlackBoxModelEvaluator::getResponse(const int j) const
 {
-  getResponseName(j);  // range check
+  TEUCHOS_TEST_FOR_EXCEPTION(j < 0 || j >= getNumberOfResponses(), std::logic_error,
+                             "catena::pike::BlackBoxModelEvaluator \"" << name_ << "\": no response " << j << " (it has "
+                                                                       << getNumberOfResponses() << ")");
   const std::vector<double>& values = responseValues_[j];
   return Teuchos::ArrayView<const double>(values.data(), static_cast<Teuchos::Ordinal>(values.size()));
 }

@@ -107,10 +107,14 @@ public:
   std::string name() const override { return name_; }
   /// Integrates from the step's accepted state over the step set by
   /// setNextTimeStepSize() (a step of 0, which pike::TransientStepper takes
-  /// last when its steps land on its End Time exactly, changes nothing). A simulation that throws (e.g. Dormand-Prince
-  /// step size underflow) or reaches a state that is not finite on any rank
-  /// fails the solve on every rank: the accepted state is put back and
-  /// isLocallyConverged() is false. Collective.
+  /// last when its steps land on its End Time exactly, changes nothing). A
+  /// simulation that throws (e.g. Dormand-Prince step size underflow) or
+  /// reaches a state that is not finite on any rank fails the solve on every
+  /// rank: the accepted state is put back and isLocallyConverged() is false.
+  /// Collective. With "Runge-Kutta 4" a repeated solve of a step with the
+  /// same inputs repeats it bit for bit; with "Dormand-Prince 5" it starts
+  /// from the step size the previous attempt proposed, so it agrees to the
+  /// integration tolerance only.
   void solve() override;
   /// Whether the last solve() succeeded (false before the first).
   bool isLocallyConverged() const override { return converged_; }

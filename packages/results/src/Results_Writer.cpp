@@ -16,9 +16,7 @@
 #include "Model_Model.hpp"
 #include "Results_Hdf5.hpp"
 
-#ifndef CATENA_VERSION_STRING
-#define CATENA_VERSION_STRING "0.1.0"
-#endif
+#include <catena/version.hpp>
 
 namespace catena::results {
 

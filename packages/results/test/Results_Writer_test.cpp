@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include <catena/version.hpp>
 #include <hdf5.h>
 
 #include <signal.h>
@@ -505,7 +507,7 @@ TEST_F(ResultsTest, ModelDescription)
   EXPECT_EQ(rd.intAttribute("model", "nq"), 12);
   EXPECT_EQ(rd.intAttribute("model", "nv"), 10);
   EXPECT_EQ(rd.doubleAttribute("model", "gravity"), (std::vector<double>{0, 0, -9.81}));
-  EXPECT_EQ(rd.stringAttribute("model", "catena_version"), "0.1.0");
+  EXPECT_EQ(rd.stringAttribute("model", "catena_version"), CATENA_VERSION_STRING);  // the project's, from CMake
   EXPECT_EQ(rd.stringAttribute("model", "deck_path"), "/decks/tiny.xml");
   EXPECT_EQ(rd.readString("model/deck.xml"), deck);
 
