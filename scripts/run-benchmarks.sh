@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Runs Catena's benchmarks and writes CSV files and plots under bench/results/.
-# Build first (scripts/build.sh). Ratios are meaningful within one run only:
+# Build first, tuned for this CPU as bench/README.md's numbers are:
+#   BUILD_DIR=build-native scripts/build.sh -DCATENA_NATIVE=ON -DBUILD_SHARED_LIBS=OFF
+#   BUILD_DIR=build-native scripts/run-benchmarks.sh
+# (the default build is portable and shared). Ratios are meaningful within one run only:
 # the machine is shared, so every comparison here is measured in one go.
 set -euo pipefail
 cd "$(dirname "$0")/.."
