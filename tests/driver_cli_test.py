@@ -233,5 +233,55 @@ if len(violation) == 3:
     print(f"     four-bar position violation over 2 s: none {violation['none']:.1e}, "
           f"Baumgarte {violation['baumgarte']:.1e}, projection {violation['projection']:.1e}")
 
+# --- the component's surface in the driver -----------------------------------
+import re
+import xml.etree.ElementTree as ET
+
+# --version: the CMake project's version
+project = re.search(r"project\(Catena VERSION ([0-9.]+)", open(os.path.join(SRC, "CMakeLists.txt")).read()).group(1)
+r = run("--version")
+check("--version prints the project's version", r.returncode == 0 and r.stdout.strip() == f"catena {project}",
+      r.stdout + r.stderr)
+
+# info --valid-parameters: the whole valid list, as XML, with defaults and docs
+r = run("info", "--valid-parameters")
+try:
+    root = ET.fromstring(r.stdout)
+    def sub(node, name):
+        return next(c for c in node if c.get("name") == name)
+    ti = sub(root, "Time Integration")
+    final = sub(ti, "Final Time")
+    ls, pc = sub(root, "Linear Solver"), sub(root, "Preconditioner")
+    ok = (float(final.get("value")) == 1.0 and final.get("docString", "") != ""
+          and {"Solver Type", "Hold Order", "Convergence Tolerance", "Maximum Iterations"} <= {c.get("name") for c in ls}
+          and {"Type", "relaxation: sweeps"} <= {c.get("name") for c in pc})
+except Exception as ex:  # noqa: BLE001 - any parse failure is a failed check
+    ok, r = False, type("R", (), {"stdout": repr(ex), "stderr": ""})
+check("info --valid-parameters: XML with defaults, docs, Belos and Ifpack2 keys", ok, r.stdout[:300])
+
+# a misspelled Belos or Ifpack2 key is caught when the deck is read: info
+# fails with one line, and run creates no file
+pendulum = open(deck("pendulum.xml")).read()
+for what, params, expect in [
+        ("Belos", '<ParameterList name="Linear Solver"><Parameter name="Convergence Tolerence" type="double" value="1e-9"/></ParameterList>',
+         "Catena/Linear Solver: 'Convergence Tolerence' is not a parameter of Catena or Belos' Pseudo Block CG (did you mean 'Convergence Tolerance'?)"),
+        ("Ifpack2", '<ParameterList name="Preconditioner"><Parameter name="relaxation: sweps" type="int" value="2"/></ParameterList>',
+         "Catena/Preconditioner: 'relaxation: sweps' is not a parameter of Ifpack2 (did you mean 'relaxation: sweeps'?)")]:
+    bad = write_deck(f"misspelled-{what}.xml", pendulum.replace("</ParameterList>\n</ParameterList>",
+                                                                   f"</ParameterList>\n  {params}\n</ParameterList>"))
+    r = run("info", bad)
+    lines = r.stderr.strip().splitlines()
+    check(f"info catches a misspelled {what} key in one line", r.returncode == 1 and len(lines) == 1
+          and expect in lines[0] and bad in lines[0], r.stderr)
+    out = os.path.join(TMP, f"misspelled-{what}.h5")
+    r = run("run", bad, "--output", out, "--quiet")
+    check(f"run refuses a misspelled {what} key before creating its file", r.returncode == 1
+          and not os.path.exists(out), r.stderr)
+
+# a YAML deck reads as the XML one: the same qdd, bit for bit, and it runs
+y, x = run("accel", deck("double-pendulum.yaml")), run("accel", deck("double-pendulum.xml"))
+check("YAML deck: qdd bit-identical to the XML deck", y.returncode == 0 and y.stdout == x.stdout and y.stdout != "",
+      y.stderr)
+
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
