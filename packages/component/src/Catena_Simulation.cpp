@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -16,6 +17,7 @@
 #include "Decks_Deck.hpp"
 #include "Decks_Validation.hpp"
 #include "Dynamics_LoopProjection.hpp"
+#include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_StatePartition.hpp"
 #include "Results_Writer.hpp"
@@ -31,6 +33,7 @@ struct Simulation::Impl {
   std::unique_ptr<dynamics::Integrator> integ;
   std::unique_ptr<dynamics::LoopProjector> projector;
   std::unique_ptr<dynamics::RecursiveDynamics> whole;  ///< every body's kinematics from the whole state
+  std::unique_ptr<dynamics::MassMatrixDynamics> inverse;  ///< the joint reactions' Newton-Euler, on demand
   dynamics::ExternalLoads external;
   std::vector<double> x;  ///< this rank's share of [q; v]
   double t = 0.0;
@@ -220,6 +223,60 @@ std::vector<double> Simulation::drivingForces()
   impl_->share->scatterSpeeds(share.data(), all.data());
   impl_->complete(all);
   return all;
+}
+
+std::vector<Simulation::JointReaction> Simulation::jointReactions()
+{
+  Impl& d = *impl_;
+  const model::Model& m = model();
+  std::vector<double> q, v, qdd(m.nv(), 0.0);
+  d.wholeState(q, v);
+  d.ev.dynamics->accelerations(d.t, q.data(), v.data(), qdd.data());
+  if (d.ev.distributed) {
+    // each rank's share of qdd, summed: the whole of it on every rank
+    std::vector<double> share(d.share->nv());
+    d.share->gatherSpeeds(qdd.data(), share.data());
+    std::fill(qdd.begin(), qdd.end(), 0.0);
+    d.share->scatterSpeeds(share.data(), qdd.data());
+    d.complete(qdd);
+  }
+  // the loop joints' constraint loads on their two bodies (the hybrid's chi^T
+  // lambda on the child, about its mass center; minus it on the parent), each
+  // from the rank that owns its rows
+  std::vector<spatial::Vec6> extra;
+  if (d.ev.hybrid && d.ev.cuts->hasLoops()) {
+    const std::vector<model::CutJoint>& cuts = d.ev.cuts->cuts();
+    std::vector<double> flat(6 * cuts.size(), 0.0);
+    std::vector<int> mine = d.ev.hybrid->ownedRowCuts();
+    if (!d.ev.distributed) {
+      mine.resize(cuts.size());
+      std::iota(mine.begin(), mine.end(), 0);
+    }
+    for (int c : mine)
+      if (cuts[c].isLoop()) Eigen::Map<spatial::Vec6>(flat.data() + 6 * c) = d.ev.hybrid->cutLoad(c);
+    d.complete(flat);
+    const dynamics::BodyKinematics& kin = d.whole->kinematicsAt(q.data(), v.data());
+    extra.assign(m.nbody(), spatial::Vec6::Zero());
+    for (std::size_t c = 0; c < cuts.size(); ++c) {
+      if (!cuts[c].isLoop()) continue;
+      const spatial::Vec6 F = Eigen::Map<const spatial::Vec6>(flat.data() + 6 * c);
+      const int child = cuts[c].child, parent = cuts[c].parentBody;
+      if (child >= 0) extra[child] += F;
+      if (parent >= 0) {
+        extra[parent].head<3>() -= F.head<3>() + (kin.com[child] - kin.com[parent]).cross(F.tail<3>());
+        extra[parent].tail<3>() -= F.tail<3>();
+      }
+    }
+  }
+  if (!d.inverse) {
+    d.inverse = std::make_unique<dynamics::MassMatrixDynamics>(m);
+    d.inverse->setExternalLoads(&d.external);
+  }
+  std::vector<spatial::Vec6> loads;
+  d.inverse->jointLoads(d.t, q.data(), v.data(), qdd.data(), extra.empty() ? nullptr : &extra, loads);
+  std::vector<JointReaction> out(m.nbody());
+  for (int k = 0; k < m.nbody(); ++k) out[k] = {loads[k].tail<3>(), loads[k].head<3>()};
+  return out;
 }
 
 void Simulation::setBodyLoad(int body, const spatial::Vec3& force, const spatial::Vec3& torque)

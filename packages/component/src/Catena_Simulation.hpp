@@ -108,6 +108,20 @@ public:
   /// last evaluation (model order, nv), complete on every rank. Collective.
   std::vector<double> drivingForces();
 
+  /// What a joint transmits from its parent onto its child's subtree.
+  struct JointReaction {
+    spatial::Vec3 force;   ///< [N], world frame
+    spatial::Vec3 torque;  ///< [N m], world frame, about the joint's point on the child
+  };
+  /// Every tree joint's reaction load (model joint order, nbody) at the
+  /// current state, on every rank: the constraint load plus what acts along
+  /// the joint's free directions (springs, dampers, joint forces, the
+  /// driving force of specified motion). By Newton-Euler from the motion,
+  /// the applied loads and the loop joints' constraint loads (cutLoads()),
+  /// so a cut joint's reaction is what its F_c says it is. Collective (an
+  /// evaluation at the current state).
+  std::vector<JointReaction> jointReactions();
+
   /// Loads from outside the model, added at every later evaluation until
   /// changed: force and torque on a body (world frame, the force acting at
   /// the body's mass center) and generalized forces along a joint's speeds.

@@ -203,3 +203,57 @@ TEST(Simulation, TwoSimulationsOnSplitCommunicators)
   }
   MPI_Comm_free(&half);
 }
+
+TEST(Simulation, JointReactionsByNewtonEuler)
+{
+  {
+    // the simple pendulum at rest at 0.5 rad: the pivot pushes m (a - g) on
+    // the bob, a = theta-ddot x r, and transmits no moment (the bob's inertia
+    // is isotropic, the motion planar): derived by hand
+    Simulation sim(*Teuchos::getParametersFromXmlFile(deckPath("pendulum.xml")), self());
+    const double theta = 0.5, l = 0.5, mass = 1.0, g = 9.81;
+    const double thetaDdot = sim.initialAccelerations()[0];
+    EXPECT_NEAR(thetaDdot, -mass * g * l * std::sin(theta) / (0.001 + mass * l * l), 1e-12);
+    const catena::spatial::Vec3 r(-l * std::sin(theta), 0.0, -l * std::cos(theta));  // R_y(theta) (0, 0, -l)
+    const catena::spatial::Vec3 a = catena::spatial::Vec3(0.0, thetaDdot, 0.0).cross(r);
+    const std::vector<Simulation::JointReaction> f = sim.jointReactions();
+    ASSERT_EQ(f.size(), 1u);
+    EXPECT_LT((f[0].force - mass * (a + catena::spatial::Vec3(0.0, 0.0, g))).norm(), 1e-12);
+    EXPECT_LT(f[0].torque.norm(), 1e-12);
+  }
+  {
+    // a four-bar (revolute joints about y, no springs, one loop joint): each
+    // tree joint transmits no moment about its own axis once the loop
+    // joint's constraint load is counted (without it, P^T f would be the
+    // loop's J^T lambda, not zero); on every rank the same as on one
+    const Teuchos::RCP<Teuchos::ParameterList> list = Teuchos::getParametersFromXmlFile(deckPath("four-bar.xml"));
+    Simulation all(*list, world()), one(*list, self());
+    all.advance(0.05);
+    one.advance(0.05);
+    const std::vector<Simulation::JointReaction> f = all.jointReactions(), f1 = one.jointReactions();
+    double scale = 0.0;  // [N]; the links are about 1 m long
+    for (const auto& r : f) scale = std::max(scale, r.force.norm());
+    EXPECT_GT(scale, 1.0);  // the hinges do carry loads
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      EXPECT_LT(std::abs(f[k].torque.y()), 1e-9 * scale) << all.model().joint(static_cast<int>(k)).name;
+      EXPECT_LT((f[k].force - f1[k].force).norm(), 1e-8 * scale);
+      EXPECT_LT((f[k].torque - f1[k].torque).norm(), 1e-8 * scale);
+    }
+  }
+  {
+    // a tree with every joint type, springs, a tabulated torque and a
+    // strut: the hybrid method with cuts and the uncut recursion give the
+    // same motion, so the same reactions
+    const Teuchos::RCP<Teuchos::ParameterList> list = Teuchos::getParametersFromXmlFile(deckPath("branched-tree-cut.xml"));
+    SimulationOptions recursive;
+    recursive.method = "recursive";
+    Simulation cut(*list, world()), uncut(*list, self(), recursive);
+    const std::vector<Simulation::JointReaction> f = cut.jointReactions(), f1 = uncut.jointReactions();
+    double scale = 1.0;
+    for (const auto& r : f1) scale = std::max({scale, r.force.norm(), r.torque.norm()});
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      EXPECT_LT((f[k].force - f1[k].force).norm(), 1e-9 * scale);
+      EXPECT_LT((f[k].torque - f1[k].torque).norm(), 1e-9 * scale);
+    }
+  }
+}

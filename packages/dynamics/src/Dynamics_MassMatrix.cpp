@@ -242,4 +242,30 @@ void MassMatrixDynamics::accelerations(double t, const double* q, const double* 
   for (int i = 0; i < model_.nv(); ++i) qdd[i] = qdd_[i];
 }
 
+void MassMatrixDynamics::jointLoads(double t, const double* q, const double* v, const double* qdd,
+                                    const std::vector<Vec6>* extra, std::vector<Vec6>& out)
+{
+  sweepKinematics(q, v);
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, nullptr, external_);
+  if (extra)
+    for (int k = 0; k < model_.nbody(); ++k) loads_.R[k] += (*extra)[k];
+  // accelerations with qdd: acc_ (qdd = 0) plus the qdd terms carried out the tree
+  const int nb = model_.nbody();
+  std::vector<Vec6> accq(nb);
+  for (int k = 0; k < nb; ++k) {
+    const int p = model_.parent(k), nu = model_.vNum(k);
+    accq[k] = p < 0 ? Vec6::Zero() : Vec6(X_[k] * accq[p]);
+    for (int i = 0; i < nu; ++i) accq[k] += S_[k].col(i) * qdd[model_.vAdr(k) + i];
+    acc_[k] += accq[k];
+  }
+  const Eigen::VectorXd bias = Q_;  // bias() stays that of the last accelerations() call
+  assembleBias();  // force_[k]: the joint force of body k's subtree, Jc coordinates about its origin
+  Q_ = bias;
+  out.resize(nb);
+  for (int k = 0; k < nb; ++k) {
+    out[k].head<3>() = kin_.R[k] * force_[k].head<3>();
+    out[k].tail<3>() = kin_.R[k] * force_[k].tail<3>();
+  }
+}
+
 }  // namespace catena::dynamics

@@ -28,6 +28,16 @@ public:
   /// velocity-product terms, so that M qdd = Q (nv).
   const Eigen::VectorXd& bias() const { return Q_; }
 
+  /// Inverse dynamics (Newton-Euler): the load each joint transmits at
+  /// (t, q, v) with accelerations qdd (nv, any formulation's), from the
+  /// parent onto the child's subtree: [torque about the joint's point on the
+  /// child (kinematics().o); force], world frame (nbody). The joint's own
+  /// generalized forces are its P^T of it. `extra` (null, or nbody): loads not
+  /// in the model, [torque; force] about each body's mass center, world
+  /// (loop joints' constraint loads, for instance).
+  void jointLoads(double t, const double* q, const double* v, const double* qdd, const std::vector<Vec6>* extra,
+                  std::vector<Vec6>& out);
+
 private:
   using MotionSubspace = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
 
