@@ -33,6 +33,15 @@ target_link_libraries(distributed_chain PRIVATE Catena::catena)
 add_test(NAME example_distributed_chain_np2 COMMAND ${mpiexec} -np 2 $<TARGET_FILE:distributed_chain>)
 set_tests_properties(example_distributed_chain_np2 PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 300)
 
+# An application that owns MPI (MPI_Init, no ScopeGuard) runs two
+# simulations side by side on the two halves of its ranks.
+add_executable(application_owns_mpi application_owns_mpi.cpp)
+target_link_libraries(application_owns_mpi PRIVATE Catena::catena)
+add_test(NAME example_application_owns_mpi_np4
+         COMMAND ${mpiexec} -np 4 $<TARGET_FILE:application_owns_mpi>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/rythmos_deck.xml ${CMAKE_CURRENT_SOURCE_DIR}/motor_crank.xml)
+set_tests_properties(example_application_owns_mpi_np4 PROPERTIES LABELS "regression;mpi" PROCESSORS 4 TIMEOUT 300)
+
 # A deck integrated by Rythmos' explicit RK4 through the Thyra
 # ModelEvaluator, against catena's own RK4 (1 and 2 ranks).
 find_package(Rythmos REQUIRED)

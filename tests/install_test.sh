@@ -56,5 +56,21 @@ if ! cmp -s "$work/code.txt" "$work/deck.txt"; then
 fi
 echo "install_test: model in code = catena accel: $(tr '\n' ' ' < "$work/code.txt")"
 
+# Rythmos' RK4 through the Thyra ModelEvaluator against `catena run` of the
+# same deck (the same tableau and steps): the last row's q and v
+"$work/examples-build/rythmos_integration" "$src/examples/rythmos_deck.xml" "$work/rythmos.txt" > /dev/null
+"$prefix/bin/catena" run "$src/examples/rythmos_deck.xml" --output "$work/rythmos.h5" --quiet
+/usr/bin/python3 - "$work/rythmos.txt" "$work/rythmos.h5" <<'PY'
+import sys
+import h5py
+import numpy as np
+x = np.loadtxt(sys.argv[1])
+with h5py.File(sys.argv[2], "r") as f:
+    t, q, v = f["time"][-1], f["q"][-1], f["v"][-1]
+d = np.abs(x - np.concatenate([q, v])).max()
+print(f"install_test: Rythmos RK4 vs catena run at t = {t:g} s: max |difference| {d:.2g}")
+sys.exit(0 if x.shape == (q.size + v.size,) and d < 1e-12 else 1)
+PY
+
 (cd "$work/examples-build" && ctest --output-on-failure -j "${JOBS:-2}")
 echo "install_test: the installed package works from $prefix"

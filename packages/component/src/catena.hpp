@@ -6,7 +6,7 @@
 /// (<catena/Catena_PikeBlackBox.hpp>) have headers of their own, so a
 /// program that needs neither does not compile Thyra's or Pike's headers.
 /// docs/library.md is the guide.
-#include "version.hpp"
+#include <catena/version.hpp>
 
 #include "Catena_Simulation.hpp"
 #include "Decks_Deck.hpp"
