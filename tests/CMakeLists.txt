@@ -2,6 +2,9 @@
 add_library(catena_test_support STATIC support/Support_RandomModel.cpp support/Support_Lagrange.cpp)
 target_include_directories(catena_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(catena_test_support PUBLIC catena_dynamics)
+# GoogleTest's main under MPI (Tpetra::ScopeGuard), for the tests that run on several ranks
+add_library(catena_test_mpi_main OBJECT support/Support_MpiGtestMain.cpp)
+target_link_libraries(catena_test_mpi_main PUBLIC catena_teuchos GTest::gtest)
 
 add_executable(regression_decks_test Regression_Decks_test.cpp)
 target_link_libraries(regression_decks_test PRIVATE catena_decks catena_dynamics catena_test_support GTest::gtest_main)
@@ -38,3 +41,11 @@ add_test(NAME install_and_build_examples
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_build_examples PROPERTIES LABELS "regression;install;mpi" PROCESSORS 2 TIMEOUT 1500
                      RUN_SERIAL TRUE)
+
+# Same deck, same binary, same rank count: same bits. Every example deck run
+# twice (the decks that cut joints on 2 ranks too), every dataset but the
+# wall times compared (determinism_test.py).
+add_test(NAME determinism
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
+          ${MPIEXEC_EXECUTABLE})
+set_tests_properties(determinism PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)

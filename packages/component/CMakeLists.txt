@@ -26,8 +26,8 @@ target_include_directories(catena_component SYSTEM PUBLIC
   ${ThyraTpetraAdapters_INCLUDE_DIRS} ${Thyra_INCLUDE_DIRS} ${PikeBlackBox_INCLUDE_DIRS} ${Tpetra_INCLUDE_DIRS})
 
 if(CATENA_BUILD_TESTS)
-  add_executable(component_test test/Component_Simulation_test.cpp test/Component_main.cpp)
-  target_link_libraries(component_test PRIVATE catena_component catena_test_support GTest::gtest MPI::MPI_CXX)
+  add_executable(component_test test/Component_Simulation_test.cpp test/Component_Thyra_test.cpp)
+  target_link_libraries(component_test PRIVATE catena_component catena_test_mpi_main GTest::gtest MPI::MPI_CXX)
   target_compile_definitions(component_test PRIVATE CATENA_DECK_DIR="${PROJECT_SOURCE_DIR}/input-decks")
   gtest_discover_tests(component_test PROPERTIES LABELS unit)
   # 2 ranks: one simulation over both; 3 and 4: two on split communicators

@@ -505,9 +505,15 @@ bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
   if (!ldltAnalyzed) ldlt.analyzePattern(sparse);
   ldltAnalyzed = true;
   ldlt.factorize(sparse);
+  // a failed factorization stops at its first zero pivot and leaves the rest
+  // of D unwritten: read the pivots only after a success
+  if (ldlt.info() != Eigen::Success) {
+    pivotRatio = 0.0;
+    return false;
+  }
   const Eigen::VectorXd d = ldlt.vectorD().cwiseAbs();
   pivotRatio = d.size() > 0 && d.maxCoeff() > 0.0 ? d.minCoeff() / d.maxCoeff() : 1.0;
-  return ldlt.info() == Eigen::Success && pivotRatio >= dynamics::kIllConditionedPivotRatio;
+  return pivotRatio >= dynamics::kIllConditionedPivotRatio;
 }
 
 Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& cuts,

@@ -73,8 +73,13 @@ LoopViolation LoopProjector::project(double* q, double* v, double tolerance, int
   if (rows_ == 0) return {};
   std::vector<double> qdot(7);
   auto minimumNorm = [](const Eigen::MatrixXd& C) {
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(C);
+    // the threshold before the decomposition: compute() uses it to pick the
+    // rank and forms the Z factor for that rank only, so a threshold set
+    // afterwards would make solve() read coefficients never written
+    // (shared/notes: the run-to-run differences of redundant loops)
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(C.rows(), C.cols());
     cod.setThreshold(1e-10);
+    cod.compute(C);
     return cod;
   };
   // coordinates: Gauss-Newton on chi e, each step a minimum-norm speed increment

@@ -44,7 +44,8 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
   model::JointKinematics jk;
   if constexpr (kPoses) {
     // the revolute joints' sines and cosines, all at once (the others' are unused)
-    for (int j = first; j < nb; ++j) d.angle[j] = q[m.qAdr(d.body[j])];
+    // (a joint without coordinates, a weld last in q, has qAdr == nq: not read)
+    for (int j = first; j < nb; ++j) d.angle[j] = m.qNum(d.body[j]) > 0 ? q[m.qAdr(d.body[j])] : 0.0;
     if (nb > first) spatial::sinCos(d.angle.data() + first, nb - first, d.sinq.data() + first, d.cosq.data() + first);
   }
   for (int j = first; j < nb; ++j) {
