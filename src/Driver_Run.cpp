@@ -71,7 +71,7 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   bool interrupted = false;
   try {
     sim.writeRow(0.0);
-    e0 = sim.lastRowEnergy();
+    e = e0 = sim.lastRowEnergy();
     for (long i = 1; i <= rows; ++i) {
       // all ranks stop together when any of them was interrupted
       interrupted = session.max(g_interrupted ? 1 : 0) != 0;

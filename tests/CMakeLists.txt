@@ -49,3 +49,10 @@ add_test(NAME determinism
   COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
           ${MPIEXEC_EXECUTABLE})
 set_tests_properties(determinism PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)
+
+# Hostile input: tests/bad-decks/ (and a device, a FIFO, a folder, deep
+# nesting, a huge file), each with its one expected line; no crash, no hang,
+# bounded memory, an existing results file left as it was (bad_decks_test.py).
+add_test(NAME bad_decks
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_decks_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
+set_tests_properties(bad_decks PROPERTIES LABELS regression TIMEOUT 900)

@@ -2,6 +2,7 @@
 # Teuchos is seen here and nowhere below.
 add_library(catena_decks
   src/Decks_Validation.cpp
+  src/Decks_Text.cpp
   src/Decks_ModelSection.cpp
   src/Decks_Generators.cpp
   src/Decks_Deck.cpp

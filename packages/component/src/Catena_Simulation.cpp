@@ -435,17 +435,16 @@ decks::Deck readDeckFile(const std::string& file, const Teuchos::RCP<const Teuch
     deck = decks::readDeck(file);
   } else {
     // rank 0 reads, every rank parses the same text: the same model, the same errors
-    std::string text;
-    int readable = 1;
+    std::string text, error;
     if (session.rank() == 0) {
-      std::ifstream in(file);
-      readable = in ? 1 : 0;
-      std::stringstream ss;
-      ss << in.rdbuf();
-      text = ss.str();
+      try {
+        text = decks::readDeckText(file);
+      } catch (const decks::DeckError& e) {
+        error = e.what();
+      }
     }
-    if (session.broadcast(readable ? "1" : "0") == "0")
-      throw decks::DeckError(file + ": cannot open the deck file for reading");
+    error = session.broadcast(error);
+    if (!error.empty()) throw decks::DeckError(error);
     deck = decks::parseDeck(session.broadcast(text), file);
   }
   validateSolverLists(deck);

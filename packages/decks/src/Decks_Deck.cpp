@@ -1,6 +1,7 @@
 #include "Decks_Deck.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -41,13 +42,15 @@ const ParameterList& validDeck()
     ti.set("Absolute Tolerance", 1e-8, "Dormand-Prince absolute error tolerance");
     ti.set("Relative Tolerance", 1e-8, "Dormand-Prince relative error tolerance");
     ti.set("Max Step", 0.0, "Dormand-Prince largest step, 0 = no limit [s]");
+    ti.set("Max Steps", 100000000, "Runge-Kutta 4: the most fixed steps a run may take (Final Time / Time Step)");
 
     ParameterList& out = v.sublist("Output");
-    out.set("File", std::string(""), "results file (default: the deck name with .h5)");
+    out.set("File", std::string(""), "results file (default: beside the deck, its name with .h5)");
     out.set("Interval", 0.01, "simulated time between output rows [s]");
     out.set("Flush Interval", 50, "output rows between flushes to disk");
     out.set("Overwrite", false, "replace an existing results file");
     out.set("Progress Interval", 2.0, "wall seconds between progress lines, 0 = silent");
+    out.set("Max Rows", 10000000, "the most output rows a run may write (Final Time / Interval + 1)");
 
     v.sublist("Cut Joints").setParameters(validCutJoints());
 
@@ -67,12 +70,18 @@ const ParameterList& validDeck()
   return pl;
 }
 
+/// Beside the deck: DIR/NAME.xml (.yaml, .yml) -> DIR/NAME.h5.
 std::string defaultResultsFile(const std::string& deckFile)
 {
   const std::size_t slash = deckFile.find_last_of('/');
-  std::string base = slash == std::string::npos ? deckFile : deckFile.substr(slash + 1);
-  const std::size_t dot = base.rfind(".xml");
-  if (dot != std::string::npos && dot + 4 == base.size()) base = base.substr(0, dot);
+  std::string base = deckFile;
+  for (const char* ext : {".xml", ".yaml", ".yml"}) {
+    const std::size_t n = std::strlen(ext);
+    if (base.size() > n + (slash == std::string::npos ? 0 : slash + 1) && base.compare(base.size() - n, n, ext) == 0) {
+      base.resize(base.size() - n);
+      break;
+    }
+  }
   return base + ".h5";
 }
 
@@ -93,6 +102,16 @@ void readTimeIntegration(const ParameterList& ti, const DeckPath& where, Deck& d
   if (!(deck.integration.absTol > 0.0) || !(deck.integration.relTol > 0.0))
     where.fail("'Absolute Tolerance' and 'Relative Tolerance' must be positive");
   if (deck.integration.maxStep < 0.0) where.fail("'Max Step' must be >= 0");
+  // the step count in double: Final Time / Time Step can pass any integer type
+  const double steps = std::ceil(deck.finalTime / deck.integration.timeStep);
+  const int maxSteps = ti.get<int>("Max Steps");
+  if (maxSteps < 1) where.fail("'Max Steps' must be at least 1");
+  if (deck.integration.method == dynamics::IntegratorOptions::Method::RungeKutta4 && steps > maxSteps) {
+    std::ostringstream os;
+    os << "'Final Time' / 'Time Step' = " << deck.finalTime << " / " << deck.integration.timeStep << " = " << steps
+       << " steps, more than 'Max Steps' = " << maxSteps << " (raise it to run this)";
+    where.fail(os.str());
+  }
 }
 
 void readOutput(const ParameterList& out, const DeckPath& where, Deck& deck)
@@ -105,6 +124,16 @@ void readOutput(const ParameterList& out, const DeckPath& where, Deck& deck)
   deck.output.progressInterval = out.get<double>("Progress Interval");
   if (!(deck.output.interval > 0.0)) where.fail("'Interval' must be positive");
   if (deck.output.flushInterval < 1) where.fail("'Flush Interval' must be at least 1");
+  if (deck.output.progressInterval < 0.0) where.fail("'Progress Interval' must be >= 0");
+  const double rows = std::ceil(deck.finalTime / deck.output.interval - 1e-9) + 1.0;  // in double: no overflow
+  const int maxRows = out.get<int>("Max Rows");
+  if (maxRows < 1) where.fail("'Max Rows' must be at least 1");
+  if (rows > maxRows) {
+    std::ostringstream os;
+    os << "'Final Time' / 'Interval' = " << deck.finalTime << " / " << deck.output.interval << " makes " << rows
+       << " rows, more than 'Max Rows' = " << maxRows << " (raise it, or the interval, to run this)";
+    where.fail(os.str());
+  }
 }
 
 // initial state in model order; neutral / zero where the deck is silent
@@ -202,18 +231,6 @@ Deck parseList(ParameterList& top, const std::string& xml, const std::string& fi
   return deck;
 }
 
-std::string firstLine(const std::string& s)
-{
-  std::istringstream is(s);
-  std::string line, out;
-  while (std::getline(is, line))
-    if (line.find_first_not_of(" \t") != std::string::npos) {
-      out = line.substr(line.find_first_not_of(" \t"));
-      break;
-    }
-  return out;
-}
-
 }  // namespace
 
 const ParameterList& validCutJoints()
@@ -280,6 +297,9 @@ SolverLists readSolverLists(ParameterList ls, ParameterList pc, const DeckPath& 
       ls.setEntry(name, own.getEntry(name));
     }
   }
+  if (!(ls.get<double>("Convergence Tolerance") > 0.0))
+    where.sub("Linear Solver").fail("'Convergence Tolerance' must be positive");
+  if (ls.get<int>("Maximum Iterations") < 1) where.sub("Linear Solver").fail("'Maximum Iterations' must be at least 1");
   const int hold = ls.get<int>("Hold Order");
   if (hold < 0 || hold > 2) where.sub("Linear Solver").fail("'Hold Order' must be 0, 1 or 2, got " + std::to_string(hold));
   if (!pc.isParameter("Type")) pc.set("Type", std::string("RELAXATION"));
@@ -321,14 +341,23 @@ const ParameterList& validDeckParameters() { return validDeck(); }
 
 Deck parseDeck(const std::string& text, const std::string& file)
 {
+  checkDeckText(text, file);
   Teuchos::RCP<ParameterList> top;
   const bool yaml = isYamlDeck(file);
   try {
     top = yaml ? Teuchos::getParametersFromYamlString(text) : Teuchos::getParametersFromXmlString(text);
   } catch (const std::exception& e) {
-    throw DeckError(file + ": not a valid Teuchos ParameterList " + (yaml ? "YAML" : "XML") +
-                    " deck: " + firstLine(e.what()));
+    const std::string reason = teuchosReason(e.what());
+    const std::size_t dup = reason.find("duplicate sublist \"");
+    if (dup != std::string::npos) {  // Teuchos names the list, and then its policy
+      const std::size_t from = dup + 19, to = reason.find('"', from);
+      throw DeckError(file + ": two lists in one are both named '" + reason.substr(from, to - from) +
+                      "' (two bodies, or two joints, of the same name?)");
+    }
+    throw DeckError(file + ": not a valid Teuchos ParameterList " + (yaml ? "YAML" : "XML") + " deck: " + reason);
   }
+  if (yaml && top->name() != "Catena")
+    throw DeckError(file + ": the deck's top list is named '" + top->name() + "', not 'Catena'");
   return parseList(*top, text, file);
 }
 
@@ -342,11 +371,7 @@ Deck parseDeckList(const ParameterList& list, const std::string& source)
 
 Deck readDeck(const std::string& file)
 {
-  std::ifstream in(file);
-  if (!in) throw DeckError(file + ": cannot open the deck file for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseDeck(ss.str(), file);  // YAML or XML by the file's name
+  return parseDeck(readDeckText(file), file);  // YAML or XML by the file's name
 }
 
 }  // namespace catena::decks

@@ -41,7 +41,7 @@ struct ConstraintOptions {
 };
 
 struct OutputOptions {
-  std::string file;            ///< results file; default: the deck's name with .h5
+  std::string file;            ///< results file; default: beside the deck, its name with .h5
   double interval = 0.01;      ///< simulated time between output rows [s]
   int flushInterval = 50;      ///< rows between flushes to disk
   bool overwrite = false;      ///< replace an existing results file
@@ -83,6 +83,25 @@ Deck parseDeckList(const Teuchos::ParameterList& list, const std::string& source
 
 /// Whether a deck file name says YAML (.yaml, .yml).
 bool isYamlDeck(const std::string& file);
+
+/// The most a deck may be: bytes of text, and lists nested in lists.
+inline constexpr std::size_t kMaxDeckBytes = std::size_t(16) << 20;
+inline constexpr int kMaxDeckDepth = 64;
+
+/// A deck file's text: a regular file of at most kMaxDeckBytes (a device,
+/// a FIFO or a huge file is refused before anything is read); throws DeckError.
+std::string readDeckText(const std::string& file);
+
+/// The checks of a deck's text before Teuchos reads it (parseDeck() runs
+/// them): its size, no binary data, nesting at most kMaxDeckDepth, the top
+/// list named "Catena", and every double, int, bool and array value exactly
+/// of its type (no trailing junk, no fraction in an int, no NaN or Inf).
+/// Throws DeckError naming the file and the parameter.
+void checkDeckText(const std::string& text, const std::string& file);
+
+/// The reason in a Teuchos exception's message (which starts with a source
+/// file and line and a "Throw number"): its last lines, joined.
+std::string teuchosReason(const std::string& what);
 
 /// Every parameter of a deck with its default and doc string; the lists
 /// whose content other code checks ("Bodies", "Joints", ..., "Compare",

@@ -14,6 +14,11 @@
 
 namespace catena::decks {
 
+namespace {
+/// The most bodies one generator makes (refused before anything is allocated).
+constexpr int kMaxGeneratedBodies = 1000000;
+}  // namespace
+
 using model::JointType;
 using model::Mat3;
 using model::Vec3;
@@ -88,6 +93,9 @@ void readGenerators(ParameterList& generators, const DeckPath& where, ModelInput
     const std::string kind = getChoice(pl, "Kind", {"Chain", "Star", "Tree"}, here);
     const int n = pl.get<int>("Bodies");
     if (n < 1) here.fail("'Bodies' must be at least 1, got " + std::to_string(n));
+    if (n > kMaxGeneratedBodies)
+      here.fail("'Bodies' = " + std::to_string(n) + " is more than a generator makes (" +
+                std::to_string(kMaxGeneratedBodies) + ")");
     const int branching = pl.get<int>("Branching");
     if (kind == "Tree" && branching < 1) here.fail("'Branching' must be at least 1");
     std::string prefix = pl.get<std::string>("Name Prefix");

@@ -1,6 +1,8 @@
 #include "Decks_Validation.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 
 #include <Teuchos_Array.hpp>
 
@@ -58,6 +60,31 @@ std::string suggestion(const std::string& name, const Teuchos::ParameterList& va
   return " (valid: " + all + ")";
 }
 
+/// A double a deck may hold: finite, and of a size a model can mean.
+void checkValue(double x, const std::string& what, const DeckPath& where)
+{
+  if (std::isfinite(x) && std::abs(x) <= kLargestValue) return;
+  std::ostringstream os;
+  os << what << " is " << x << ": " << (std::isfinite(x) ? "out of range (|value| <= 1e15)" : "not a finite number");
+  where.fail(os.str());
+}
+
+/// The double and Array(double) entries of `pl` (not its sublists) are finite and in range.
+void checkValues(const Teuchos::ParameterList& pl, const DeckPath& where)
+{
+  for (auto it = pl.begin(); it != pl.end(); ++it) {
+    const Teuchos::ParameterEntry& e = pl.entry(it);
+    const std::string& name = pl.name(it);
+    if (e.isType<double>()) {
+      checkValue(Teuchos::getValue<double>(e), "'" + name + "'", where);
+    } else if (e.isType<Teuchos::Array<double>>()) {
+      const auto& a = Teuchos::getValue<Teuchos::Array<double>>(e);
+      for (Teuchos::Array<double>::size_type i = 0; i < a.size(); ++i)
+        checkValue(a[i], "'" + name + "' entry " + std::to_string(i + 1) + " of " + std::to_string(a.size()), where);
+    }
+  }
+}
+
 }  // namespace
 
 void DeckPath::fail(const std::string& what) const { throw DeckError(file + ": " + path + ": " + what); }
@@ -85,6 +112,7 @@ void validateAndSetDefaults(Teuchos::ParameterList& given, const Teuchos::Parame
     where.fail("'" + name + "' has type " + gt + ", expected " + vt +
                (v.docString().empty() ? "" : " (" + v.docString() + ")"));
   }
+  checkValues(given, where);
   for (auto it = valid.begin(); it != valid.end(); ++it) {
     const std::string& name = valid.name(it);
     const Teuchos::ParameterEntry& v = valid.entry(it);

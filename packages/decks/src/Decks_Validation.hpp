@@ -34,11 +34,16 @@ struct DeckPath {
   [[noreturn]] void fail(const std::string& what) const;
 };
 
+/// The largest magnitude a double of a deck may have: a value beyond it
+/// (1e308, say) means a mistake, not a model.
+inline constexpr double kLargestValue = 1e15;
+
 /// Every parameter of `given` must exist in `valid` with a compatible type
-/// (an int may stand for a double); sublists are checked recursively where
-/// `valid` has a non-empty sublist (an empty one, like "Bodies", holds
-/// user-named entries that the caller checks). Missing parameters then take
-/// their defaults.
+/// (an int may stand for a double), and every double, and every entry of an
+/// Array(double), must be finite and at most kLargestValue in magnitude;
+/// sublists are checked recursively where `valid` has a non-empty sublist
+/// (an empty one, like "Bodies", holds user-named entries that the caller
+/// checks). Missing parameters then take their defaults.
 void validateAndSetDefaults(Teuchos::ParameterList& given, const Teuchos::ParameterList& valid,
                             const DeckPath& where);
 

@@ -85,6 +85,7 @@ struct ResultsWriter::Impl {
   bool inRow = false;
   bool swmrActive = false;
   bool published = false;  // the file has its final name (see publish())
+  bool replaces = false;   // an existing file at the path is to be replaced (overwrite)
   bool closed = false;
   std::string openPath;    // where the file is now: "<path>.partial", then path
 
@@ -233,6 +234,15 @@ struct ResultsWriter::Impl {
   void close(const std::string& status)
   {
     if (closed) return;
+    if (!published && replaces && pending == 0 && rowsOnDisk == 0 && status != "complete") {
+      // a run that fails before its first row replaces nothing: the old
+      // file stays, and the unfinished one goes
+      for (auto& s : series) s.dset.reset();
+      file.reset();
+      closed = true;
+      ::unlink(openPath.c_str());
+      return;
+    }
     try {
       if (inRow) {  // an unfinished row is dropped
         for (auto& s : series) s.buffer.resize(s.buffer.size() - s.width);
@@ -384,6 +394,11 @@ ResultsWriter::ResultsWriter(const Options& options, const model::Model& model,
                              "it, or choose another results file");
   if (exists && std::filesystem::is_directory(st))
     throw std::runtime_error(d.ctx + " is a directory");
+  // files are sacred: the results never go over the deck they come from
+  if (exists && !deckPath.empty() && std::filesystem::equivalent(options.path, deckPath, ec))
+    throw std::runtime_error(d.ctx + " is the deck '" + deckPath + "' itself; it was left untouched. "
+                             "Choose another results file");
+  d.replaces = exists;
 
   QuietErrors quiet;
   d.fapl = Id(check(H5Pcreate(H5P_FILE_ACCESS), d.ctx, "H5Pcreate"));

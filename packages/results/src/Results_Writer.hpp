@@ -24,7 +24,9 @@
 /// Crash safety: the file is built as "<path>.partial" and renamed to `path`
 /// at the first row (or flush/close), once it is consistent: a run killed
 /// while starting leaves no broken file at `path` (with overwrite, the old
-/// file stays until then). Rows are buffered in memory and written, with the
+/// file stays until then, and stays for good where a run closes the file
+/// before its first row with a status other than "complete": a run that
+/// fails at its start replaces nothing). Rows are buffered in memory and written, with the
 /// dataset extents, only in flush(); rows_written is updated after the data
 /// (two H5Fflush calls), so rows_written never exceeds what every series holds.
 /// With Options::swmr (the default) the file uses the HDF5 1.10 format and

@@ -644,3 +644,38 @@ TEST_F(ResultsTest, UsageErrors)
   std::ofstream(file("text.h5")) << "not hdf5";
   EXPECT_THROW(ResultsReader(file("text.h5")), std::runtime_error);
 }
+
+TEST_F(ResultsTest, AFailedStartReplacesNothing)
+{
+  // with overwrite, a run that fails before its first row leaves the old file as it was
+  auto o = options("kept.h5");
+  {
+    ResultsWriter w(o, model_, "<first/>", "first.xml");
+    defineStandard(w);
+    for (int r = 0; r < 3; ++r) writeRow(w, r);
+    w.close();
+  }
+  o.overwrite = true;
+  {
+    ResultsWriter w(o, model_, "<second/>", "second.xml");
+    defineStandard(w);
+    w.close("failed: the solver did not converge at t = 0");
+  }
+  ResultsReader rd(o.path);
+  EXPECT_EQ(rd.readString("model/deck.xml"), "<first/>");
+  EXPECT_EQ(rd.rowsWritten(), 3);
+  EXPECT_EQ(rd.status(), "complete");
+  EXPECT_FALSE(std::filesystem::exists(o.path + ".partial"));
+}
+
+TEST_F(ResultsTest, NeverOverTheDeck)
+{
+  // the results file may not be the deck it comes from, overwrite or not
+  const std::string deck = file("deck.xml");
+  std::ofstream(deck) << "<ParameterList name=\"Catena\"/>";
+  auto o = options("deck.xml");
+  o.overwrite = true;
+  EXPECT_THROW(ResultsWriter(o, model_, "<ParameterList name=\"Catena\"/>", deck), std::runtime_error);
+  std::ifstream in(deck);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "<ParameterList name=\"Catena\"/>");
+}

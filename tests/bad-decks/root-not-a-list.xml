@@ -1,0 +1,1 @@
+<Parameter name="Catena" type="int" value="1"/>
