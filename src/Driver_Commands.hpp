@@ -50,6 +50,10 @@ int plotCommand(const CommandLine& cl);                                    ///< 
 /// (catena::readDeckFile: Belos and Ifpack2 parameters checked too).
 decks::Deck readDeckEverywhere(const std::string& file, const ParallelSession& session);
 
+/// Throws a UsageError unless `path` names a .png, .pdf or .svg file (the
+/// plots' formats; anything else could be an input by mistake).
+void requireImageFile(const std::string& path, const std::string& option);
+
 /// A helper script installed beside the driver: DIR/../share/catena/NAME,
 /// DIR the folder of the running executable (the build tree has the same layout).
 std::string scriptPath(const std::string& name);

@@ -308,6 +308,8 @@ int compareCommand(const CommandLine& cl, const ParallelSession& session)
                               : cl.has("out") ? (csvSuffix ? csv.substr(0, csv.size() - 4) : csv) + ".png"
                                               : options.plotFile;
   const bool plot = options.plot && !cl.has("no-plot");
+  if (plot) requireImageFile(pngFile, cl.has("plot") ? "--plot" : "the plot");
+  if (csv == deck.file) throw UsageError{"--out '" + csv + "' is the deck itself"};
   const double finalTime = options.finalTime > 0.0 ? options.finalTime : deck.finalTime;
   Progress progress(!quiet, deck.output.progressInterval);
 

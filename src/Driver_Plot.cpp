@@ -12,9 +12,19 @@
 
 namespace catena::driver {
 
+void requireImageFile(const std::string& path, const std::string& option)
+{
+  for (const char* ext : {".png", ".pdf", ".svg"}) {
+    const std::size_t n = std::strlen(ext);
+    if (path.size() > n && path.compare(path.size() - n, n, ext) == 0) return;
+  }
+  throw UsageError{option + " '" + path + "': a plot is written as .png, .pdf or .svg"};
+}
+
 int plotCommand(const CommandLine& cl)
 {
   if (cl.args.size() != 1) throw UsageError{"plot needs one results file"};
+  if (cl.has("output")) requireImageFile(cl.value("output"), "-o");
   const std::string script = scriptPath("plot_results.py");
   std::vector<std::string> args = {CATENA_PYTHON, script, cl.args[0]};
   if (cl.has("output")) args.insert(args.end(), {"-o", cl.value("output")});

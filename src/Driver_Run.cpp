@@ -15,6 +15,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 
@@ -27,8 +28,17 @@ namespace catena::driver {
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-void onSignal(int) { g_interrupted = true; }
+std::atomic<int> g_interrupted{0};  ///< the signal that interrupted the run, 0 if none
+void onSignal(int signal) { g_interrupted = signal; }
+
+/// CATENA_FAIL_ON_RANK=R makes rank R alone throw after the first output
+/// interval: the failure path of a rank that fails while the others wait
+/// for it (tests/mpi_failure_test.py).
+void injectedFailure(int rank)
+{
+  const char* r = std::getenv("CATENA_FAIL_ON_RANK");
+  if (r && std::atoi(r) == rank) throw std::runtime_error("failure injected on this rank (CATENA_FAIL_ON_RANK)");
+}
 
 using clock = std::chrono::steady_clock;
 
@@ -58,7 +68,7 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   sim.openResults(path, deck.output.overwrite || cl.has("overwrite"));
   if (root && !quiet) std::fprintf(stderr, "catena: %s: %s\n", deck.file.c_str(), sim.description().c_str());
 
-  g_interrupted = false;
+  g_interrupted = 0;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   const auto start = clock::now();
@@ -77,6 +87,7 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
       interrupted = session.max(g_interrupted ? 1 : 0) != 0;
       if (interrupted) break;
       sim.advance(std::min(deck.finalTime, i * deck.output.interval));
+      if (i == 1) injectedFailure(session.rank());
       if (!sim.writeRow(wall()))
         throw std::runtime_error("the state became non-finite at t = " + std::to_string(sim.time()) + " s");
       e = sim.lastRowEnergy();
@@ -105,7 +116,9 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   if (interrupted) {
     sim.closeResults("interrupted at t = " + std::to_string(sim.time()) + " s");
     if (root) std::fprintf(stderr, "catena: interrupted at t = %g s; %lld rows are in %s\n", sim.time(), written, path.c_str());
-    return 130;
+    // as the shell reports a process the signal ended: 130 for SIGINT, 143 for SIGTERM
+    const int signal = session.max(static_cast<int>(g_interrupted));
+    return 128 + (signal > 0 ? signal : SIGINT);
   }
   sim.closeResults("complete");
   if (!root) return 0;

@@ -1,7 +1,11 @@
 // catena: run, inspect and time multibody input decks.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <map>
+#include <string>
+#include <vector>
 
 #include <catena/version.hpp>
 
@@ -23,27 +27,93 @@ const char* kUsage =
     "                          trajectory: iterations, times, errors (table, CSV, PNG)\n"
     "  plot RESULTS.h5 [-o OUT.png] [--coords a.q0,b.q0]\n"
     "                          plot energy and coordinates to PNG\n"
-    "  --version, -h, --help\n"
+    "  --version, -h, --help, --kokkos-help (Kokkos' own options, --kokkos-*)\n"
     "Decks are Teuchos ParameterList XML, or YAML (DECK.yaml, DECK.yml).\n"
     "methods: auto (default: hybrid when the deck cuts joints or under mpirun),\n"
     "         recursive (sequential O(n)), mass-matrix (O(n^3)), hybrid (cut joints)\n";
 
+/// The options each command takes: name, and whether a value follows.
+struct OptionSpec {
+  const char* name;
+  bool value;
+};
+const std::map<std::string, std::vector<OptionSpec>>& commandOptions()
+{
+  static const std::map<std::string, std::vector<OptionSpec>> options = {
+      {"run", {{"output", true}, {"overwrite", false}, {"quiet", false}, {"method", true}}},
+      {"accel", {{"method", true}, {"repeat", true}}},
+      {"info", {{"valid-parameters", false}}},
+      {"compare", {{"out", true}, {"plot", true}, {"no-plot", false}, {"quiet", false}}},
+      {"plot", {{"output", true}, {"coords", true}}},
+  };
+  return options;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b)
+{
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// " (did you mean 'X'?)" for the closest of `names`, or "".
+std::string didYouMean(const std::string& given, const std::vector<std::string>& names)
+{
+  std::string best;
+  std::size_t bestDistance = std::max<std::size_t>(3, given.size() / 3) + 1;
+  for (const std::string& n : names)
+    if (const std::size_t d = editDistance(given, n); d < bestDistance) {
+      best = n;
+      bestDistance = d;
+    }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
 catena::driver::CommandLine parse(int argc, char** argv)
 {
+  using catena::driver::UsageError;
   catena::driver::CommandLine cl;
-  if (argc < 2) throw catena::driver::UsageError{"no command given"};
+  if (argc < 2) throw UsageError{"no command given"};
   cl.command = argv[1];
+  const auto& all = commandOptions();
+  const auto specs = all.find(cl.command);
+  if (specs == all.end()) {
+    std::vector<std::string> commands;
+    for (const auto& [name, options] : all) commands.push_back(name);
+    throw UsageError{"unknown command '" + cl.command + "'" + didYouMean(cl.command, commands)};
+  }
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("--", 0) == 0 || a == "-o") {
-      const std::string name = a == "-o" ? "output" : a.substr(2);
-      const bool flag = name == "overwrite" || name == "quiet" || name == "help" || name == "no-plot" ||
-                        name == "valid-parameters" || name == "version";
-      if (flag) {
-        cl.options.emplace_back(name, "");
-      } else {
-        if (i + 1 >= argc) throw catena::driver::UsageError{"option " + a + " needs a value"};
+    if (a == "-h" || a == "--help") {
+      cl.options.emplace_back("help", "");
+    } else if (a.rfind("--kokkos-", 0) == 0) {
+      continue;  // Kokkos' own, read by Kokkos at start-up
+    } else if (a.rfind("-", 0) == 0 && a.size() > 1) {
+      const std::string name = a == "-o" ? "output" : a.rfind("--", 0) == 0 ? a.substr(2) : a.substr(1);
+      const auto spec = std::find_if(specs->second.begin(), specs->second.end(),
+                                     [&](const OptionSpec& o) { return name == o.name; });
+      if (spec == specs->second.end() || (a.rfind("--", 0) != 0 && a != "-o")) {
+        std::vector<std::string> names;
+        for (const OptionSpec& o : specs->second) names.push_back(std::string("--") + o.name);
+        std::string valid;
+        for (const std::string& n : names) valid += (valid.empty() ? "" : ", ") + n;
+        throw UsageError{"unknown option '" + a + "' for " + cl.command + didYouMean(a, names) +
+                         (valid.empty() ? "; it takes none" : "; it takes " + valid)};
+      }
+      if (spec->value) {
+        if (i + 1 >= argc) throw UsageError{"option " + a + " needs a value"};
         cl.options.emplace_back(name, argv[++i]);
+      } else {
+        cl.options.emplace_back(name, "");
       }
     } else {
       cl.args.push_back(a);
@@ -52,20 +122,40 @@ catena::driver::CommandLine parse(int argc, char** argv)
   return cl;
 }
 
+/// Kokkos reads the process's arguments at start-up, and answers --help
+/// with its own text: it gets only its own (--kokkos-*) options.
+std::vector<char*> kokkosArguments(int argc, char** argv)
+{
+  std::vector<char*> out{argv[0]};
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], "--kokkos-", 9) == 0) out.push_back(argv[i]);
+  out.push_back(nullptr);
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
 {
   using namespace catena::driver;
-  catena::cutjoint::ParallelSession session(&argc, &argv);
+  std::vector<char*> kokkos = kokkosArguments(argc, argv);
+  int kokkosArgc = static_cast<int>(kokkos.size()) - 1;
+  char** kokkosArgv = kokkos.data();
+  catena::cutjoint::ParallelSession session(&kokkosArgc, &kokkosArgv);
   const bool printer = session.rank() == 0;
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (first == "--version" || first == "version") {
+    if (printer) std::printf("catena %s\n", CATENA_VERSION_STRING);
+    return 0;
+  }
+  if (first == "help" || first == "--help" || first == "-h") {
+    if (printer) std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (first == "--kokkos-help") return 0;  // Kokkos printed its options at start-up
   try {
     const CommandLine cl = parse(argc, argv);
-    if (cl.command == "--version" || cl.command == "version") {
-      if (printer) std::printf("catena %s\n", CATENA_VERSION_STRING);
-      return 0;
-    }
-    if (cl.command == "help" || cl.command == "--help" || cl.command == "-h" || cl.has("help")) {
+    if (cl.has("help")) {
       if (printer) std::fputs(kUsage, stdout);
       return 0;
     }
@@ -73,14 +163,20 @@ int main(int argc, char** argv)
     if (cl.command == "accel") return accelCommand(cl, session);
     if (cl.command == "info") return infoCommand(cl, session);
     if (cl.command == "compare") return compareCommand(cl, session);
-    if (cl.command == "plot") return plotCommand(cl);
-    throw UsageError{"unknown command '" + cl.command + "'"};
+    return plotCommand(cl);  // parse() knows no other command
   } catch (const UsageError& e) {
-    if (printer) std::fprintf(stderr, "catena: %s\n%s", e.message.c_str(), kUsage);
+    if (printer) std::fprintf(stderr, "catena: %s\n  (catena --help lists the commands and their options)\n", e.message.c_str());
     return 2;
   } catch (const std::exception& e) {
-    // every rank sees the same deck and model errors; one of them says so
-    if (printer) std::fprintf(stderr, "catena: %s\n", e.what());
-    return 1;
+    // every rank sees the same deck and model errors, and one of them says
+    // so; a rank that fails alone says it and takes the others down with it,
+    // rather than leave them waiting for it in a collective
+    if (session.allRanksFail(5.0)) {
+      if (printer) std::fprintf(stderr, "catena: %s\n", e.what());
+      return 1;
+    }
+    std::fprintf(stderr, "catena: rank %d of %d: %s\n", session.rank(), session.size(), e.what());
+    std::fflush(stderr);
+    session.abort(1);
   }
 }

@@ -56,3 +56,10 @@ set_tests_properties(determinism PROPERTIES LABELS "regression;mpi" PROCESSORS 2
 add_test(NAME bad_decks
   COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_decks_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_decks PROPERTIES LABELS regression TIMEOUT 900)
+
+# A rank that fails alone takes every rank down with its message, never a
+# hang; a deck error all ranks see is said once (mpi_failure_test.py).
+add_test(NAME driver_mpi_failure
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_failure_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
+          ${MPIEXEC_EXECUTABLE})
+set_tests_properties(driver_mpi_failure PROPERTIES LABELS "regression;mpi" PROCESSORS 3 TIMEOUT 600)

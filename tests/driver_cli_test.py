@@ -20,7 +20,7 @@ import time
 import h5py
 import numpy as np
 
-CATENA, SRC = sys.argv[1], sys.argv[2]
+CATENA, SRC = os.path.abspath(sys.argv[1]), sys.argv[2]
 DECKS = os.path.join(SRC, "input-decks")
 TMP = tempfile.mkdtemp(prefix="catena-cli-")
 passed, failed = 0, 0
@@ -161,7 +161,8 @@ check("broken XML", r.returncode == 1 and "broken.xml" in r.stderr, r.stderr)
 r = run("info", os.path.join(TMP, "absent.xml"))
 check("missing deck", r.returncode == 1 and "cannot open" in r.stderr, r.stderr)
 r = run("frobnicate")
-check("unknown command exits 2", r.returncode == 2 and "usage" in r.stderr, r.stderr)
+check("unknown command exits 2", r.returncode == 2 and "unknown command 'frobnicate'" in r.stderr
+      and "catena --help" in r.stderr, r.stderr)
 
 # a killed run keeps every row up to the last flush, and the file opens
 long_deck = write_deck("long.xml", open(deck("spatial-chain-32.xml")).read()
@@ -282,6 +283,51 @@ for what, params, expect in [
 y, x = run("accel", deck("double-pendulum.yaml")), run("accel", deck("double-pendulum.xml"))
 check("YAML deck: qdd bit-identical to the XML deck", y.returncode == 0 and y.stdout == x.stdout and y.stdout != "",
       y.stderr)
+
+# --- a strict command line ----------------------------------------------------
+pend = deck("pendulum.xml")
+for args, expect in [
+        (("run", pend, "--ouput", "x.h5"), "unknown option '--ouput' for run (did you mean '--output'?)"),
+        (("run", pend, "--methd", "hybrid"), "unknown option '--methd' for run (did you mean '--method'?)"),
+        (("info", pend, "--bogus"), "unknown option '--bogus' for info"),
+        (("rn", pend), "unknown command 'rn' (did you mean 'run'?)"),
+        (("accel", pend, "--repeat", "abc"), "--repeat needs a count from 1 to 100000000, got 'abc'"),
+        (("accel", pend, "--repeat", "99999999999"), "--repeat needs a count from 1 to 100000000"),
+        (("plot", "x.h5", "-o", pend), "a plot is written as .png, .pdf or .svg"),
+        (("run", pend, "--output"), "option --output needs a value")]:
+    r = run(*args)
+    check(f"strict command line: {' '.join(args[:1] + args[2:])}", r.returncode == 2 and expect in r.stderr
+          and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 2, r.stderr)
+for flag in ("-h", "--help"):
+    r = run(flag)
+    check(f"{flag}: Catena's text only", r.returncode == 0 and r.stdout.startswith("usage: catena")
+          and "--kokkos-num-threads" not in r.stdout + r.stderr and "kokkos-help" in r.stdout
+          and len(r.stdout.splitlines()) < 25, r.stdout[:200])
+r = run("run", pend, "--help")
+check("run --help: the usage", r.returncode == 0 and r.stdout.startswith("usage: catena"), r.stdout[:200])
+r = run("--kokkos-help")
+check("--kokkos-help: Kokkos' options", r.returncode == 0 and "kokkos" in (r.stdout + r.stderr).lower(), r.stdout[:200])
+# the default results file sits beside the deck, not in the current folder
+beside = os.path.join(TMP, "beside")
+os.makedirs(beside)
+d = os.path.join(beside, "pendulum.xml")
+with open(d, "w") as f:
+    f.write(open(pend).read().replace('value="5.0"', 'value="0.05"'))
+elsewhere = os.path.join(TMP, "elsewhere")
+os.makedirs(elsewhere)
+r = subprocess.run([CATENA, "run", d, "--quiet"], capture_output=True, text=True, cwd=elsewhere)
+check("run writes DECK.h5 beside the deck", r.returncode == 0 and os.path.exists(os.path.join(beside, "pendulum.h5"))
+      and os.listdir(elsewhere) == [], r.stderr)
+# SIGTERM ends a run as the shell reports it: 143
+long_run = write_deck("term.xml", open(pend).read().replace('value="5.0"', 'value="100000.0"')
+                      .replace('<Parameter name="Interval" type="double" value="0.01"/>',
+                               '<Parameter name="Interval" type="double" value="0.001"/><Parameter name="Max Rows" type="int" value="200000000"/>'))
+proc = subprocess.Popen([CATENA, "run", long_run, "--output", os.path.join(TMP, "term.h5"), "--quiet"],
+                        stderr=subprocess.PIPE, text=True)
+time.sleep(1.5)
+proc.send_signal(signal.SIGTERM)
+_, err = proc.communicate(timeout=60)
+check("SIGTERM exits 143 with the rows kept", proc.returncode == 143 and "interrupted" in err, (proc.returncode, err))
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

@@ -21,6 +21,13 @@ struct ParallelSession::Impl {
   std::optional<Tpetra::ScopeGuard> guard;  ///< only where the session started MPI and Kokkos
   Teuchos::RCP<const Teuchos::Comm<int>> comm;
   MPI_Comm raw = MPI_COMM_SELF;  ///< comm's MPI communicator (MPI_COMM_SELF for a serial one)
+  MPI_Comm failures = MPI_COMM_NULL;  ///< a duplicate for allRanksFail() (a session that owns the process)
+  ~Impl()
+  {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (failures != MPI_COMM_NULL && !finalized) MPI_Comm_free(&failures);
+  }
 
   void adopt(Teuchos::RCP<const Teuchos::Comm<int>> c)
   {
@@ -43,6 +50,10 @@ namespace {
 int raiseEagerLimit()
 {
   ::setenv("OMPI_MCA_btl_vader_eager_limit", "65536", /*overwrite=*/0);
+  // a rank waiting for a message yields its core: with more ranks than
+  // cores (the tests' 3 and 4 ranks on 2 cores) spinning ranks starve the
+  // ones with work
+  ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", /*overwrite=*/0);
   return 0;
 }
 
@@ -53,6 +64,7 @@ ParallelSession::ParallelSession(int* argc, char*** argv) : impl_(std::make_uniq
   raiseEagerLimit();
   impl_->guard.emplace(argc, argv);
   impl_->adopt(Tpetra::getDefaultComm());
+  if (impl_->comm->getSize() > 1) MPI_Comm_dup(impl_->raw, &impl_->failures);
 }
 
 ParallelSession::ParallelSession(const Teuchos::RCP<const Teuchos::Comm<int>>& comm) : impl_(std::make_unique<Impl>())
@@ -115,6 +127,27 @@ void ParallelSession::gatherToRoot(const std::vector<double>& mine, std::vector<
     all.resize(displs.back() + counts.back());
   }
   MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, impl_->raw);
+}
+
+bool ParallelSession::allRanksFail(double seconds) const
+{
+  if (size() == 1) return true;
+  if (impl_->failures == MPI_COMM_NULL) return false;
+  MPI_Request request;
+  MPI_Ibarrier(impl_->failures, &request);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return true;
+    if (std::chrono::steady_clock::now() > end) return false;  // the request is left: MPI_Abort follows
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+void ParallelSession::abort(int code) const
+{
+  MPI_Abort(impl_->raw, code);
+  std::_Exit(code);  // MPI_Abort does not return; should it, leave anyway
 }
 
 void ParallelSession::quietBarrier() const

@@ -54,6 +54,15 @@ public:
   /// of polling: while one rank times something alone, the others then
   /// leave the machine quiet (MPI's busy polling slows the other core).
   void quietBarrier() const;
+  /// For a program that owns the process (the first constructor): after an
+  /// exception, whether every rank has one too, known within `seconds` on a
+  /// communicator of its own (a rank that failed alone must not wait in a
+  /// collective the others will never join). Collective in intent: every
+  /// rank that fails calls it.
+  bool allRanksFail(double seconds) const;
+  /// MPI_Abort on every rank of the session (never returns).
+  [[noreturn]] void abort(int code) const;
+
   /// HybridDynamics' exchange of packets over all ranks (none on one rank).
   dynamics::HybridDynamics::ProcessExchange exchanger() const;
   /// HybridDynamics' link between the ranks of a cut's two subchains (none
