@@ -58,12 +58,17 @@ configure_file(cmake/version.hpp.in ${CATENA_GENERATED_INCLUDE}/catena/version.h
 # catena_package_target(TARGET NAME): one of Catena's libraries, exported as
 # Catena::NAME, its headers installed in include/catena.
 set_property(GLOBAL PROPERTY CATENA_EXPORTED catena_teuchos)
+#   PRIVATE_HEADERS h...: headers of the package's own sources only, not installed.
 function(catena_package_target target export_name)
+  cmake_parse_arguments(arg "" "" "PRIVATE_HEADERS" ${ARGN})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
   target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set_property(GLOBAL APPEND PROPERTY CATENA_EXPORTED ${target})
   file(GLOB headers ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp)
+  foreach(private ${arg_PRIVATE_HEADERS})
+    list(REMOVE_ITEM headers ${CMAKE_CURRENT_SOURCE_DIR}/src/${private})
+  endforeach()
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/catena)
   # in the build tree, <catena/NAME.hpp> forwards to the source (for
   # add_subdirectory users and the in-tree examples)
@@ -81,7 +86,8 @@ if(CATENA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  set(CATENA_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
+  # waiting ranks yield their core: the 3- and 4-rank tests run on 2 cores
+  set(CATENA_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1)
 endif()
 
 # Layering: spatial <- model <- dynamics <- cutjoint, decks, results

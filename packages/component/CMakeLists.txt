@@ -16,7 +16,7 @@ foreach(adapter Catena_ThyraModelEvaluator Catena_PikeBlackBox)
     target_sources(catena_component PRIVATE src/${adapter}.cpp)
   endif()
 endforeach()
-catena_package_target(catena_component component)
+catena_package_target(catena_component component PRIVATE_HEADERS Catena_Output.hpp Catena_Evaluator.hpp)
 # its public headers name Teuchos, Thyra and Pike types: consumers need their
 # include folders (one folder on Debian) and libraries
 target_link_libraries(catena_component

@@ -7,8 +7,9 @@ add_library(catena_decks
   src/Decks_Generators.cpp
   src/Decks_Deck.cpp
   src/Decks_Compare.cpp)
-catena_package_target(catena_decks decks)
-target_link_libraries(catena_decks PUBLIC catena_dynamics PRIVATE catena_teuchos)
+catena_package_target(catena_decks decks PRIVATE_HEADERS Decks_Sections.hpp)
+# Decks_Validation.hpp and Decks_Deck.hpp name Teuchos types: public
+target_link_libraries(catena_decks PUBLIC catena_dynamics catena_teuchos)
 
 if(CATENA_BUILD_TESTS)
   add_executable(decks_test test/Decks_Deck_test.cpp test/Decks_Compare_test.cpp)

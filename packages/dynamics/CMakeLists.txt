@@ -15,7 +15,7 @@ add_library(catena_dynamics
   src/Dynamics_HybridDistributed.cpp
   src/Dynamics_StatePartition.cpp
   src/Dynamics_Integrator.cpp)
-catena_package_target(catena_dynamics dynamics)
+catena_package_target(catena_dynamics dynamics PRIVATE_HEADERS Dynamics_HybridHandles.hpp)
 target_link_libraries(catena_dynamics PUBLIC catena_model Boost::boost)
 
 if(CATENA_BUILD_TESTS)

@@ -4,6 +4,7 @@
 /// reference, or the hybrid cut-joint method with its Gamma F_c = Psi solver.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "CutJoint_Parallel.hpp"
 #include "CutJoint_Solver.hpp"

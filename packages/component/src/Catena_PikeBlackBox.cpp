@@ -2,6 +2,8 @@
 /// The Pike black-box adapter over catena::Simulation (Catena_PikeBlackBox.hpp).
 #include "Catena_PikeBlackBox.hpp"
 
+#include <sstream>
+
 #include <cmath>
 #include <exception>
 
@@ -11,12 +13,23 @@
 
 #include "Catena_Simulation.hpp"
 
+/// Throws `exception` with the streamed message when `condition` holds:
+/// one line, unlike TEUCHOS_TEST_FOR_EXCEPTION's (source path, throw number).
+#define CATENA_PIKE_FAIL_IF(condition, exception, message) \
+  do {                                                     \
+    if (condition) {                                       \
+      std::ostringstream catenaMessage;                    \
+      catenaMessage << message;                            \
+      throw exception(catenaMessage.str());                \
+    }                                                      \
+  } while (false)
+
 namespace catena::pike {
 
 BlackBoxModelEvaluator::BlackBoxModelEvaluator(const Teuchos::RCP<Simulation>& simulation, const std::string& name)
     : simulation_(simulation), name_(name)
 {
-  TEUCHOS_TEST_FOR_EXCEPTION(simulation_.is_null(), std::invalid_argument,
+  CATENA_PIKE_FAIL_IF(simulation_.is_null(), std::invalid_argument,
                              "catena::pike::BlackBoxModelEvaluator \"" << name << "\": null simulation");
   const model::Model& m = simulation_->model();
   // parameters: joints with speeds (model order), then every body
@@ -81,7 +94,7 @@ void BlackBoxModelEvaluator::refreshResponses()
 
 void BlackBoxModelEvaluator::solve()
 {
-  TEUCHOS_TEST_FOR_EXCEPTION(!stepSet_, std::logic_error,
+  CATENA_PIKE_FAIL_IF(!stepSet_, std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \"" << name_
                                  << "\": solve() before a time step was set (setNextTimeStepSize)");
   Simulation& sim = *simulation_;
@@ -135,7 +148,7 @@ bool BlackBoxModelEvaluator::supportsParameter(const std::string& pName) const
 
 std::string BlackBoxModelEvaluator::getParameterName(const int l) const
 {
-  TEUCHOS_TEST_FOR_EXCEPTION(l < 0 || l >= getNumberOfParameters(), std::logic_error,
+  CATENA_PIKE_FAIL_IF(l < 0 || l >= getNumberOfParameters(), std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \"" << name_ << "\": no parameter " << l << " (it has "
                                                                        << getNumberOfParameters() << ")");
   return parameterNames_[l];
@@ -144,7 +157,7 @@ std::string BlackBoxModelEvaluator::getParameterName(const int l) const
 int BlackBoxModelEvaluator::getParameterIndex(const std::string& pName) const
 {
   const auto it = parameterIndex_.find(pName);
-  TEUCHOS_TEST_FOR_EXCEPTION(it == parameterIndex_.end(), std::logic_error,
+  CATENA_PIKE_FAIL_IF(it == parameterIndex_.end(), std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \""
                                  << name_ << "\": no parameter \"" << pName
                                  << "\" (its parameters are \"joint force: <joint>\" for joints with speeds and "
@@ -156,7 +169,7 @@ void BlackBoxModelEvaluator::setParameter(const int l, const Teuchos::ArrayView<
 {
   const std::string& pName = getParameterName(l);
   const Parameter& par = parameters_[l];
-  TEUCHOS_TEST_FOR_EXCEPTION(static_cast<int>(p.size()) != par.size, std::logic_error,
+  CATENA_PIKE_FAIL_IF(static_cast<int>(p.size()) != par.size, std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \"" << name_ << "\": parameter \"" << pName
                                                                        << "\" takes " << par.size << " values, got "
                                                                        << p.size());
@@ -174,7 +187,7 @@ bool BlackBoxModelEvaluator::supportsResponse(const std::string& rName) const
 
 std::string BlackBoxModelEvaluator::getResponseName(const int j) const
 {
-  TEUCHOS_TEST_FOR_EXCEPTION(j < 0 || j >= getNumberOfResponses(), std::logic_error,
+  CATENA_PIKE_FAIL_IF(j < 0 || j >= getNumberOfResponses(), std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \"" << name_ << "\": no response " << j << " (it has "
                                                                        << getNumberOfResponses() << ")");
   return responseNames_[j];
@@ -183,7 +196,7 @@ std::string BlackBoxModelEvaluator::getResponseName(const int j) const
 int BlackBoxModelEvaluator::getResponseIndex(const std::string& rName) const
 {
   const auto it = responseIndex_.find(rName);
-  TEUCHOS_TEST_FOR_EXCEPTION(it == responseIndex_.end(), std::logic_error,
+  CATENA_PIKE_FAIL_IF(it == responseIndex_.end(), std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \""
                                  << name_ << "\": no response \"" << rName
                                  << "\" (its responses are \"q: <joint>\", \"v: <joint>\", \"energy\" and \"time\")");
@@ -192,7 +205,7 @@ int BlackBoxModelEvaluator::getResponseIndex(const std::string& rName) const
 
 Teuchos::ArrayView<const double> BlackBoxModelEvaluator::getResponse(const int j) const
 {
-  TEUCHOS_TEST_FOR_EXCEPTION(j < 0 || j >= getNumberOfResponses(), std::logic_error,
+  CATENA_PIKE_FAIL_IF(j < 0 || j >= getNumberOfResponses(), std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \"" << name_ << "\": no response " << j << " (it has "
                                                                        << getNumberOfResponses() << ")");
   const std::vector<double>& values = responseValues_[j];
@@ -213,7 +226,7 @@ void BlackBoxModelEvaluator::setNextTimeStepSize(const double& dt)
 {
   // 0 is allowed: pike::TransientStepper (Trilinos 13.2) takes a last step of
   // size 0 when its steps land on its End Time exactly
-  TEUCHOS_TEST_FOR_EXCEPTION(!(dt >= 0.0) || !std::isfinite(dt), std::logic_error,
+  CATENA_PIKE_FAIL_IF(!(dt >= 0.0) || !std::isfinite(dt), std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \"" << name_ << "\": time step " << dt
                                                                        << " is negative or not finite");
   step_ = dt;
@@ -222,7 +235,7 @@ void BlackBoxModelEvaluator::setNextTimeStepSize(const double& dt)
 
 void BlackBoxModelEvaluator::acceptTimeStep()
 {
-  TEUCHOS_TEST_FOR_EXCEPTION(!tentative_, std::logic_error,
+  CATENA_PIKE_FAIL_IF(!tentative_, std::logic_error,
                              "catena::pike::BlackBoxModelEvaluator \""
                                  << name_ << "\": acceptTimeStep() without a successful solve() of the step");
   tentative_ = false;  // the simulation holds the step's end state: it is the current one

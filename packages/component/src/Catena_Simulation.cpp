@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <numeric>
+#include <algorithm>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -89,10 +90,10 @@ struct Simulation::Impl {
 
 namespace {
 
-std::string deckSizeError(const char* what, std::size_t got, int want)
+std::string sizeError(const char* method, const char* what, std::size_t got, int want)
 {
-  return std::string("catena::Simulation: ") + what + " has " + std::to_string(got) + " entries, the model " +
-         std::to_string(want);
+  return std::string("catena::Simulation::") + method + ": " + what + " has " + std::to_string(got) +
+         " entries, the model " + std::to_string(want);
 }
 
 }  // namespace
@@ -122,9 +123,11 @@ Teuchos::RCP<const Teuchos::ParameterList> Simulation::getValidParameters() cons
 Teuchos::RCP<const Teuchos::ParameterList> Simulation::getParameterList() const
 {
   const decks::Deck& d = impl_->deck;
-  Teuchos::RCP<Teuchos::ParameterList> list = decks::isYamlDeck(d.file)
-                                                  ? Teuchos::getParametersFromYamlString(d.text)
-                                                  : Teuchos::getParametersFromXmlString(d.text);
+  // the text says what it is: a deck from a ParameterList is kept as XML whatever its source's name
+  const std::size_t first = d.text.find_first_not_of(" \t\r\n");
+  const bool xml = first != std::string::npos && d.text[first] == '<';
+  Teuchos::RCP<Teuchos::ParameterList> list =
+      xml ? Teuchos::getParametersFromXmlString(d.text) : Teuchos::getParametersFromYamlString(d.text);
   decks::validateAndSetDefaults(*list, decks::validDeckParameters(), decks::DeckPath{d.file, "Catena"});
   return list;
 }
@@ -192,8 +195,8 @@ void Simulation::accelerations(double t, const std::vector<double>& q, const std
                                std::vector<double>& qdd)
 {
   const model::Model& m = model();
-  if (q.size() != static_cast<std::size_t>(m.nq())) throw std::invalid_argument(deckSizeError("q", q.size(), m.nq()));
-  if (v.size() != static_cast<std::size_t>(m.nv())) throw std::invalid_argument(deckSizeError("v", v.size(), m.nv()));
+  if (q.size() != static_cast<std::size_t>(m.nq())) throw std::invalid_argument(sizeError("accelerations", "q", q.size(), m.nq()));
+  if (v.size() != static_cast<std::size_t>(m.nv())) throw std::invalid_argument(sizeError("accelerations", "v", v.size(), m.nv()));
   qdd.resize(m.nv());
   impl_->ev.dynamics->accelerations(t, q.data(), v.data(), qdd.data());
 }
@@ -247,14 +250,11 @@ std::vector<Simulation::JointReaction> Simulation::jointReactions()
   if (d.ev.hybrid && d.ev.cuts->hasLoops()) {
     const std::vector<model::CutJoint>& cuts = d.ev.cuts->cuts();
     std::vector<double> flat(6 * cuts.size(), 0.0);
-    std::vector<int> mine = d.ev.hybrid->ownedRowCuts();
-    if (!d.ev.distributed) {
-      mine.resize(cuts.size());
-      std::iota(mine.begin(), mine.end(), 0);
-    }
-    for (int c : mine)
+    // (a cut's kinematics are formed only where its subchains are swept;
+    // its rows' owner, the distal subchain's rank, has them)
+    for (int c : d.ev.hybrid->ownedRowCuts())
       if (cuts[c].isLoop()) Eigen::Map<spatial::Vec6>(flat.data() + 6 * c) = d.ev.hybrid->cutLoad(c);
-    d.complete(flat);
+    if (d.session.size() > 1) d.session.sum(flat);
     const dynamics::BodyKinematics& kin = d.whole->kinematicsAt(q.data(), v.data());
     extra.assign(m.nbody(), spatial::Vec6::Zero());
     for (std::size_t c = 0; c < cuts.size(); ++c) {
@@ -277,6 +277,11 @@ std::vector<Simulation::JointReaction> Simulation::jointReactions()
   std::vector<JointReaction> out(m.nbody());
   for (int k = 0; k < m.nbody(); ++k) out[k] = {loads[k].tail<3>(), loads[k].head<3>()};
   return out;
+}
+
+void Simulation::setWarningSink(std::function<void(const std::string&)> sink)
+{
+  if (impl_->ev.cutSolver) impl_->ev.cutSolver->setWarningSink(std::move(sink));
 }
 
 void Simulation::setBodyLoad(int body, const spatial::Vec3& force, const spatial::Vec3& torque)
@@ -326,6 +331,9 @@ void Simulation::setState(double t, const std::vector<double>& x)
     throw std::invalid_argument("catena::Simulation::setState: the share has " + std::to_string(impl_->x.size()) +
                                 " entries, got " + std::to_string(x.size()));
   if (!std::isfinite(t)) throw std::invalid_argument("catena::Simulation::setState: non-finite time");
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i]))
+      throw std::invalid_argument("catena::Simulation::setState: entry " + std::to_string(i) + " is not finite");
   impl_->t = t;
   impl_->x = x;
 }
@@ -343,8 +351,14 @@ void Simulation::stateDerivative(double t, const std::vector<double>& x, std::ve
 
 void Simulation::advance(double tEnd)
 {
+  if (!std::isfinite(tEnd)) throw std::invalid_argument("catena::Simulation::advance: the end time is not finite");
   if (!(tEnd >= impl_->t)) throw std::invalid_argument("catena::Simulation::advance: the end time is before time()");
   impl_->integ->advance(impl_->t, impl_->x, tEnd);
+  // every rank says whether its share stayed finite, so all of them throw or none
+  const bool finite = std::all_of(impl_->x.begin(), impl_->x.end(), [](double v) { return std::isfinite(v); });
+  if (impl_->session.max(finite ? 0 : 1) != 0)
+    throw std::runtime_error("catena::Simulation::advance: the state became non-finite by t = " +
+                             std::to_string(impl_->t) + " s");
 }
 
 const dynamics::IntegratorStats& Simulation::integratorStats() const { return impl_->integ->stats(); }
@@ -365,7 +379,9 @@ std::vector<spatial::Vec3> Simulation::bodyPositions() const
 
 void Simulation::openResults(const std::string& path, bool overwrite)
 {
-  if (impl_->writer) throw std::logic_error("catena::Simulation::openResults: a results file is open");
+  // (the path, not rank 0's writer: every rank must throw alike, or the others wait in the broadcast)
+  if (!impl_->resultsPath.empty())
+    throw std::logic_error("catena::Simulation::openResults: a results file is open (" + impl_->resultsPath + ")");
   const decks::Deck& d = impl_->deck;
   results::ResultsWriter::Options wo;
   wo.path = path;

@@ -6,6 +6,7 @@
 /// evaluates q-double-dot, steps in time and writes results. Every MPI call
 /// goes through that communicator; nothing is initialized or finalized.
 /// docs/library.md has the contract, the state layout and the rules.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -125,6 +126,8 @@ public:
   /// Loads from outside the model, added at every later evaluation until
   /// changed: force and torque on a body (world frame, the force acting at
   /// the body's mass center) and generalized forces along a joint's speeds.
+  /// Set them with the same values on every rank: each rank applies those
+  /// of the bodies it sweeps (a cut joint's on both of its ranks).
   void setBodyLoad(int body, const spatial::Vec3& force, const spatial::Vec3& torque);
   void setJointForce(int joint, const std::vector<double>& force);  ///< model joint index, vNum entries
   void clearExternalLoads();
@@ -140,7 +143,9 @@ public:
   /// dx/dt at (t, x) on this rank's share: [q-dot; v-dot]. Collective.
   void stateDerivative(double t, const std::vector<double>& x, std::vector<double>& dxdt);
   /// Integrates with the deck's "Time Integration" from time() to exactly
-  /// tEnd, projecting onto loop constraints where the deck asks. Collective.
+  /// tEnd (finite), projecting onto loop constraints where the deck asks;
+  /// throws std::runtime_error on every rank where the state became
+  /// non-finite. Collective.
   void advance(double tEnd);
   const dynamics::IntegratorStats& integratorStats() const;
 
@@ -168,8 +173,14 @@ public:
   std::string resultsPath() const;
 
   /// The deck's Gamma F_c = Psi solver statistics: solves and iterations so
-  /// far, the largest relative residual ("" without an iterative solver).
+  /// far (0 for a direct solve), the largest relative residual ("" without
+  /// a Trilinos solver, or before its first solve).
   std::string solverSummary() const;
+
+  /// Where the Gamma F_c = Psi solver's warnings go (a singular or
+  /// ill-conditioned Gamma, said once): std::cerr unless set; an empty
+  /// function silences them.
+  void setWarningSink(std::function<void(const std::string&)> sink);
 
 private:
   struct Impl;

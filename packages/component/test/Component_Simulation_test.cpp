@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 #include <Teuchos_DefaultMpiComm.hpp>
 #include <Teuchos_DefaultSerialComm.hpp>
@@ -255,5 +257,47 @@ TEST(Simulation, JointReactionsByNewtonEuler)
       EXPECT_LT((f[k].force - f1[k].force).norm(), 1e-9 * scale);
       EXPECT_LT((f[k].torque - f1[k].torque).norm(), 1e-9 * scale);
     }
+  }
+}
+
+TEST(Simulation, RefusesAlikeOnEveryRank)
+{
+  // every rank throws where one would (no rank left waiting in a collective)
+  const Teuchos::RCP<Teuchos::ParameterList> list =
+      Teuchos::getParametersFromXmlFile(deckPath("spatial-chain-32-hybrid.xml"));
+  Simulation sim(*list, world());
+  std::string path = "catena-component-open-twice.h5";
+  if (world()->getRank() == 0) std::remove(path.c_str());
+  world()->barrier();
+  sim.openResults(path, true);
+  EXPECT_THROW(sim.openResults(path + "2", true), std::logic_error);
+  sim.closeResults("complete");
+  EXPECT_THROW(sim.advance(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  std::vector<double> x = sim.state();
+  if (!x.empty()) {
+    x[0] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(sim.setState(0.0, x), std::invalid_argument);
+  }
+  world()->barrier();
+  if (world()->getRank() == 0) std::remove(path.c_str());
+  // a list read from a program keeps XML text, whatever its source's name
+  Simulation yamlNamed(*list, self(), {}, "app.yaml");
+  EXPECT_EQ(yamlNamed.getParameterList()->sublist("Time Integration").get<double>("Final Time"), 2.0);
+}
+
+TEST(Simulation, JointReactionsWithTheWholeStateOnEveryRank)
+{
+  // a loop deck projected onto its constraints keeps the whole state on
+  // every rank; each rank's reactions are still the one-process ones
+  const Teuchos::RCP<Teuchos::ParameterList> list = Teuchos::getParametersFromXmlFile(deckPath("tree-with-loops.xml"));
+  list->sublist("Constraint Stabilization").set("Projection", std::string("Positions and Velocities"));
+  Simulation all(*list, world()), one(*list, self());
+  EXPECT_FALSE(all.distributedState());
+  const std::vector<Simulation::JointReaction> f = all.jointReactions(), f1 = one.jointReactions();
+  double scale = 1.0;
+  for (const auto& r : f1) scale = std::max({scale, r.force.norm(), r.torque.norm()});
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    EXPECT_LT((f[k].force - f1[k].force).norm(), 1e-9 * scale) << k;
+    EXPECT_LT((f[k].torque - f1[k].torque).norm(), 1e-9 * scale) << k;
   }
 }

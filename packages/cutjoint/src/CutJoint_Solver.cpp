@@ -14,8 +14,11 @@
 #include <BelosTpetraAdapter.hpp>
 #include <Ifpack2_Factory.hpp>
 #include <Ifpack2_Parameters.hpp>
+#include <Ifpack2_Relaxation.hpp>
+#include <Teuchos_DefaultSerialComm.hpp>
 #include <Teuchos_ParameterList.hpp>
 #include <Tpetra_Core.hpp>
+#include <mpi.h>
 #include <Tpetra_CrsMatrix.hpp>
 #include <Tpetra_Export.hpp>
 #include <Tpetra_Import.hpp>
@@ -138,7 +141,15 @@ TrilinosCutSolver::TrilinosCutSolver(const model::CutSet& cuts, std::vector<int>
   if (impl_->comm->getRank() != 0) setWarningSink({});  // one warning per run, not per rank
 }
 
-TrilinosCutSolver::~TrilinosCutSolver() = default;
+TrilinosCutSolver::~TrilinosCutSolver()
+{
+  // Trilinos objects freed after Kokkos::finalize abort the process, and
+  // after MPI_Finalize print pages of warnings: a solver that outlives
+  // either leaks its Trilinos objects instead (docs/library.md, the rules)
+  int mpiFinalized = 0;
+  MPI_Finalized(&mpiFinalized);
+  if (impl_ && impl_->initialized && (!Kokkos::is_initialized() || mpiFinalized)) (void)impl_.release();
+}
 
 const SolveStats& TrilinosCutSolver::stats() const { return impl_->stats; }
 
@@ -161,6 +172,52 @@ void TrilinosCutSolver::setDefaults(Teuchos::ParameterList& ls, Teuchos::Paramet
 }
 
 namespace {
+
+/// The reason in a Trilinos exception's message, on one line: the lines
+/// after "Throw test that evaluated to true: ...", else the first line.
+std::string reasonOf(const std::string& what)
+{
+  std::istringstream is(what);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(is, line);)
+    if (line.find_first_not_of(" \t") != std::string::npos) lines.push_back(line.substr(line.find_first_not_of(" \t")));
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i)
+    if (lines[i].rfind("Throw test that evaluated to true", 0) == 0) {
+      std::string reason;
+      for (std::size_t j = i + 1; j < lines.size(); ++j) reason += (reason.empty() ? "" : " ") + lines[j];
+      return reason;
+    }
+  return lines.empty() ? what : lines.front();
+}
+
+/// A 1 x 1 identity on this process alone: what a preconditioner is tried on
+/// when its parameters are checked.
+Teuchos::RCP<crs_type> tinyMatrix()
+{
+  auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
+  auto map = Teuchos::rcp(new map_type(1, 0, comm));
+  auto A = Teuchos::rcp(new crs_type(map, 1));
+  const GO col = 0;
+  const SC one = 1.0;
+  A->insertGlobalValues(0, Teuchos::ArrayView<const GO>(&col, 1), Teuchos::ArrayView<const SC>(&one, 1));
+  A->fillComplete();
+  return A;
+}
+
+/// Whether a parameter can stand in a deck (XML or YAML): the valid lists
+/// of Belos hold a few that cannot, such as an output stream.
+bool deckType(const Teuchos::ParameterEntry& e)
+{
+  return e.isList() || e.isType<int>() || e.isType<double>() || e.isType<bool>() || e.isType<std::string>();
+}
+
+/// A valid parameter's value and doc string without its validator (Ifpack2's
+/// and Belos' validators have no XML form, so a list holding them cannot be
+/// written as a deck).
+Teuchos::ParameterEntry plainEntry(const Teuchos::ParameterEntry& e)
+{
+  return Teuchos::ParameterEntry(e.getAny(false), /*isDefault=*/false, /*isList=*/false, e.docString());
+}
 
 /// The closest of `names` to `key` by edit distance, for did-you-mean.
 std::string closest(const std::string& key, const std::vector<std::string>& names)
@@ -251,11 +308,40 @@ void TrilinosCutSolver::validate(const Teuchos::ParameterList& ls, const Teuchos
       throw std::invalid_argument("Preconditioner: 'Type' = '" + prec + "' is not an Ifpack2 preconditioner (RELAXATION, "
                                   "BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, ... or NONE)");
   }
+  // Ifpack2's keys, and those Relaxation knows beyond them
+  const std::string prec = valueOr<std::string>(pc, "Type", "RELAXATION");
   Teuchos::ParameterList ifpack2;
   Ifpack2::getValidParameters(ifpack2);
+  if (prec == "RELAXATION") {
+    const Ifpack2::Relaxation<row_matrix_type> relaxation(tinyMatrix());
+    const Teuchos::RCP<const Teuchos::ParameterList> own = relaxation.getValidParameters();
+    for (auto it = own->begin(); it != own->end(); ++it)
+      if (!ifpack2.isParameter(own->name(it))) ifpack2.setEntry(own->name(it), plainEntry(own->entry(it)));
+  }
   for (auto it = pc.begin(); it != pc.end(); ++it) {
     const std::string& key = pc.name(it);
     if (key != "Type" && !ifpack2.isParameter(key)) unknownKey("Preconditioner", key, "Ifpack2", ifpack2);
+  }
+  // the values as the solvers will take them: each tried on a 1 x 1 system
+  if (prec != "NONE") {
+    Teuchos::ParameterList p = pc;
+    p.remove("Type", false);
+    try {
+      auto tried = Ifpack2::Factory().create<row_matrix_type>(prec, tinyMatrix());
+      tried->setParameters(p);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("Preconditioner: Ifpack2's " + prec + " refuses these parameters: " +
+                                  reasonOf(e.what()));
+    }
+  }
+  if (type != "Direct" && type != "Dense") {
+    auto p = Teuchos::rcp(new Teuchos::ParameterList(ls));
+    for (const char* k : kOwnKeys) p->remove(k, false);
+    try {
+      Belos::SolverFactory<SC, mv_type, op_type>().create(type, p);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("Linear Solver: Belos' " + type + " refuses these parameters: " + reasonOf(e.what()));
+    }
   }
 }
 
@@ -269,15 +355,18 @@ void TrilinosCutSolver::validParameters(Teuchos::ParameterList& ls, Teuchos::Par
          "Solver Type = Direct: Sparse LDLT (any ranks) or an Amesos2 solver such as KLU2 (one rank)");
   const Teuchos::RCP<const Teuchos::ParameterList> belos = belosValidParameters(belosSolver);
   for (auto it = belos->begin(); it != belos->end(); ++it)
-    if (!ls.isParameter(belos->name(it))) ls.setEntry(belos->name(it), belos->entry(it));
+    if (!ls.isParameter(belos->name(it)) && deckType(belos->entry(it)) && !belos->entry(it).isList())
+      ls.setEntry(belos->name(it), plainEntry(belos->entry(it)));
   ls.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance (Catena's default)");
   ls.set("Maximum Iterations", 1000, "Belos iteration limit (Catena's default)");
   pc.set("Type", std::string("RELAXATION"),
          "an Ifpack2 preconditioner: RELAXATION, BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, or NONE");
-  Teuchos::ParameterList ifpack2;
-  Ifpack2::getValidParameters(ifpack2);
-  for (auto it = ifpack2.begin(); it != ifpack2.end(); ++it)
-    if (!pc.isParameter(ifpack2.name(it))) pc.setEntry(ifpack2.name(it), ifpack2.entry(it));
+  // the default preconditioner's own parameters, with its defaults
+  const Ifpack2::Relaxation<row_matrix_type> relaxation(tinyMatrix());
+  const Teuchos::RCP<const Teuchos::ParameterList> own = relaxation.getValidParameters();
+  for (auto it = own->begin(); it != own->end(); ++it)
+    if (!pc.isParameter(own->name(it)) && deckType(own->entry(it)) && !own->entry(it).isList())
+      pc.setEntry(own->name(it), plainEntry(own->entry(it)));
 }
 
 void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
@@ -403,8 +492,12 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
         p.set("partitioner: local parts", static_cast<LO>(std::max<LO>(1, block + 1)));
         p.set("partitioner: map", part);
       }
-      prec->setParameters(p);
-      prec->initialize();
+      try {
+        prec->setParameters(p);
+        prec->initialize();
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("Preconditioner: Ifpack2's " + precType + ": " + reasonOf(e.what()));
+      }
     }
     problem = Teuchos::rcp(new problem_type(gamma, x, psi));
     if (!prec.is_null()) {
@@ -434,7 +527,11 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
     for (const char* scaling : {"Implicit Residual Scaling", "Explicit Residual Scaling"})
       if (valid->isParameter(scaling) && !params->isParameter(scaling))
         params->set(scaling, std::string("Norm of RHS"));
-    belos->setParameters(params);
+    try {
+      belos->setParameters(params);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("Linear Solver: Belos' " + solverType + ": " + reasonOf(e.what()));
+    }
   }
 }
 

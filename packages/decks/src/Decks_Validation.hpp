@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Teuchos_Array.hpp>
 #include <Teuchos_ParameterList.hpp>

@@ -2,6 +2,8 @@
 /// \file Dynamics_Evaluator.hpp
 /// The common face of the forward-dynamics formulations, so the driver, the
 /// integrator and the tests can swap them.
+#include <vector>
+
 #include "Dynamics_BodyKinematics.hpp"
 
 namespace catena::dynamics {
