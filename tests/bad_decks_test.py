@@ -17,7 +17,7 @@ import sys
 import tempfile
 import time
 
-CATENA, SRC = sys.argv[1], sys.argv[2]
+CATENA, SRC = os.path.abspath(sys.argv[1]), sys.argv[2]
 BAD = os.path.join(SRC, "tests", "bad-decks")
 TMP = tempfile.mkdtemp(prefix="catena-bad-")
 TIMEOUT_S, MAX_RSS_MB = 60, 1024
