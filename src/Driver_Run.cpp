@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "Catena_Simulation.hpp"
@@ -63,9 +64,33 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   const bool root = session.rank() == 0;
   const bool quiet = cl.has("quiet") || deck.output.progressInterval <= 0.0 || !root;
 
+  // a restart continues the run of a results file, into that file unless
+  // --output names another (rows up to the restart row copied first)
+  long long firstRow = 1;
+  std::string path = cl.value("output", deck.output.file);
+  bool overwrite = deck.output.overwrite || cl.has("overwrite");
+  if (cl.has("restart")) {
+    double from = std::numeric_limits<double>::quiet_NaN();
+    if (cl.has("from-time")) {
+      const std::string f = cl.value("from-time");
+      std::size_t used = 0;
+      try {
+        from = std::stod(f, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != f.size() || !std::isfinite(from)) throw UsageError{"--from-time needs a time in s, got '" + f + "'"};
+    }
+    firstRow = sim.restartFrom(cl.value("restart"), from) + 1;
+    if (!cl.has("output")) {
+      path = cl.value("restart");
+      overwrite = true;  // the file is continued: its rows so far are copied
+    }
+  } else if (cl.has("from-time")) {
+    throw UsageError{"--from-time goes with --restart"};
+  }
   // rank 0 creates the file first: an existing one is refused before any work
-  const std::string path = cl.value("output", deck.output.file);
-  sim.openResults(path, deck.output.overwrite || cl.has("overwrite"));
+  sim.openResults(path, overwrite);
   if (root && !quiet) std::fprintf(stderr, "catena: %s: %s\n", deck.file.c_str(), sim.description().c_str());
 
   g_interrupted = 0;
@@ -80,14 +105,14 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   const long rows = static_cast<long>(std::ceil(deck.finalTime / deck.output.interval - 1e-9));
   bool interrupted = false;
   try {
-    sim.writeRow(0.0);
-    e = e0 = sim.lastRowEnergy();
-    for (long i = 1; i <= rows; ++i) {
+    if (firstRow == 1) sim.writeRow(0.0);  // a restart has its rows so far
+    e = e0 = firstRow == 1 ? sim.lastRowEnergy() : sim.energy().total();
+    for (long i = static_cast<long>(firstRow); i <= rows; ++i) {
       // all ranks stop together when any of them was interrupted
       interrupted = session.max(g_interrupted ? 1 : 0) != 0;
       if (interrupted) break;
       sim.advance(std::min(deck.finalTime, i * deck.output.interval));
-      if (i == 1) injectedFailure(session.rank());
+      if (i == firstRow) injectedFailure(session.rank());
       if (!sim.writeRow(wall()))
         throw std::runtime_error("the state became non-finite at t = " + std::to_string(sim.time()) + " s");
       e = sim.lastRowEnergy();

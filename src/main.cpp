@@ -18,6 +18,8 @@ const char* kUsage =
     "usage: catena <command> [options]\n"
     "  run DECK.xml [--output FILE] [--overwrite] [--quiet] [--method M]\n"
     "                          simulate and write the results (HDF5)\n"
+    "  run DECK.xml --restart RESULTS.h5 [--from-time T] [--output FILE]\n"
+    "                          continue a run from its last complete row (or the row at T)\n"
     "  accel DECK.xml [--method M] [--repeat K]\n"
     "                          print qdd at the initial state (deck joint order)\n"
     "  info DECK.xml           summarize the model\n"
@@ -40,7 +42,8 @@ struct OptionSpec {
 const std::map<std::string, std::vector<OptionSpec>>& commandOptions()
 {
   static const std::map<std::string, std::vector<OptionSpec>> options = {
-      {"run", {{"output", true}, {"overwrite", false}, {"quiet", false}, {"method", true}}},
+      {"run", {{"output", true}, {"overwrite", false}, {"quiet", false}, {"method", true}, {"restart", true},
+               {"from-time", true}}},
       {"accel", {{"method", true}, {"repeat", true}}},
       {"info", {{"valid-parameters", false}}},
       {"compare", {{"out", true}, {"plot", true}, {"no-plot", false}, {"quiet", false}}},

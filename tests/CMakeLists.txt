@@ -63,3 +63,9 @@ add_test(NAME driver_mpi_failure
   COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_failure_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
           ${MPIEXEC_EXECUTABLE})
 set_tests_properties(driver_mpi_failure PROPERTIES LABELS "regression;mpi" PROCESSORS 3 TIMEOUT 600)
+
+# catena run --restart: bit for bit with RK4 after a SIGKILL and from a
+# chosen row, to the tolerance with Dormand-Prince (restart_test.py).
+add_test(NAME driver_restart
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
+set_tests_properties(driver_restart PROPERTIES LABELS regression TIMEOUT 600)

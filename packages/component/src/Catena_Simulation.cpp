@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <algorithm>
 #include <functional>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_StatePartition.hpp"
+#include "Results_Reader.hpp"
 #include "Results_Writer.hpp"
 
 namespace catena {
@@ -44,6 +46,10 @@ struct Simulation::Impl {
   std::string resultsPath;
   long long rowsWritten = 0;
   double rowEnergy = 0.0;
+  /// a restart's rows to copy into the next results file (rank 0): each
+  /// series of the old file, its first `restartRows` rows
+  std::map<std::string, results::ResultsReader::Series> restartSeries;
+  long long restartRows = 0;
 
   Impl(decks::Deck d, Teuchos::RCP<const Teuchos::Comm<int>> comm, const SimulationOptions& o)
       : session(comm), deck(std::move(d)), options(o)
@@ -399,7 +405,91 @@ void Simulation::openResults(const std::string& path, bool overwrite)
   if (!error.empty()) throw std::runtime_error(error);
   if (impl_->writer) impl_->rows->setWriter(impl_->writer.get(), component::defineSeries(*impl_->writer, d.model, impl_->ev));
   impl_->resultsPath = path;
-  impl_->rowsWritten = 0;
+  impl_->rowsWritten = impl_->restartRows;
+  if (impl_->writer && impl_->restartRows > 0) {
+    // a restart: the rows up to the restart row first, as they were
+    results::ResultsWriter& w = *impl_->writer;
+    const std::vector<std::string> paths = w.seriesPaths();
+    for (long long r = 0; r < impl_->restartRows; ++r) {
+      w.beginRow();
+      for (std::size_t id = 0; id < paths.size(); ++id) {
+        const auto old = impl_->restartSeries.find(paths[id]);
+        if (old != impl_->restartSeries.end() && old->second.width == w.seriesWidth(static_cast<int>(id)))
+          w.set(static_cast<int>(id), old->second.values.data() + r * old->second.width);
+      }
+      w.endRow();
+    }
+  }
+  impl_->restartSeries.clear();
+  impl_->restartRows = 0;
+}
+
+long long Simulation::restartFrom(const std::string& path, double fromTime)
+{
+  Impl& d = *impl_;
+  const model::Model& m = model();
+  // rank 0 reads: [row, t, steps, rejected, evaluations, last step, q (nq), v (nv)], or an error
+  std::vector<double> packet(6 + m.nq() + m.nv(), 0.0);
+  std::string error;
+  if (rank() == 0) {
+    try {
+      const results::ResultsReader old(path);
+      if (old.readString("model/deck.xml") != d.deck.text)
+        throw std::runtime_error("results file '" + path + "' was written by another deck than '" + d.deck.file +
+                                 "' (its /model/deck.xml differs)");
+      const long long rows = old.rowsWritten();
+      if (rows < 1) throw std::runtime_error("results file '" + path + "' holds no complete row to restart from");
+      const results::ResultsReader::Series time = old.readSeries("time");
+      long long row = rows - 1;
+      if (!std::isnan(fromTime)) {
+        row = -1;
+        for (long long r = 0; r < rows; ++r)
+          if (std::abs(time.at(r) - fromTime) <= 1e-9 * std::max(1.0, std::abs(fromTime))) row = r;
+        if (row < 0)
+          throw std::runtime_error("results file '" + path + "' has no complete row at t = " + std::to_string(fromTime) +
+                                   " s (its rows run from " + std::to_string(time.at(0)) + " to " +
+                                   std::to_string(time.at(rows - 1)) + " s)");
+      }
+      const results::ResultsReader::Series q = old.readSeries("q"), v = old.readSeries("v");
+      if (q.width != m.nq() || v.width != m.nv())
+        throw std::runtime_error("results file '" + path + "': q and v do not have this model's sizes");
+      auto stat = [&](const char* name) { return old.exists(name) ? old.readSeries(name).at(row) : 0.0; };
+      packet[0] = static_cast<double>(row);
+      packet[1] = time.at(row);
+      packet[2] = stat("stats/steps");
+      packet[3] = stat("stats/rejected_steps");
+      packet[4] = stat("stats/evaluations");
+      packet[5] = stat("stats/step_size");
+      std::copy_n(q.values.begin() + row * m.nq(), m.nq(), packet.begin() + 6);
+      std::copy_n(v.values.begin() + row * m.nv(), m.nv(), packet.begin() + 6 + m.nq());
+      d.restartSeries.clear();
+      for (const std::string& name : old.listSeries()) {
+        results::ResultsReader::Series series = old.readSeries(name);
+        series.values.resize(static_cast<std::size_t>((row + 1) * series.width));
+        series.rows = row + 1;
+        d.restartSeries.emplace(name, std::move(series));
+      }
+    } catch (const std::exception& e) {
+      error = e.what();
+      d.restartSeries.clear();
+    }
+  }
+  error = d.session.broadcast(error);
+  if (!error.empty()) throw std::runtime_error(error);
+  d.session.broadcast(packet);
+  const std::vector<double> q(packet.begin() + 6, packet.begin() + 6 + m.nq()),
+      v(packet.begin() + 6 + m.nq(), packet.end());
+  std::vector<double> x(d.share->size());
+  d.share->gather(q.data(), v.data(), x.data());
+  setState(packet[1], x);
+  dynamics::IntegratorStats stats;
+  stats.steps = static_cast<std::int64_t>(packet[2]);
+  stats.rejected = static_cast<std::int64_t>(packet[3]);
+  stats.evaluations = static_cast<std::int64_t>(packet[4]);
+  stats.lastStep = packet[5];
+  d.integ->restore(stats);
+  d.restartRows = static_cast<long long>(packet[0]) + 1;
+  return d.restartRows - 1;
 }
 
 bool Simulation::writeRow(double wallSeconds)

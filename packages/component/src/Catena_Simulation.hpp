@@ -166,6 +166,15 @@ public:
   /// The total energy of the last row written (rank 0's; 0 on the others
   /// where the state is distributed).
   double lastRowEnergy() const;
+  /// Continues the run recorded in the results file `path` (written by this
+  /// deck: its stored deck text must be this one's): the state, time and
+  /// integrator counters of its last complete row, or of the row at
+  /// `fromTime` (NaN: the last). The next openResults() then starts its file
+  /// with the rows up to and including that one, copied, so the run goes on
+  /// as if it had not stopped. Returns the row's index. Rank 0 reads;
+  /// collective; throws (on every rank) naming the file.
+  long long restartFrom(const std::string& path, double fromTime);
+
   /// Closes the file with a status ("complete", "failed: ...").
   void closeResults(const std::string& status);
   long long rowsWritten() const;

@@ -63,6 +63,13 @@ public:
   void setStepHook(std::function<void(double, std::vector<double>&)> hook) { hook_ = std::move(hook); }
 
   const IntegratorStats& stats() const { return stats_; }
+  /// Takes up the counters of an earlier run that this one continues (a
+  /// restart), and its last step as Dormand-Prince's next trial step.
+  void restore(const IntegratorStats& stats)
+  {
+    stats_ = stats;
+    if (stats.lastStep > 0.0) trialStep_ = stats.lastStep;
+  }
 
 private:
   struct Steppers;

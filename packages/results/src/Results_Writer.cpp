@@ -517,6 +517,13 @@ int ResultsWriter::seriesId(const std::string& path) const
   return it == impl_->index.end() ? -1 : it->second;
 }
 
+std::vector<std::string> ResultsWriter::seriesPaths() const
+{
+  std::vector<std::string> out;
+  for (const auto& s : impl_->series) out.push_back(s.path);
+  return out;
+}
+
 int ResultsWriter::seriesWidth(int id) const { return impl_->at(id, "seriesWidth").width; }
 
 void ResultsWriter::beginRow()

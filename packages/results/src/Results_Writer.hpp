@@ -99,6 +99,7 @@ public:
                    const std::string& description);
 
   int seriesId(const std::string& path) const;  ///< -1 when not defined
+  std::vector<std::string> seriesPaths() const;  ///< every series, in the order of their ids
   int seriesWidth(int id) const;
 
   /// Starts a row: every series is NaN until set.
