@@ -67,5 +67,6 @@ set_tests_properties(driver_mpi_failure PROPERTIES LABELS "regression;mpi" PROCE
 # catena run --restart: bit for bit with RK4 after a SIGKILL and from a
 # chosen row, to the tolerance with Dormand-Prince (restart_test.py).
 add_test(NAME driver_restart
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
-set_tests_properties(driver_restart PROPERTIES LABELS regression TIMEOUT 600)
+  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
+          ${MPIEXEC_EXECUTABLE})
+set_tests_properties(driver_restart PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 600)

@@ -98,6 +98,26 @@ upto = int(np.searchsorted(a["time"], 2.0 + 1e-9))  # the rows at t <= 2 s
 check(f"Dormand-Prince: the {upto} rows up to t = 2 copied as they were",
       upto > 1 and a["q"][:upto].tobytes() == b["q"][:upto].tobytes())
 
+# on 2 ranks, each integrating its share: the hybrid chain with a direct Gamma solve
+if len(sys.argv) > 3:
+    mpi = [sys.argv[3], "--allow-run-as-root", "--oversubscribe", "-np", "2", CATENA]
+    text = open(os.path.join(SRC, "input-decks", "spatial-chain-32-hybrid.xml")).read()
+    text = text.replace('<ParameterList name="Time Integration">',
+                        '<ParameterList name="Time Integration"><Parameter name="Method" type="string" value="Runge-Kutta 4"/>')
+    text = text.replace('value="Pseudo Block CG"', 'value="Direct"')
+    hyb = os.path.join(TMP, "hybrid.xml")
+    with open(hyb, "w") as f:
+        f.write(text)
+    hw, hh = os.path.join(TMP, "hybrid.h5"), os.path.join(TMP, "hybrid-half.h5")
+    r1 = subprocess.run(mpi + ["run", hyb, "--output", hw, "--quiet"], capture_output=True, text=True, timeout=600)
+    r2 = subprocess.run(mpi + ["run", hyb, "--restart", hw, "--from-time", "1.0", "--output", hh, "--quiet"],
+                        capture_output=True, text=True, timeout=600)
+    check("2 ranks: the run and its restart", r1.returncode == 0 and r2.returncode == 0, r1.stderr + r2.stderr)
+    if r1.returncode == 0 and r2.returncode == 0:
+        a, b = read(hw)[0], read(hh)[0]
+        for k in SAME:
+            check(f"2 ranks, RK4 from t = 1: '{k}' bit-identical", a[k].tobytes() == b[k].tobytes())
+
 # refusals
 other = os.path.join(TMP, "other.xml")
 with open(other, "w") as f:

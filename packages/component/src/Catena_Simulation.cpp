@@ -464,7 +464,12 @@ long long Simulation::restartFrom(const std::string& path, double fromTime)
       std::copy_n(v.values.begin() + row * m.nv(), m.nv(), packet.begin() + 6 + m.nq());
       d.restartSeries.clear();
       for (const std::string& name : old.listSeries()) {
-        results::ResultsReader::Series series = old.readSeries(name);
+        results::ResultsReader::Series series;
+        try {
+          series = old.readSeries(name);
+        } catch (const std::exception&) {
+          continue;  // not a series of numbers (the column labels, written anew by openResults())
+        }
         series.values.resize(static_cast<std::size_t>((row + 1) * series.width));
         series.rows = row + 1;
         d.restartSeries.emplace(name, std::move(series));
