@@ -11,6 +11,7 @@
 
 #include "CutJoint_Parallel.hpp"
 #include "Driver_Commands.hpp"
+#include "Model_Text.hpp"
 
 namespace {
 
@@ -52,35 +53,6 @@ const std::map<std::string, std::vector<OptionSpec>>& commandOptions()
   return options;
 }
 
-std::size_t editDistance(const std::string& a, const std::string& b)
-{
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-/// " (did you mean 'X'?)" for the closest of `names`, or "".
-std::string didYouMean(const std::string& given, const std::vector<std::string>& names)
-{
-  std::string best;
-  std::size_t bestDistance = std::max<std::size_t>(3, given.size() / 3) + 1;
-  for (const std::string& n : names)
-    if (const std::size_t d = editDistance(given, n); d < bestDistance) {
-      best = n;
-      bestDistance = d;
-    }
-  return best.empty() ? "" : " (did you mean '" + best + "'?)";
-}
-
 catena::driver::CommandLine parse(int argc, char** argv)
 {
   using catena::driver::UsageError;
@@ -92,7 +64,7 @@ catena::driver::CommandLine parse(int argc, char** argv)
   if (specs == all.end()) {
     std::vector<std::string> commands;
     for (const auto& [name, options] : all) commands.push_back(name);
-    throw UsageError{"unknown command '" + cl.command + "'" + didYouMean(cl.command, commands)};
+    throw UsageError{"unknown command '" + cl.command + "'" + catena::model::didYouMean(cl.command, commands)};
   }
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -109,7 +81,7 @@ catena::driver::CommandLine parse(int argc, char** argv)
         for (const OptionSpec& o : specs->second) names.push_back(std::string("--") + o.name);
         std::string valid;
         for (const std::string& n : names) valid += (valid.empty() ? "" : ", ") + n;
-        throw UsageError{"unknown option '" + a + "' for " + cl.command + didYouMean(a, names) +
+        throw UsageError{"unknown option '" + a + "' for " + cl.command + catena::model::didYouMean(a, names) +
                          (valid.empty() ? "; it takes none" : "; it takes " + valid)};
       }
       if (spec->value) {

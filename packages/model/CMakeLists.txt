@@ -1,5 +1,5 @@
 # Model and topology: bodies, joints, loads. No MPI, Tpetra or HDF5.
-add_library(catena_model src/Model_Joint.cpp src/Model_Loads.cpp src/Model_Model.cpp src/Model_CutSet.cpp)
+add_library(catena_model src/Model_Joint.cpp src/Model_Loads.cpp src/Model_Model.cpp src/Model_CutSet.cpp src/Model_Text.cpp)
 catena_package_target(catena_model model)
 target_link_libraries(catena_model PUBLIC catena_spatial PRIVATE Boost::boost)
 

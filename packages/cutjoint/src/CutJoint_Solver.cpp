@@ -26,48 +26,14 @@
 
 #include <Eigen/SparseCholesky>
 
+#include "CutJoint_SolverTypes.hpp"
 #include "CutJoint_WarmStart.hpp"
+#include "Model_Text.hpp"
 
 namespace catena::cutjoint {
 
-namespace {
+using namespace detail;
 
-// the Tpetra types, declared once
-using SC = double;
-using map_type = Tpetra::Map<>;
-using LO = map_type::local_ordinal_type;
-using GO = map_type::global_ordinal_type;
-using graph_type = Tpetra::CrsGraph<>;
-using crs_type = Tpetra::CrsMatrix<SC>;
-using row_matrix_type = Tpetra::RowMatrix<SC>;
-using mv_type = Tpetra::MultiVector<SC>;
-using op_type = Tpetra::Operator<SC>;
-using prec_type = Ifpack2::Preconditioner<SC>;
-using problem_type = Belos::LinearProblem<SC, mv_type, op_type>;
-using belos_type = Belos::SolverManager<SC, mv_type, op_type>;
-using amesos_type = Amesos2::Solver<crs_type, mv_type>;
-
-const char* kOwnKeys[] = {"Solver Type", "Hold Order", "Direct Solver"};
-
-template <class T>
-T valueOr(const Teuchos::ParameterList& pl, const std::string& name, const T& fallback)
-{
-  return pl.isParameter(name) ? pl.get<T>(name) : fallback;
-}
-
-/// The first non-empty line of a (Trilinos) exception message, which can run to pages.
-std::string firstLine(const std::string& s)
-{
-  std::istringstream is(s);
-  std::string line;
-  while (std::getline(is, line))
-    if (line.find_first_not_of(" \t") != std::string::npos && line.find("Throw") == std::string::npos &&
-        line.find(".hpp:") == std::string::npos)
-      return line;
-  return s.substr(0, 200);
-}
-
-}  // namespace
 
 struct TrilinosCutSolver::Impl {
   std::vector<int> owner;
@@ -169,204 +135,6 @@ void TrilinosCutSolver::setDefaults(Teuchos::ParameterList& ls, Teuchos::Paramet
   ls.get<double>("Convergence Tolerance", 1e-10);
   ls.get<int>("Maximum Iterations", 1000);
   pc.get<std::string>("Type", "RELAXATION");
-}
-
-namespace {
-
-/// The reason in a Trilinos exception's message, on one line: the lines
-/// after "Throw test that evaluated to true: ...", else the first line.
-std::string reasonOf(const std::string& what)
-{
-  std::istringstream is(what);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(is, line);)
-    if (line.find_first_not_of(" \t") != std::string::npos) lines.push_back(line.substr(line.find_first_not_of(" \t")));
-  for (std::size_t i = 0; i + 1 < lines.size(); ++i)
-    if (lines[i].rfind("Throw test that evaluated to true", 0) == 0) {
-      std::string reason;
-      for (std::size_t j = i + 1; j < lines.size(); ++j) reason += (reason.empty() ? "" : " ") + lines[j];
-      return reason;
-    }
-  return lines.empty() ? what : lines.front();
-}
-
-/// A 1 x 1 identity on this process alone: what a preconditioner is tried on
-/// when its parameters are checked.
-Teuchos::RCP<crs_type> tinyMatrix()
-{
-  auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
-  auto map = Teuchos::rcp(new map_type(1, 0, comm));
-  auto A = Teuchos::rcp(new crs_type(map, 1));
-  const GO col = 0;
-  const SC one = 1.0;
-  A->insertGlobalValues(0, Teuchos::ArrayView<const GO>(&col, 1), Teuchos::ArrayView<const SC>(&one, 1));
-  A->fillComplete();
-  return A;
-}
-
-/// Whether a parameter can stand in a deck (XML or YAML): the valid lists
-/// of Belos hold a few that cannot, such as an output stream.
-bool deckType(const Teuchos::ParameterEntry& e)
-{
-  return e.isList() || e.isType<int>() || e.isType<double>() || e.isType<bool>() || e.isType<std::string>();
-}
-
-/// A valid parameter's value and doc string without its validator (Ifpack2's
-/// and Belos' validators have no XML form, so a list holding them cannot be
-/// written as a deck).
-Teuchos::ParameterEntry plainEntry(const Teuchos::ParameterEntry& e)
-{
-  return Teuchos::ParameterEntry(e.getAny(false), /*isDefault=*/false, /*isList=*/false, e.docString());
-}
-
-/// The closest of `names` to `key` by edit distance, for did-you-mean.
-std::string closest(const std::string& key, const std::vector<std::string>& names)
-{
-  auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diag = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1,
-                           diag + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1)});
-        diag = up;
-      }
-    }
-    return row[b.size()];
-  };
-  std::string best;
-  std::size_t bestDistance = std::max<std::size_t>(3, key.size() / 3) + 1;
-  for (const std::string& n : names)
-    if (const std::size_t d = distance(key, n); d < bestDistance) {
-      best = n;
-      bestDistance = d;
-    }
-  return best;
-}
-
-std::vector<std::string> namesOf(const Teuchos::ParameterList& pl)
-{
-  std::vector<std::string> names;
-  for (auto it = pl.begin(); it != pl.end(); ++it) names.push_back(pl.name(it));
-  return names;
-}
-
-[[noreturn]] void unknownKey(const std::string& list, const std::string& key, const std::string& whose,
-                             const Teuchos::ParameterList& valid)
-{
-  const std::string near = closest(key, namesOf(valid));
-  throw std::invalid_argument(list + ": '" + key + "' is not a parameter of " + whose +
-                              (near.empty() ? "" : " (did you mean '" + near + "'?)"));
-}
-
-bool isOwnKey(const std::string& key)
-{
-  return std::find(std::begin(kOwnKeys), std::end(kOwnKeys), key) != std::end(kOwnKeys);
-}
-
-Teuchos::RCP<const Teuchos::ParameterList> belosValidParameters(const std::string& type)
-{
-  Belos::SolverFactory<SC, mv_type, op_type> factory;
-  return factory.create(type, Teuchos::null)->getValidParameters();
-}
-
-}  // namespace
-
-void TrilinosCutSolver::validate(const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc)
-{
-  const std::string type = valueOr<std::string>(ls, "Solver Type", "Pseudo Block CG");
-  if (type != "Direct" && type != "Dense") {
-    Belos::SolverFactory<SC, mv_type, op_type> factory;
-    if (!factory.isSupported(type)) {
-      Teuchos::Array<std::string> names = factory.supportedSolverNames();
-      const std::string near = closest(type, std::vector<std::string>(names.begin(), names.end()));
-      throw std::invalid_argument("Linear Solver: 'Solver Type' = '" + type +
-                                  "' is not Direct, Dense or a Belos solver" +
-                                  (near.empty() ? "" : " (did you mean '" + near + "'?)"));
-    }
-    const Teuchos::RCP<const Teuchos::ParameterList> valid = belosValidParameters(type);
-    for (auto it = ls.begin(); it != ls.end(); ++it) {
-      const std::string& key = ls.name(it);
-      if (isOwnKey(key)) continue;
-      if (!valid->isParameter(key)) unknownKey("Linear Solver", key, "Catena or Belos' " + type, *valid);
-      const Teuchos::ParameterEntry& given = ls.entry(it);
-      const Teuchos::ParameterEntry& expected = *valid->getEntryPtr(key);
-      const bool intForDouble = expected.isType<double>() && given.isType<int>();
-      if (given.getAny(false).type() != expected.getAny(false).type() && !intForDouble)
-        throw std::invalid_argument("Linear Solver: '" + key + "' must be of type " +
-                                    expected.getAny(false).typeName() + " for Belos' " + type + ", got " +
-                                    given.getAny(false).typeName());
-    }
-  }
-  if (pc.isParameter("Type")) {
-    if (!pc.isType<std::string>("Type")) throw std::invalid_argument("Preconditioner: 'Type' must be a string");
-    const std::string prec = pc.get<std::string>("Type");
-    if (prec != "NONE" && !Ifpack2::Factory::isSupported<crs_type>(prec))
-      throw std::invalid_argument("Preconditioner: 'Type' = '" + prec + "' is not an Ifpack2 preconditioner (RELAXATION, "
-                                  "BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, ... or NONE)");
-  }
-  // Ifpack2's keys, and those Relaxation knows beyond them
-  const std::string prec = valueOr<std::string>(pc, "Type", "RELAXATION");
-  Teuchos::ParameterList ifpack2;
-  Ifpack2::getValidParameters(ifpack2);
-  if (prec == "RELAXATION") {
-    const Ifpack2::Relaxation<row_matrix_type> relaxation(tinyMatrix());
-    const Teuchos::RCP<const Teuchos::ParameterList> own = relaxation.getValidParameters();
-    for (auto it = own->begin(); it != own->end(); ++it)
-      if (!ifpack2.isParameter(own->name(it))) ifpack2.setEntry(own->name(it), plainEntry(own->entry(it)));
-  }
-  for (auto it = pc.begin(); it != pc.end(); ++it) {
-    const std::string& key = pc.name(it);
-    if (key != "Type" && !ifpack2.isParameter(key)) unknownKey("Preconditioner", key, "Ifpack2", ifpack2);
-  }
-  // the values as the solvers will take them: each tried on a 1 x 1 system
-  if (prec != "NONE") {
-    Teuchos::ParameterList p = pc;
-    p.remove("Type", false);
-    try {
-      auto tried = Ifpack2::Factory().create<row_matrix_type>(prec, tinyMatrix());
-      tried->setParameters(p);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument("Preconditioner: Ifpack2's " + prec + " refuses these parameters: " +
-                                  reasonOf(e.what()));
-    }
-  }
-  if (type != "Direct" && type != "Dense") {
-    auto p = Teuchos::rcp(new Teuchos::ParameterList(ls));
-    for (const char* k : kOwnKeys) p->remove(k, false);
-    try {
-      Belos::SolverFactory<SC, mv_type, op_type>().create(type, p);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument("Linear Solver: Belos' " + type + " refuses these parameters: " + reasonOf(e.what()));
-    }
-  }
-}
-
-void TrilinosCutSolver::validParameters(Teuchos::ParameterList& ls, Teuchos::ParameterList& pc,
-                                        const std::string& belosSolver)
-{
-  ls.set("Solver Type", std::string("Pseudo Block CG"),
-         "Direct, Dense, or a Belos solver: Pseudo Block CG, Block CG, GMRES, MINRES, TFQMR, BiCGStab, ...");
-  ls.set("Hold Order", 1, "warm start: 0, 1 or 2 (zero-, first-, second-order hold of earlier F_c)");
-  ls.set("Direct Solver", std::string("Sparse LDLT"),
-         "Solver Type = Direct: Sparse LDLT (any ranks) or an Amesos2 solver such as KLU2 (one rank)");
-  const Teuchos::RCP<const Teuchos::ParameterList> belos = belosValidParameters(belosSolver);
-  for (auto it = belos->begin(); it != belos->end(); ++it)
-    if (!ls.isParameter(belos->name(it)) && deckType(belos->entry(it)) && !belos->entry(it).isList())
-      ls.setEntry(belos->name(it), plainEntry(belos->entry(it)));
-  ls.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance (Catena's default)");
-  ls.set("Maximum Iterations", 1000, "Belos iteration limit (Catena's default)");
-  pc.set("Type", std::string("RELAXATION"),
-         "an Ifpack2 preconditioner: RELAXATION, BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, or NONE");
-  // the default preconditioner's own parameters, with its defaults
-  const Ifpack2::Relaxation<row_matrix_type> relaxation(tinyMatrix());
-  const Teuchos::RCP<const Teuchos::ParameterList> own = relaxation.getValidParameters();
-  for (auto it = own->begin(); it != own->end(); ++it)
-    if (!pc.isParameter(own->name(it)) && deckType(own->entry(it)) && !own->entry(it).isList())
-      pc.setEntry(own->name(it), plainEntry(own->entry(it)));
 }
 
 void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
@@ -496,7 +264,7 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
         prec->setParameters(p);
         prec->initialize();
       } catch (const std::exception& e) {
-        throw std::invalid_argument("Preconditioner: Ifpack2's " + precType + ": " + reasonOf(e.what()));
+        throw std::invalid_argument("Preconditioner: Ifpack2's " + precType + ": " + model::trilinosReason(e.what()));
       }
     }
     problem = Teuchos::rcp(new problem_type(gamma, x, psi));
@@ -530,7 +298,7 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
     try {
       belos->setParameters(params);
     } catch (const std::exception& e) {
-      throw std::invalid_argument("Linear Solver: Belos' " + solverType + ": " + reasonOf(e.what()));
+      throw std::invalid_argument("Linear Solver: Belos' " + solverType + ": " + model::trilinosReason(e.what()));
     }
   }
 }
@@ -713,7 +481,7 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
           std::ostringstream os;
           os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
              << st.iterations << " iterations (relative residual " << d.belos->achievedTol() << ")";
-          if (!breakdown.empty()) os << ": it broke down (" << firstLine(breakdown) << ")";
+          if (!breakdown.empty()) os << ": it broke down (" << model::trilinosReason(breakdown) << ")";
           os << "; raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
           throw std::runtime_error(os.str());
         }

@@ -19,6 +19,7 @@
 
 #include "Decks_Deck.hpp"
 #include "Decks_Validation.hpp"
+#include "Model_Text.hpp"
 
 namespace catena::decks {
 
@@ -131,22 +132,7 @@ void checkElements(const Teuchos::XMLObject& list, const DeckPath& where)
 
 }  // namespace
 
-std::string teuchosReason(const std::string& what)
-{
-  // Teuchos' exceptions: "FILE:LINE:\n\nThrow number = N\n\nThrow test that
-  // evaluated to true: TEST\n\nREASON"; other messages: their first line
-  std::istringstream is(what);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(is, line);)
-    if (!trim(line).empty()) lines.push_back(trim(line));
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    if (lines[i].rfind("Throw test that evaluated to true", 0) == 0 && i + 1 < lines.size()) {
-      std::string reason;
-      for (std::size_t j = i + 1; j < lines.size(); ++j) reason += (reason.empty() ? "" : " ") + lines[j];
-      return reason;
-    }
-  return lines.empty() ? what : lines.front();
-}
+std::string teuchosReason(const std::string& what) { return model::trilinosReason(what); }
 
 void checkDeckText(const std::string& text, const std::string& file)
 {

@@ -6,26 +6,11 @@
 
 #include <Teuchos_Array.hpp>
 
+#include "Model_Text.hpp"
+
 namespace catena::decks {
 
 namespace {
-
-std::size_t editDistance(const std::string& a, const std::string& b)
-{
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      const bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
 
 std::string typeName(const Teuchos::ParameterEntry& e)
 {
@@ -47,7 +32,7 @@ std::string suggestion(const std::string& name, const Teuchos::ParameterList& va
   std::string best;
   std::size_t bestDist = 4;
   for (auto it = valid.begin(); it != valid.end(); ++it) {
-    const std::size_t d = editDistance(name, valid.name(it));
+    const std::size_t d = model::editDistance(name, valid.name(it));
     if (d < bestDist) {
       bestDist = d;
       best = valid.name(it);
