@@ -11,28 +11,50 @@ target_link_libraries(regression_decks_test PRIVATE catena_decks catena_dynamics
 target_compile_definitions(regression_decks_test PRIVATE CATENA_DECK_DIR="${PROJECT_SOURCE_DIR}/input-decks")
 gtest_discover_tests(regression_decks_test PROPERTIES LABELS regression)
 
+# catena_driver_test(NAME SCRIPT [MPI] [PROCESSORS n] [TIMEOUT s] [LABELS l...]):
+# a Python test of the driver, run as SCRIPT CATENA SOURCE_DIR [MPIEXEC]; MPI
+# hands it mpiexec and adds the label mpi.
+function(catena_driver_test name script)
+  cmake_parse_arguments(arg "MPI" "PROCESSORS;TIMEOUT" "LABELS" ${ARGN})
+  set(command ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
+  set(labels regression ${arg_LABELS})
+  if(arg_MPI)
+    list(APPEND command ${MPIEXEC_EXECUTABLE})
+    list(APPEND labels mpi)
+  endif()
+  if(NOT arg_TIMEOUT)
+    set(arg_TIMEOUT 600)
+  endif()
+  if(NOT arg_PROCESSORS)
+    set(arg_PROCESSORS 1)
+  endif()
+  add_test(NAME ${name} COMMAND ${command})
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}" PROCESSORS ${arg_PROCESSORS} TIMEOUT ${arg_TIMEOUT})
+endfunction()
+
 # The driver end to end: every command on the example decks, error handling,
-# the results file (read back with h5py).
-add_test(NAME driver_cli
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/driver_cli_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
-set_tests_properties(driver_cli PROPERTIES LABELS regression TIMEOUT 600)
-
+# the results file (read back with h5py), the strict command line.
+catena_driver_test(driver_cli driver_cli_test.py)
 # The driver under MPI: accel and run at 1, 2 and 3 ranks agree with one rank
-# and with the uncut recursion (see mpi_driver_test.py).
-add_test(NAME driver_mpi
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_driver_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
-          ${MPIEXEC_EXECUTABLE})
-set_tests_properties(driver_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)
-
-# catena compare: solver configurations on one trajectory (see compare_test.py),
-# serially and on 2 ranks.
-add_test(NAME driver_compare
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
-set_tests_properties(driver_compare PROPERTIES LABELS regression TIMEOUT 600)
-add_test(NAME driver_compare_mpi
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
-          ${MPIEXEC_EXECUTABLE})
-set_tests_properties(driver_compare_mpi PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)
+# and with the uncut recursion.
+catena_driver_test(driver_mpi mpi_driver_test.py MPI PROCESSORS 2 TIMEOUT 900)
+# catena compare: solver configurations on one trajectory, serially and on 2 ranks.
+catena_driver_test(driver_compare compare_test.py)
+catena_driver_test(driver_compare_mpi compare_test.py MPI PROCESSORS 2 TIMEOUT 900)
+# Same deck, same binary, same rank count: same bits. Every example deck run
+# twice (the loop decks projected too, the decks that cut joints on 2 ranks
+# too), every dataset but the wall times compared.
+catena_driver_test(determinism determinism_test.py MPI PROCESSORS 2 TIMEOUT 900)
+# Hostile input: tests/bad-decks/ (and a device, a FIFO, a folder, deep
+# nesting, a huge file), each with its one expected line; no crash, no hang,
+# bounded memory, an existing results file left as it was.
+catena_driver_test(bad_decks bad_decks_test.py TIMEOUT 900)
+# A rank that fails alone takes every rank down with its message, never a
+# hang; a deck error all ranks see is said once.
+catena_driver_test(driver_mpi_failure mpi_failure_test.py MPI PROCESSORS 3)
+# catena run --restart: bit for bit with RK4 after a SIGKILL, from a chosen
+# row and on 2 ranks, to the tolerance with Dormand-Prince.
+catena_driver_test(driver_restart restart_test.py MPI PROCESSORS 2)
 
 # The installed package: install into a fresh prefix, build examples/ as an
 # outside project against it with default flags and run its tests
@@ -41,32 +63,3 @@ add_test(NAME install_and_build_examples
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_build_examples PROPERTIES LABELS "regression;install;mpi" PROCESSORS 2 TIMEOUT 1500
                      RUN_SERIAL TRUE)
-
-# Same deck, same binary, same rank count: same bits. Every example deck run
-# twice (the decks that cut joints on 2 ranks too), every dataset but the
-# wall times compared (determinism_test.py).
-add_test(NAME determinism
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
-          ${MPIEXEC_EXECUTABLE})
-set_tests_properties(determinism PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 900)
-
-# Hostile input: tests/bad-decks/ (and a device, a FIFO, a folder, deep
-# nesting, a huge file), each with its one expected line; no crash, no hang,
-# bounded memory, an existing results file left as it was (bad_decks_test.py).
-add_test(NAME bad_decks
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_decks_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR})
-set_tests_properties(bad_decks PROPERTIES LABELS regression TIMEOUT 900)
-
-# A rank that fails alone takes every rank down with its message, never a
-# hang; a deck error all ranks see is said once (mpi_failure_test.py).
-add_test(NAME driver_mpi_failure
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_failure_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
-          ${MPIEXEC_EXECUTABLE})
-set_tests_properties(driver_mpi_failure PROPERTIES LABELS "regression;mpi" PROCESSORS 3 TIMEOUT 600)
-
-# catena run --restart: bit for bit with RK4 after a SIGKILL and from a
-# chosen row, to the tolerance with Dormand-Prince (restart_test.py).
-add_test(NAME driver_restart
-  COMMAND ${CATENA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:catena> ${PROJECT_SOURCE_DIR}
-          ${MPIEXEC_EXECUTABLE})
-set_tests_properties(driver_restart PROPERTIES LABELS "regression;mpi" PROCESSORS 2 TIMEOUT 600)
