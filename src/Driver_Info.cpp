@@ -23,6 +23,13 @@ int infoCommand(const CommandLine& cl, const ParallelSession& session)
   }
   if (cl.args.size() != 1) throw UsageError{"info needs one deck file"};
   const decks::Deck deck = readDeckEverywhere(cl.args[0], session);
+  // the redundant rows of Gamma: found by the solver at the initial state (collective)
+  std::vector<std::string> dropped;
+  if (!deck.model.loopJoints().empty()) {
+    SimulationOptions options;
+    Simulation sim(deck, session.comm(), options);
+    dropped = sim.droppedGammaRows();
+  }
   if (session.rank() != 0) return 0;
   const model::Model& m = deck.model;
   std::map<std::string, int> types;
@@ -71,6 +78,11 @@ int infoCommand(const CommandLine& cl, const ParallelSession& session)
       names += (c ? ", " : "") + cuts.cuts()[c].name + (cuts.cuts()[c].isLoop() ? " (loop)" : "");
     if (cuts.cuts().size() > 12) names += ", ...";
     std::printf("cut joints    %s\n", names.c_str());
+  }
+  if (!dropped.empty()) {
+    std::printf("redundant     %zu of %d rows of Gamma dropped at the initial state (%d kept):\n", dropped.size(),
+                cuts.rowCount(), cuts.rowCount() - static_cast<int>(dropped.size()));
+    for (const std::string& row : dropped) std::printf("                %s\n", row.c_str());
   }
   std::printf("integration   %s, final time %g s, output every %g s to %s\n",
               deck.integration.method == dynamics::IntegratorOptions::Method::RungeKutta4

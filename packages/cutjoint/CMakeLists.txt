@@ -5,7 +5,7 @@ find_package(Belos REQUIRED)
 find_package(Ifpack2 REQUIRED)
 find_package(Amesos2 REQUIRED)
 
-add_library(catena_cutjoint src/CutJoint_WarmStart.cpp src/CutJoint_Solver.cpp src/CutJoint_SolverParameters.cpp src/CutJoint_Parallel.cpp
+add_library(catena_cutjoint src/CutJoint_WarmStart.cpp src/CutJoint_Solver.cpp src/CutJoint_Redundancy.cpp src/CutJoint_SolverParameters.cpp src/CutJoint_Parallel.cpp
   src/CutJoint_Gather.cpp)
 catena_package_target(catena_cutjoint cutjoint PRIVATE_HEADERS CutJoint_SolverTypes.hpp)
 target_include_directories(catena_cutjoint SYSTEM PRIVATE
@@ -16,7 +16,7 @@ target_link_libraries(catena_cutjoint PUBLIC catena_dynamics PRIVATE catena_teuc
   ${Amesos2_TPL_LIBRARIES} ${Ifpack2_TPL_LIBRARIES} MPI::MPI_CXX)
 
 if(CATENA_BUILD_TESTS)
-  add_executable(cutjoint_test test/CutJoint_WarmStart_test.cpp test/CutJoint_Solver_test.cpp)
+  add_executable(cutjoint_test test/CutJoint_WarmStart_test.cpp test/CutJoint_Solver_test.cpp test/CutJoint_Redundancy_test.cpp)
   target_link_libraries(cutjoint_test PRIVATE catena_cutjoint catena_test_support catena_test_mpi_main catena_teuchos
     ${Tpetra_LIBRARIES} GTest::gtest)
   target_include_directories(cutjoint_test SYSTEM PRIVATE ${Tpetra_INCLUDE_DIRS} ${Tpetra_TPL_INCLUDE_DIRS})

@@ -207,6 +207,14 @@ void Simulation::accelerations(double t, const std::vector<double>& q, const std
   impl_->ev.dynamics->accelerations(t, q.data(), v.data(), qdd.data());
 }
 
+std::vector<std::string> Simulation::droppedGammaRows()
+{
+  const component::Evaluator& ev = impl_->ev;
+  if (!ev.trilinos || !ev.cuts || !ev.cuts->hasLoops()) return {};
+  if (ev.trilinos->gammaRows() == 0) (void)initialAccelerations();
+  return ev.trilinos->droppedRows();
+}
+
 std::vector<double> Simulation::cutLoads()
 {
   const component::Evaluator& ev = impl_->ev;
@@ -403,7 +411,15 @@ void Simulation::openResults(const std::string& path, bool overwrite)
   }
   error = impl_->session.broadcast(error);
   if (!error.empty()) throw std::runtime_error(error);
-  if (impl_->writer) impl_->rows->setWriter(impl_->writer.get(), component::defineSeries(*impl_->writer, d.model, impl_->ev));
+  // the dropped rows of Gamma are written with the series: found now if no solve has run yet
+  const std::vector<std::string> dropped = droppedGammaRows();
+  if (impl_->writer) {
+    impl_->rows->setWriter(impl_->writer.get(), component::defineSeries(*impl_->writer, d.model, impl_->ev));
+    if (!dropped.empty())
+      impl_->writer->writeLabels("cuts/dropped_rows", dropped,
+                                 "rows of Gamma dropped as repeating the constraints of the kept ones (their loads are "
+                                 "zero in /cuts/loads): cut joint and load measure number from 1");
+  }
   impl_->resultsPath = path;
   impl_->rowsWritten = impl_->restartRows;
   if (impl_->writer && impl_->restartRows > 0) {

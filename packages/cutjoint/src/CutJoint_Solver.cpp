@@ -26,6 +26,7 @@
 
 #include <Eigen/SparseCholesky>
 
+#include "CutJoint_Redundancy.hpp"
 #include "CutJoint_SolverTypes.hpp"
 #include "CutJoint_WarmStart.hpp"
 #include "Model_Text.hpp"
@@ -33,6 +34,13 @@
 namespace catena::cutjoint {
 
 using namespace detail;
+
+namespace {
+/// The shift of Gamma's regularized solve at singular positions, relative to
+/// its largest diagonal, and the most refinement steps it takes.
+constexpr double kRegularization = 1e-14;
+constexpr int kRefinementSteps = 200;
+}  // namespace
 
 
 struct TrilinosCutSolver::Impl {
@@ -67,6 +75,30 @@ struct TrilinosCutSolver::Impl {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool ldltAnalyzed = false;
   bool singular = false;  ///< the last iterative solve found Gamma singular
+
+  // the rows of Gamma that repeat others (CutJoint_Redundancy.hpp): found at
+  // the first solve and again only when the dropped rows' residual says a
+  // rank changed; they are decoupled from the solve (zero rows and columns,
+  // a diagonal of `decoupledDiagonal`, zero Psi, so zero loads) and the
+  // maps, graphs and preconditioner partition stay as built
+  RowSelection selection;
+  std::vector<int> droppedIndex;  ///< (rows) position in selection.dropped, -1 if kept
+  double decoupledDiagonal = 1.0; ///< the kept rows' mean diagonal at the detection
+  long long detections = 0;
+  std::vector<model::CutJoint> cutsSeen;  ///< the cut set's joints, for the dropped rows' names
+  /// Assembles Gamma on every rank and finds its redundant rows; true when the selection changed.
+  bool detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t);
+  /// Zeroes the dropped rows and columns of `sparse` (their diagonal: decoupledDiagonal) and of psiGlobal.
+  void decouple();
+  /// Psi_D - Gamma_D x over every rank against the mean size of the terms of the
+  /// rows of the cuts with dropped rows: true when above kDroppedResidualTolerance.
+  bool droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                        const std::vector<double>& x) const;
+  /// The decoupled Gamma is singular or nearly (a singular position): iterated
+  /// Tikhonov on Gamma + eps I, sparse, from zero (the minimum-norm solution).
+  Eigen::VectorXd solveRegularized(dynamics::GammaConditioning& cond);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> regLdlt;
+  bool regAnalyzed = false;
   bool sparseDirect() const { return solverType == "Direct" && directName == "Sparse LDLT"; }
   /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
   void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
@@ -140,6 +172,7 @@ void TrilinosCutSolver::setDefaults(Teuchos::ParameterList& ls, Teuchos::Paramet
 void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
 {
   const int rank = comm->getRank();
+  cutsSeen = cuts.cuts();
   const GO invalid = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
   // owned rows: the cuts this rank owns; overlap rows: the cuts its subchains touch
   std::vector<GO> ownedRows, overlapRows;
@@ -316,7 +349,10 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
     vals.resize(cc.rows);
     for (int j = 0; j < cc.rows; ++j) cols[j] = cc.rowAdr + j;
     for (int i = 0; i < rc.rows; ++i) {
-      for (int j = 0; j < cc.rows; ++j) vals[j] = b.value(i, j);
+      // dropped rows and columns decoupled (their diagonal set after the export)
+      const bool rowDropped = droppedIndex[rc.rowAdr + i] >= 0;
+      for (int j = 0; j < cc.rows; ++j)
+        vals[j] = rowDropped || droppedIndex[cc.rowAdr + j] >= 0 ? 0.0 : b.value(i, j);
       gammaOverlap->sumIntoGlobalValues(rc.rowAdr + i, Teuchos::ArrayView<const GO>(cols),
                                         Teuchos::ArrayView<const SC>(vals));
     }
@@ -325,12 +361,19 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
   gamma->resumeFill();
   gamma->setAllToScalar(0.0);
   gamma->doExport(*gammaOverlap, *exporter, Tpetra::ADD);
+  for (int r : selection.dropped)
+    if (ownedMap->isNodeGlobalElement(r)) {
+      const GO row = r;
+      const SC one = decoupledDiagonal;
+      gamma->replaceGlobalValues(row, Teuchos::ArrayView<const GO>(&row, 1), Teuchos::ArrayView<const SC>(&one, 1));
+    }
   gamma->fillComplete(ownedMap, ownedMap);
 
   psiOverlap->putScalar(0.0);
   for (const auto& p : values.psi) {
     const model::CutJoint& rc = cuts.cuts()[p.cut];
-    for (int i = 0; i < rc.rows; ++i) psiOverlap->sumIntoGlobalValue(rc.rowAdr + i, 0, p.value[i]);
+    for (int i = 0; i < rc.rows; ++i)
+      if (droppedIndex[rc.rowAdr + i] < 0) psiOverlap->sumIntoGlobalValue(rc.rowAdr + i, 0, p.value[i]);
   }
   psi->putScalar(0.0);
   psi->doExport(*psiOverlap, *exporter, Tpetra::ADD);
@@ -392,23 +435,163 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& c
   return dynamics::solveMinimumNorm(cuts, Eigen::MatrixXd(sparse), psiGlobal, cond);
 }
 
+bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double)
+{
+  assembleGlobal(cuts, values);
+  RowSelection found = findRedundantRows(sparse);
+  ++detections;
+  const bool changed = found != selection;
+  selection = std::move(found);
+  droppedIndex.assign(cuts.rowCount(), -1);
+  for (std::size_t k = 0; k < selection.dropped.size(); ++k) droppedIndex[selection.dropped[k]] = static_cast<int>(k);
+  double sum = 0.0;
+  for (int i = 0; i < selection.rows(); ++i)
+    if (selection.keep[i]) sum += sparse.coeff(i, i);
+  decoupledDiagonal = selection.kept() > 0 && sum > 0.0 ? sum / selection.kept() : 1.0;
+  return changed;
+}
+
+void TrilinosCutSolver::Impl::decouple()
+{
+  if (selection.dropped.empty()) return;
+  for (int j = 0; j < sparse.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, j); it; ++it)
+      if (!selection.keep[it.row()] || !selection.keep[it.col()])
+        it.valueRef() = it.row() == it.col() ? decoupledDiagonal : 0.0;
+  for (int r : selection.dropped) psiGlobal[r] = 0.0;
+}
+
+bool TrilinosCutSolver::Impl::droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                               const std::vector<double>& x) const
+{
+  if (selection.dropped.empty()) return false;
+  const int nd = static_cast<int>(selection.dropped.size());
+  // the cuts with dropped rows, whose rows give the scale
+  std::vector<char> watched(cuts.cuts().size(), 0);
+  int watchedRows = 0;
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts.cuts()[c];
+    for (int i = 0; i < cut.rows; ++i)
+      if (droppedIndex[cut.rowAdr + i] >= 0) watched[c] = 1;
+    if (watched[c]) watchedRows += cut.rows;
+  }
+  // residuals of the dropped rows, then the sum of |terms| of the watched rows
+  std::vector<double> acc(nd + 1, 0.0), sum(nd + 1, 0.0);
+  for (const auto& b : values.gamma) {
+    if (!watched[b.rowCut]) continue;
+    const model::CutJoint& rc = cuts.cuts()[b.rowCut];
+    const model::CutJoint& cc = cuts.cuts()[b.colCut];
+    for (int i = 0; i < rc.rows; ++i) {
+      const int k = droppedIndex[rc.rowAdr + i];
+      for (int j = 0; j < cc.rows; ++j) {
+        const double term = b.value(i, j) * x[cc.rowAdr + j];
+        acc[nd] += std::abs(term);
+        if (k >= 0) acc[k] -= term;
+      }
+    }
+  }
+  for (const auto& p : values.psi) {
+    if (!watched[p.cut]) continue;
+    const model::CutJoint& rc = cuts.cuts()[p.cut];
+    for (int i = 0; i < rc.rows; ++i) {
+      acc[nd] += std::abs(p.value[i]);
+      const int k = droppedIndex[rc.rowAdr + i];
+      if (k >= 0) acc[k] += p.value[i];
+    }
+  }
+  if (comm->getSize() > 1) Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, nd + 1, acc.data(), sum.data());
+  else sum = acc;
+  double worst = 0.0;
+  for (int k = 0; k < nd; ++k) worst = std::max(worst, std::abs(sum[k]));
+  const double mean = sum[nd] / std::max(watchedRows, 1);
+  return worst > kDroppedResidualTolerance * mean && worst > 0.0;
+}
+
+Eigen::VectorXd TrilinosCutSolver::Impl::solveRegularized(dynamics::GammaConditioning& cond)
+{
+  // eps = kRegularization of the largest diagonal: far below the
+  // eigenvalues that carry accelerations near a singular position (they go
+  // as the square of the distance to it, 1e-14 at 1e-7 rad on the ladder of
+  // tests/four_bar_ladder_test.py), above the rounding of the exactly
+  // singular directions; those converge in a step or two, the ones near eps
+  // in a few tens, and the null space stays out (its loads are not unique)
+  const int m = static_cast<int>(sparse.rows());
+  double top = 0.0;
+  for (int i = 0; i < m; ++i) top = std::max(top, sparse.coeff(i, i));
+  const double eps = kRegularization * std::max(top, 1e-300);
+  Eigen::SparseMatrix<double> shifted = sparse;
+  for (int i = 0; i < m; ++i) shifted.coeffRef(i, i) += eps;
+  if (!regAnalyzed) regLdlt.analyzePattern(shifted);
+  regAnalyzed = true;
+  regLdlt.factorize(shifted);
+  if (regLdlt.info() != Eigen::Success)
+    throw std::runtime_error("Linear Solver: the regularized Gamma + eps I could not be factored (is Gamma indefinite?)");
+  // iterated Tikhonov from zero: x_k -> Gamma^+ Psi on the consistent part
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(m), r = psiGlobal;
+  const double target = 1e-14 * std::max(psiGlobal.norm(), 1e-300);
+  double last = r.norm();
+  for (int it = 0; it < kRefinementSteps && last > target; ++it) {
+    x += regLdlt.solve(r);
+    r = psiGlobal - sparse * x;
+    const double now = r.norm();
+    if (now > 0.99 * last) break;  // what is left is the inconsistent part (or rounding)
+    last = now;
+  }
+  // the rank: pivots of Gamma + eps I that eps made
+  const Eigen::VectorXd dv = regLdlt.vectorD();
+  cond.rows = selection.kept() > 0 ? selection.kept() : m;
+  cond.rank = cond.rows;
+  for (int i = 0; i < dv.size(); ++i)
+    if (dv[i] < 100.0 * eps) --cond.rank;
+  cond.pivotRatio = top > 0.0 ? std::max(dv.minCoeff() - eps, 0.0) / top : 0.0;
+  cond.dependentCuts.clear();
+  return x;
+}
+
 void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
                               bool discontinuity, std::vector<double>& lambda)
 {
   Impl& d = *impl_;
-  if (d.sparseDirect()) {
-    if (!d.initialized) d.initialize(cuts, values);
-    d.assembleGlobal(cuts, values);
-    dynamics::GammaConditioning cond;
-    cond.rows = cond.rank = cuts.rowCount();
-    Eigen::VectorXd x;
-    if (d.factorSparse(cond.pivotRatio)) {
-      x = d.ldlt.solve(d.psiGlobal);
-    } else {
-      // tell singular from badly conditioned, and name the cut joints involved
-      x = d.solveMinimumNorm(cuts, cond);
-      if (cond.rank == cond.rows && d.ldlt.info() == Eigen::Success) x = d.ldlt.solve(d.psiGlobal);
+  if (!d.initialized) {
+    d.initialize(cuts, values);
+    d.detect(cuts, values, t);
+    if (!d.selection.dropped.empty()) {
+      std::ostringstream os;
+      os << "Gamma: " << d.selection.dropped.size() << " of " << d.selection.rows()
+         << " rows repeat the constraints of others and are dropped (" << d.selection.kept() << " kept): ";
+      const auto names = droppedRows();
+      for (std::size_t i = 0; i < names.size() && i < 6; ++i) os << (i ? ", " : "") << names[i];
+      if (names.size() > 6) os << ", ... (catena info lists them)";
+      warn(os.str());
     }
+  }
+  solveOnce(cuts, values, t, discontinuity, lambda);
+  if (d.droppedRowsMoved(cuts, values, lambda)) {
+    // a dropped row is no longer a combination of the kept ones: look again
+    if (d.detect(cuts, values, t)) {
+      std::ostringstream os;
+      os.precision(6);
+      os << "t = " << t << " s: the rank of Gamma changed; " << d.selection.dropped.size() << " of "
+         << d.selection.rows() << " rows are dropped now";
+      warn(os.str());
+      d.hold.reset();
+      solveOnce(cuts, values, t, true, lambda);
+    }
+  }
+}
+
+void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
+                                  bool discontinuity, std::vector<double>& lambda)
+{
+  Impl& d = *impl_;
+  if (d.sparseDirect()) {
+    d.assembleGlobal(cuts, values);
+    d.decouple();
+    dynamics::GammaConditioning cond;
+    cond.rows = cond.rank = d.selection.kept();
+    Eigen::VectorXd x;
+    if (d.factorSparse(cond.pivotRatio)) x = d.ldlt.solve(d.psiGlobal);
+    else x = d.solveRegularized(cond);
     reportConditioning(cuts, t, cond);
     std::copy(x.data(), x.data() + x.size(), lambda.begin());
     d.stats.residual = (d.sparse * x - d.psiGlobal).norm() / std::max(d.psiGlobal.norm(), 1e-300);
@@ -417,8 +600,7 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
     d.stats.maxResidual = std::max(d.stats.maxResidual, d.stats.residual);
     return;
   }
-  const bool first = !d.initialized;
-  if (first) d.initialize(cuts, values);
+  const bool first = d.problem.is_null() && d.direct.is_null();
   d.fill(cuts, values);
   if (first) d.setupSolvers(cuts);
 
@@ -427,8 +609,10 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
   d.hold.predict(t, d.guess);
   {
     auto xv = d.x->getDataNonConst(0);
-    for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
-      xv[i] = d.guess[d.ownedMap->getGlobalElement(i)];
+    for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i) {
+      const GO row = d.ownedMap->getGlobalElement(i);
+      xv[i] = d.droppedIndex[row] >= 0 ? 0.0 : d.guess[row];
+    }
   }
 
   SolveStats& st = d.stats;
@@ -438,21 +622,29 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
     d.direct->solve(d.x.ptr(), d.psi.ptr());
     st.iterations = 0;
   } else {
-    // once Gamma was found singular, go straight to the minimum-norm solve
-    // until its rank is full again (a Krylov solver would only stall again)
-    auto minimumNormSolve = [&](dynamics::GammaConditioning& cond) {
-      const Eigen::VectorXd xs = d.solveMinimumNorm(cuts, cond);
+    // a singular position: the sparse regularized solve until the kept rows'
+    // Gamma is regular again (a Krylov solver would only stall again)
+    auto sparseSolve = [&]() {
+      d.assembleGlobal(cuts, values);
+      d.decouple();
+      dynamics::GammaConditioning cond;
+      cond.rows = cond.rank = d.selection.kept();
+      Eigen::VectorXd xs;
+      if (d.factorSparse(cond.pivotRatio)) {
+        xs = d.ldlt.solve(d.psiGlobal);
+        d.singular = false;
+      } else {
+        xs = d.solveRegularized(cond);
+        d.singular = true;
+      }
       reportConditioning(cuts, t, cond);
       auto xv = d.x->getDataNonConst(0);
       for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
         xv[i] = xs[d.ownedMap->getGlobalElement(i)];
-      d.singular = cond.rank < cond.rows;
       st.iterations = 0;
     };
     if (d.singular) {
-      d.assembleGlobal(cuts, values);
-      dynamics::GammaConditioning cond;
-      minimumNormSolve(cond);
+      sparseSolve();
     } else {
       if (!d.prec.is_null()) d.prec->compute();
       d.problem->setProblem(d.x, d.psi);
@@ -470,13 +662,13 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
       st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
                          ? cg->getConditionEstimate() : -1.0;
       if (ret != Belos::Converged) {
-        // a singular Gamma (redundant or locked loops) stalls Krylov solvers:
-        // look at it directly before giving up
+        // a singular position of a loop (or a badly conditioned Gamma)
+        // stalls Krylov solvers: look at it directly before giving up
         d.assembleGlobal(cuts, values);
-        dynamics::GammaConditioning cond;
-        cond.rows = cond.rank = cuts.rowCount();
-        if (cuts.hasLoops() && cuts.rowCount() <= 4000 && !d.factorSparse(cond.pivotRatio)) {
-          minimumNormSolve(cond);
+        d.decouple();
+        double ratio = 1.0;
+        if (cuts.hasLoops() && !d.factorSparse(ratio)) {
+          sparseSolve();
         } else {
           std::ostringstream os;
           os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
@@ -512,5 +704,29 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
     d.guess[d.ownedMap->getGlobalElement(i)] = xv[i];
   d.hold.record(t, d.guess);
 }
+
+int TrilinosCutSolver::gammaRows() const { return impl_->selection.rows(); }
+
+std::vector<std::string> TrilinosCutSolver::droppedRows() const
+{
+  std::vector<std::string> out;
+  for (const auto& [name, row] : droppedRowComponents()) {
+    int rows = 0;
+    for (const model::CutJoint& c : impl_->cutsSeen) if (c.name == name) rows = c.rows;
+    out.push_back("'" + name + "' row " + std::to_string(row) + " of " + std::to_string(rows));
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, int>> TrilinosCutSolver::droppedRowComponents() const
+{
+  std::vector<std::pair<std::string, int>> out;
+  for (int row : impl_->selection.dropped)
+    for (const model::CutJoint& c : impl_->cutsSeen)
+      if (row >= c.rowAdr && row < c.rowAdr + c.rows) out.emplace_back(c.name, row - c.rowAdr + 1);
+  return out;
+}
+
+long long TrilinosCutSolver::detections() const { return impl_->detections; }
 
 }  // namespace catena::cutjoint

@@ -12,6 +12,7 @@
 /// and solves. Trilinos types stay behind this header.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Dynamics_Hybrid.hpp"
@@ -61,6 +62,15 @@ public:
              bool discontinuity, std::vector<double>& lambda) override;
 
   const SolveStats& stats() const;
+  /// Rows of Gamma, and the rows dropped as repeating others (found at the
+  /// first solve, CutJoint_Redundancy.hpp): "'joint' row r of R", and as
+  /// (joint name, row from 1) pairs. Empty before the first solve.
+  int gammaRows() const;
+  std::vector<std::string> droppedRows() const;
+  std::vector<std::pair<std::string, int>> droppedRowComponents() const;
+  /// Times the redundant rows were detected (1 after the first solve; more
+  /// where a rank change made the solver look again).
+  long long detections() const;
   /// "Pseudo Block CG + RELAXATION", "Direct (KLU2)", ...
   std::string description() const;
 
@@ -81,6 +91,9 @@ public:
                               const std::string& belosSolver = "Pseudo Block CG");
 
 private:
+  /// One solve with the current row selection.
+  void solveOnce(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
+                 bool discontinuity, std::vector<double>& lambda);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

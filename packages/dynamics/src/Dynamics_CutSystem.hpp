@@ -72,6 +72,11 @@ protected:
   /// Warns when Gamma turns singular or badly conditioned, or its rank
   /// changes, naming the cut joints involved and the time; counts singular solves.
   void reportConditioning(const CutSet& cuts, double t, const GammaConditioning& c);
+  /// Sends one line to the warning sink (if any).
+  void warn(const std::string& line) const
+  {
+    if (warn_) warn_(line);
+  }
 
 private:
   WarningSink warn_ = defaultWarningSink();

@@ -1,0 +1,61 @@
+#pragma once
+/// \file CutJoint_Redundancy.hpp
+/// The rows of Gamma F_c = Psi (eq. 35) that repeat others, found once by a
+/// rank-revealing factorization and dropped from the solve.
+///
+/// Gamma = C M^-1 C^T (Dynamics_Hybrid.hpp) is the Gram matrix of the cut
+/// constraints' rows C_i in the metric M^-1. A pivot-skipping LDL^T in the
+/// row order of Gamma (reverse Cuthill-McKee, CutSet::orderReverseCuthillMcKee)
+/// forms, for row i, the pivot
+///
+///     d_i = Gamma_ii - Gamma_iK Gamma_KK^-1 Gamma_Ki,
+///
+/// K being the rows kept before i: d_i / Gamma_ii is sin^2 of the angle
+/// between C_i and the span of the kept rows' C_K. Row i is dropped when
+/// d_i <= tau Gamma_ii (it lies in that span to within sqrt(tau) rad) or
+/// Gamma_ii <= tau max_j Gamma_jj (its constraint moves nothing, as the
+/// out-of-plane rows of a planar loop do), tau = kRedundancyTolerance.
+/// The kept rows' Gamma_KK is then positive definite, with the kept rows'
+/// minimum pivot ratio above tau. A planar revolute loop closed by a spatial
+/// revolute joint keeps 2 of its 5 rows.
+///
+/// The factorization is dense within Gamma's band (half-bandwidth b): m b^2
+/// work and m (b+1) storage for m rows, once per detection.
+///
+/// Dropping is exact where the dropped rows' constraints are combinations of
+/// the kept ones' (then so are their Psi rows, up to drift): the loads of the
+/// kept rows alone give every acceleration, and the dropped rows' loads are
+/// zero, the minimum-norm choice among the equivalent loads only for
+/// orthogonal rows (the loads are not unique there). Whether that still holds
+/// is checked after each solve by the dropped rows' residual
+/// (droppedResidualExceeds); only then is the detection run again.
+#include <string>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "Model_CutSet.hpp"
+
+namespace catena::cutjoint {
+
+/// tau above: sin^2 of the angle under which a row counts as dependent.
+constexpr double kRedundancyTolerance = 1e-9;
+/// The dropped rows' residual, relative to the mean size of a row's terms,
+/// above which the redundant rows are detected again (a rank change).
+constexpr double kDroppedResidualTolerance = 1e-6;
+
+/// Which rows of Gamma a solve uses.
+struct RowSelection {
+  std::vector<char> keep;    ///< (rows) 1: kept; 0: dropped (empty: every row kept)
+  std::vector<int> dropped;  ///< the dropped rows, increasing
+  int rows() const { return static_cast<int>(keep.size()); }
+  int kept() const { return rows() - static_cast<int>(dropped.size()); }
+  bool operator==(const RowSelection& o) const { return keep == o.keep; }
+  bool operator!=(const RowSelection& o) const { return !(*this == o); }
+};
+
+/// Pivot-skipping LDL^T of the symmetric positive semidefinite `gamma` (both
+/// triangles stored) in its row order, as above.
+RowSelection findRedundantRows(const Eigen::SparseMatrix<double>& gamma, double tolerance = kRedundancyTolerance);
+
+}  // namespace catena::cutjoint
