@@ -45,6 +45,14 @@ catena_driver_test(driver_compare_mpi compare_test.py MPI PROCESSORS 2 TIMEOUT 9
 # twice (the loop decks projected too, the decks that cut joints on 2 ranks
 # too), every dataset but the wall times compared.
 catena_driver_test(determinism determinism_test.py MPI PROCESSORS 2 TIMEOUT 900)
+# The N four-bar ladder (scripts/four-bar-ladder.py, N = 10) against its
+# one-degree-of-freedom reduction through a singular position, direct and CG;
+# its 3N redundant rows named by info and in the results.
+catena_driver_test(four_bar_ladder four_bar_ladder_test.py TIMEOUT 300)
+# Andrews' squeezing mechanism (input-decks/seven-body-mechanism.xml) against
+# its published reference at t = 0.03, Baumgarte alone and projected; the
+# projected deck five times, the same bits.
+catena_driver_test(seven_body seven_body_test.py TIMEOUT 300)
 # Hostile input: tests/bad-decks/ (and a device, a FIFO, a folder, deep
 # nesting, a huge file), each with its one expected line; no crash, no hang,
 # bounded memory, an existing results file left as it was.

@@ -35,12 +35,6 @@ namespace catena::cutjoint {
 
 using namespace detail;
 
-namespace {
-/// The shift of Gamma's regularized solve at singular positions, relative to
-/// its largest diagonal, and the most refinement steps it takes.
-constexpr double kRegularization = 1e-14;
-constexpr int kRefinementSteps = 200;
-}  // namespace
 
 
 struct TrilinosCutSolver::Impl {
@@ -86,19 +80,25 @@ struct TrilinosCutSolver::Impl {
   double decoupledDiagonal = 1.0; ///< the kept rows' mean diagonal at the detection
   long long detections = 0;
   std::vector<model::CutJoint> cutsSeen;  ///< the cut set's joints, for the dropped rows' names
-  /// Assembles Gamma on every rank and finds its redundant rows; true when the selection changed.
-  bool detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t);
+  /// Assembles Gamma on every rank and finds its redundant rows; true when
+  /// the selection changed. With `onlyMore`, a selection that keeps no more
+  /// rows than the current one is not taken.
+  bool detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool onlyMore);
+  bool lastSingular = false;  ///< the last solve was solveSingular()'s
   /// Zeroes the dropped rows and columns of `sparse` (their diagonal: decoupledDiagonal) and of psiGlobal.
   void decouple();
   /// Psi_D - Gamma_D x over every rank against the mean size of the terms of the
   /// rows of the cuts with dropped rows: true when above kDroppedResidualTolerance.
   bool droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
                         const std::vector<double>& x) const;
-  /// The decoupled Gamma is singular or nearly (a singular position): iterated
-  /// Tikhonov on Gamma + eps I, sparse, from zero (the minimum-norm solution).
-  Eigen::VectorXd solveRegularized(dynamics::GammaConditioning& cond);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> regLdlt;
-  bool regAnalyzed = false;
+  /// The decoupled Gamma is singular or nearly (a singular position of the
+  /// mechanism): the rows dependent here found as at the detection (same
+  /// tolerance), Psi's part along the null vectors they give removed, Gamma
+  /// solved on the other rows (sparse LDL^T) and the result's part along
+  /// those null vectors removed: the minimum-norm solution to the tolerance.
+  Eigen::VectorXd solveSingular(dynamics::GammaConditioning& cond);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> localLdlt;
+  bool localAnalyzed = false;
   bool sparseDirect() const { return solverType == "Direct" && directName == "Sparse LDLT"; }
   /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
   void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
@@ -435,11 +435,15 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& c
   return dynamics::solveMinimumNorm(cuts, Eigen::MatrixXd(sparse), psiGlobal, cond);
 }
 
-bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double)
+bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                     bool onlyMore)
 {
   assembleGlobal(cuts, values);
   RowSelection found = findRedundantRows(sparse);
   ++detections;
+  // looking again (a dropped row's residual), only more independent rows
+  // count: fewer are a singular position, which solveSingular() handles
+  if (onlyMore && found.kept() <= selection.kept()) return false;
   const bool changed = found != selection;
   selection = std::move(found);
   droppedIndex.assign(cuts.rowCount(), -1);
@@ -507,43 +511,48 @@ bool TrilinosCutSolver::Impl::droppedRowsMoved(const model::CutSet& cuts, const 
   return worst > kDroppedResidualTolerance * mean && worst > 0.0;
 }
 
-Eigen::VectorXd TrilinosCutSolver::Impl::solveRegularized(dynamics::GammaConditioning& cond)
+Eigen::VectorXd TrilinosCutSolver::Impl::solveSingular(dynamics::GammaConditioning& cond)
 {
-  // eps = kRegularization of the largest diagonal: far below the
-  // eigenvalues that carry accelerations near a singular position (they go
-  // as the square of the distance to it, 1e-14 at 1e-7 rad on the ladder of
-  // tests/four_bar_ladder_test.py), above the rounding of the exactly
-  // singular directions; those converge in a step or two, the ones near eps
-  // in a few tens, and the null space stays out (its loads are not unique)
   const int m = static_cast<int>(sparse.rows());
-  double top = 0.0;
-  for (int i = 0; i < m; ++i) top = std::max(top, sparse.coeff(i, i));
-  const double eps = kRegularization * std::max(top, 1e-300);
-  Eigen::SparseMatrix<double> shifted = sparse;
-  for (int i = 0; i < m; ++i) shifted.coeffRef(i, i) += eps;
-  if (!regAnalyzed) regLdlt.analyzePattern(shifted);
-  regAnalyzed = true;
-  regLdlt.factorize(shifted);
-  if (regLdlt.info() != Eigen::Success)
-    throw std::runtime_error("Linear Solver: the regularized Gamma + eps I could not be factored (is Gamma indefinite?)");
-  // iterated Tikhonov from zero: x_k -> Gamma^+ Psi on the consistent part
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(m), r = psiGlobal;
-  const double target = 1e-14 * std::max(psiGlobal.norm(), 1e-300);
-  double last = r.norm();
-  for (int it = 0; it < kRefinementSteps && last > target; ++it) {
-    x += regLdlt.solve(r);
-    r = psiGlobal - sparse * x;
-    const double now = r.norm();
-    if (now > 0.99 * last) break;  // what is left is the inconsistent part (or rounding)
-    last = now;
+  // the rows that depend on the others here; rows dropped for good are
+  // decoupled already (a pivot of their own) and stay kept
+  const RowSelection local = findRedundantRows(sparse, kRedundancyTolerance);
+  std::vector<int> dependent;
+  for (int i : local.dropped) dependent.push_back(i);
+  Eigen::SparseMatrix<double> g = sparse;
+  Eigen::VectorXd rhs = psiGlobal;
+  for (int j = 0; j < g.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(g, j); it; ++it)
+      if (!local.keep[it.row()] || !local.keep[it.col()])
+        it.valueRef() = it.row() == it.col() ? decoupledDiagonal : 0.0;
+  if (!localAnalyzed) localLdlt.analyzePattern(g);
+  localAnalyzed = true;
+  localLdlt.factorize(g);
+  if (localLdlt.info() != Eigen::Success)
+    throw std::runtime_error("Linear Solver: Gamma's independent rows could not be factored at a singular position");
+  // null vectors n_i = e_i - Gamma_KK^-1 Gamma_Ki of the dependent rows i
+  // (Gamma n_i = the pivot d_i e_i, below the cutoff). Psi without its part
+  // in their span (the part no loads can meet: drift, rounding) is met by
+  // the kept rows' solve, and that solution without its part in their span
+  // is the minimum-norm one: Gamma^+ Psi to the cutoff, as the dense solve
+  Eigen::MatrixXd N(m, dependent.size());
+  for (std::size_t k = 0; k < dependent.size(); ++k) {
+    const int i = dependent[k];
+    Eigen::VectorXd col = Eigen::VectorXd::Zero(m);
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, i); it; ++it)
+      if (local.keep[it.row()]) col[it.row()] = it.value();
+    N.col(k) = -localLdlt.solve(col);
+    N(i, k) = 1.0;
   }
-  // the rank: pivots of Gamma + eps I that eps made
-  const Eigen::VectorXd dv = regLdlt.vectorD();
+  const Eigen::LDLT<Eigen::MatrixXd> gram(N.transpose() * N);
+  auto offNullSpace = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+    return dependent.empty() ? y : Eigen::VectorXd(y - N * gram.solve(N.transpose() * y));
+  };
+  rhs = offNullSpace(rhs);
+  for (int i : dependent) rhs[i] = 0.0;
+  const Eigen::VectorXd x = offNullSpace(localLdlt.solve(rhs));
   cond.rows = selection.kept() > 0 ? selection.kept() : m;
-  cond.rank = cond.rows;
-  for (int i = 0; i < dv.size(); ++i)
-    if (dv[i] < 100.0 * eps) --cond.rank;
-  cond.pivotRatio = top > 0.0 ? std::max(dv.minCoeff() - eps, 0.0) / top : 0.0;
+  cond.rank = cond.rows - static_cast<int>(dependent.size());
   cond.dependentCuts.clear();
   return x;
 }
@@ -554,7 +563,7 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
   Impl& d = *impl_;
   if (!d.initialized) {
     d.initialize(cuts, values);
-    d.detect(cuts, values, t);
+    d.detect(cuts, values, false);
     if (!d.selection.dropped.empty()) {
       std::ostringstream os;
       os << "Gamma: " << d.selection.dropped.size() << " of " << d.selection.rows()
@@ -566,9 +575,9 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
     }
   }
   solveOnce(cuts, values, t, discontinuity, lambda);
-  if (d.droppedRowsMoved(cuts, values, lambda)) {
+  if (!d.lastSingular && d.droppedRowsMoved(cuts, values, lambda)) {
     // a dropped row is no longer a combination of the kept ones: look again
-    if (d.detect(cuts, values, t)) {
+    if (d.detect(cuts, values, true)) {
       std::ostringstream os;
       os.precision(6);
       os << "t = " << t << " s: the rank of Gamma changed; " << d.selection.dropped.size() << " of "
@@ -590,8 +599,8 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
     dynamics::GammaConditioning cond;
     cond.rows = cond.rank = d.selection.kept();
     Eigen::VectorXd x;
-    if (d.factorSparse(cond.pivotRatio)) x = d.ldlt.solve(d.psiGlobal);
-    else x = d.solveRegularized(cond);
+    d.lastSingular = !d.factorSparse(cond.pivotRatio);
+    x = d.lastSingular ? d.solveSingular(cond) : Eigen::VectorXd(d.ldlt.solve(d.psiGlobal));
     reportConditioning(cuts, t, cond);
     std::copy(x.data(), x.data() + x.size(), lambda.begin());
     d.stats.residual = (d.sparse * x - d.psiGlobal).norm() / std::max(d.psiGlobal.norm(), 1e-300);
@@ -601,6 +610,7 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
     return;
   }
   const bool first = d.problem.is_null() && d.direct.is_null();
+  d.lastSingular = false;
   d.fill(cuts, values);
   if (first) d.setupSolvers(cuts);
 
@@ -634,8 +644,8 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
         xs = d.ldlt.solve(d.psiGlobal);
         d.singular = false;
       } else {
-        xs = d.solveRegularized(cond);
-        d.singular = true;
+        xs = d.solveSingular(cond);
+        d.singular = d.lastSingular = true;
       }
       reportConditioning(cuts, t, cond);
       auto xv = d.x->getDataNonConst(0);
@@ -661,13 +671,23 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
       auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
       st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
                          ? cg->getConditionEstimate() : -1.0;
+      // a singular position can leave CG's recurrence "converged" while the
+      // true residual is not: the explicit residual decides
+      if (ret == Belos::Converged && cuts.hasLoops()) {
+        mv_type r(d.ownedMap, 1);
+        d.gamma->apply(*d.x, r);
+        r.update(1.0, *d.psi, -1.0);
+        Teuchos::Array<SC> rn(1), bn(1);
+        r.norm2(rn());
+        d.psi->norm2(bn());
+        const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
+        if (rn[0] > 1e3 * tol * std::max(bn[0], 1e-300)) ret = Belos::Unconverged;
+      }
       if (ret != Belos::Converged) {
         // a singular position of a loop (or a badly conditioned Gamma)
-        // stalls Krylov solvers: look at it directly before giving up
-        d.assembleGlobal(cuts, values);
-        d.decouple();
-        double ratio = 1.0;
-        if (cuts.hasLoops() && !d.factorSparse(ratio)) {
+        // stalls Krylov solvers: the sparse direct solve takes over (until
+        // Gamma is regular again)
+        if (cuts.hasLoops()) {
           sparseSolve();
         } else {
           std::ostringstream os;
@@ -699,6 +719,13 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
   auto xo = d.xOverlap->getData(0);
   for (LO i = 0; i < static_cast<LO>(d.overlapMap->getNodeNumElements()); ++i)
     lambda[d.overlapMap->getGlobalElement(i)] = xo[i];
+  if (d.lastSingular) {
+    // loads at a singular position predict nothing (they are not unique, and
+    // near it they are large): the next solve starts from zero
+    d.hold.reset();
+    std::fill(d.guess.begin(), d.guess.end(), 0.0);
+    return;
+  }
   auto xv = d.x->getData(0);
   for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
     d.guess[d.ownedMap->getGlobalElement(i)] = xv[i];

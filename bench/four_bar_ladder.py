@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""The N four-bar benchmark (scripts/four-bar-ladder.py): cost per evaluation
+and 20 s runs against N, before and after the redundant rows of Gamma are
+dropped, in one run.
+
+    bench/four_bar_ladder.py CATENA [--n 10,20,40,80] [--final-time 20] [--repeat 2000]
+                             [--before-runs 10,20] [--out bench/results/four-bar-ladder.csv]
+
+"before" is `Solver Type` `Dense`: Gamma assembled densely and solved in the
+minimum-norm sense by its eigendecomposition, what every solve of a
+redundant loop did before (the sparse LDL^T found Gamma singular and fell
+back to that solve, O(m^3) in Gamma's m rows). "after" is `Direct` (sparse
+LDL^T of Gamma with the redundant rows dropped, the regularized solve at
+singular positions) and `Pseudo Block CG` + `BLOCK_RELAXATION` (Belos on the
+same rows). "tree" is the uncut O(n) recursion of the same 2N+1 bodies with
+the loop joints removed (the issue's yardstick). The error is that of the
+first crank's tip against the one-degree-of-freedom reduction over every
+output row (every 0.05 s) of the run.
+"""
+import argparse
+import csv
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+spec = importlib.util.spec_from_file_location("ladder", os.path.join(HERE, "..", "scripts", "four-bar-ladder.py"))
+ladder = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(ladder)
+
+SOLVERS = [("before: Dense (dense minimum-norm)", "Dense", None),
+           ("after: Direct (sparse LDLT, rows dropped)", "Direct", None),
+           ("after: Pseudo Block CG + BLOCK_RELAXATION", "Pseudo Block CG", "BLOCK_RELAXATION")]
+
+
+def write_deck(path, n, final_time, solver, prec, loops=True):
+    text = ladder.deck(n, final_time=final_time, solver=solver)
+    if prec:
+        text = text.replace('</ParameterList>\n</ParameterList>\n',
+                            f'</ParameterList>\n  <ParameterList name="Preconditioner">\n'
+                            f'    <Parameter name="Type" type="string" value="{prec}"/>\n'
+                            f'  </ParameterList>\n</ParameterList>\n')
+    if not loops:
+        text = re.sub(r'<ParameterList name="Loop Joints">.*?\n    </ParameterList>\n', '', text, flags=re.S)
+        text = re.sub(r'<ParameterList name="Linear Solver">.*?</ParameterList>\n', '', text, flags=re.S)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def accel_ns(catena, deck, repeat, method=None):
+    cmd = [catena, "accel", deck, "--repeat", str(repeat)] + (["--method", method] if method else [])
+    p = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    m = re.search(r"median (\d+) ns, min (\d+) ns", p.stderr)
+    return float(m.group(1)), float(m.group(2))
+
+
+def gamma_rows(catena, deck):
+    p = subprocess.run([catena, "info", deck], capture_output=True, text=True, check=True)
+    rows = int(re.search(r"Gamma\s+(\d+) rows", p.stdout).group(1))
+    m = re.search(r"redundant\s+(\d+) of (\d+) rows", p.stdout)
+    return rows, rows - (int(m.group(1)) if m else 0)
+
+
+def run(catena, deck, n, timeout):
+    out = deck.replace(".xml", ".h5")
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run([catena, "run", deck, "--output", out, "--overwrite", "--quiet"], capture_output=True,
+                           text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"wall_s": float("nan"), "status": f"over {timeout} s"}
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        return {"wall_s": wall, "status": "failed: " + p.stderr.strip().splitlines()[-1][:120]}
+    with h5py.File(out, "r") as h:
+        names = [s.decode() if isinstance(s, bytes) else s for s in h["model/coordinate_names"][()]]
+        t = h["time"][()]
+        phi = h["q"][()][:, names.index("hinge0.q0")]
+        evals = int(h["stats/evaluations"][()][-1])
+        singular = int(h["solver/singular_solves"][()][-1]) if "solver/singular_solves" in h else 0
+    ref = np.array(ladder.four_bar_ladder_reference(n, list(t)))
+    err = np.hypot(np.cos(phi) - np.cos(ref), np.sin(phi) - np.sin(ref))
+    return {"wall_s": wall, "evaluations": evals, "tip_error": float(err.max()), "singular_solves": singular,
+            "simulated_s": float(t[-1]), "status": "ok"}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("catena")
+    ap.add_argument("--n", default="10,20,40,80")
+    ap.add_argument("--final-time", type=float, default=20.0)
+    ap.add_argument("--repeat", type=int, default=2000)
+    ap.add_argument("--before-runs", default="10", help="N for which the 'before' solver runs the whole trajectory")
+    ap.add_argument("--timeout", type=float, default=300.0)
+    ap.add_argument("--out", default=os.path.join(HERE, "results", "four-bar-ladder.csv"))
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="catena-ladder-bench-")
+    before_runs = {int(x) for x in a.before_runs.split(",") if x}
+    rows = []
+    for n in [int(x) for x in a.n.split(",")]:
+        tree = os.path.join(tmp, f"tree-{n}.xml")
+        write_deck(tree, n, a.final_time, "Direct", None, loops=False)
+        tree_med, tree_min = accel_ns(a.catena, tree, a.repeat * 4, "recursive")
+        for label, solver, prec in SOLVERS:
+            deck = os.path.join(tmp, f"ladder-{n}-{solver.replace(' ', '_')}.xml")
+            write_deck(deck, n, a.final_time, solver, prec)
+            before, after = gamma_rows(a.catena, deck)
+            med, mn = accel_ns(a.catena, deck, max(20, a.repeat // (n if solver == "Dense" else 1)))
+            row = {"N": n, "bodies": 2 * n + 1, "solver": label, "gamma_rows": before, "gamma_rows_kept": after,
+                   "eval_median_us": med / 1e3, "eval_min_us": mn / 1e3, "tree_sweep_us": tree_med / 1e3,
+                   "eval_over_tree": med / tree_med}
+            if solver != "Dense" or n in before_runs:
+                row.update(run(a.catena, deck, n, a.timeout))
+            rows.append(row)
+            print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()), flush=True)
+    keys = ["N", "bodies", "solver", "gamma_rows", "gamma_rows_kept", "eval_median_us", "eval_min_us",
+            "tree_sweep_us", "eval_over_tree", "wall_s", "evaluations", "tip_error", "singular_solves",
+            "simulated_s", "status"]
+    os.makedirs(os.path.dirname(a.out), exist_ok=True)
+    with open(a.out, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in keys})
+    print("wrote", a.out)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""The N four-bar ladder (scripts/four-bar-ladder.py) against its
+one-degree-of-freedom reduction J phi'' = -G cos(phi) (derived in that
+script): the tip of the first crank, (cos phi, sin phi), within 1e-3 of the
+reduction at every output row through t = 5 s, through five singular
+positions (phi = k pi: every crank and coupler on one line). Measured:
+1.7e-4 with the sparse direct solve (the dense minimum-norm solve of the
+whole Gamma, `Dense`, is at 1.2e-7: bench/README.md). Also: the 3N
+redundant rows of Gamma are named by `catena info` and in the results file.
+(Belos CG on the same deck ends at 3e-2: bench/README.md, not asserted.)
+
+usage: four_bar_ladder_test.py CATENA_EXECUTABLE SOURCE_DIR
+"""
+import importlib.util
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+CATENA, SRC = sys.argv[1], sys.argv[2]
+spec = importlib.util.spec_from_file_location("ladder", os.path.join(SRC, "scripts", "four-bar-ladder.py"))
+ladder = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(ladder)
+TMP = tempfile.mkdtemp(prefix="catena-ladder-")
+passed = failed = 0
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    passed, failed = passed + bool(cond), failed + (not cond)
+    print(("PASS " if cond else "FAIL ") + name + ("" if cond else f" {detail}"))
+
+
+def run(n, solver, final_time):
+    deck = os.path.join(TMP, f"ladder-{n}-{solver.replace(' ', '_')}.xml")
+    with open(deck, "w") as f:
+        f.write(ladder.deck(n, final_time=final_time, solver=solver))
+    out = deck.replace(".xml", ".h5")
+    p = subprocess.run([CATENA, "run", deck, "--output", out, "--quiet"], capture_output=True, text=True)
+    return deck, out, p
+
+
+N, T = 10, 5.0
+for solver in ["Direct"]:
+    deck, out, p = run(N, solver, T)
+    check(f"N = {N}, {solver}: the run ends well", p.returncode == 0, p.stderr[-2000:])
+    if p.returncode != 0:
+        continue
+    with h5py.File(out, "r") as h:
+        names = [s.decode() if isinstance(s, bytes) else s for s in h["model/coordinate_names"][()]]
+        t = h["time"][()]
+        phi = h["q"][()][:, names.index("hinge0.q0")]
+        dropped = [s.decode() if isinstance(s, bytes) else s for s in h["cuts/dropped_rows"][()]] \
+            if "cuts/dropped_rows" in h else []
+        singular = h["solver/singular_solves"][()][-1] if "solver/singular_solves" in h else -1
+    ref = np.array(ladder.four_bar_ladder_reference(N, list(t)))
+    err = np.hypot(np.cos(phi) - np.cos(ref), np.sin(phi) - np.sin(ref))
+    check(f"N = {N}, {solver}: rows to t = {T}", abs(t[-1] - T) < 1e-12, f"last row at {t[-1]}")
+    # the run passes a singular position (phi = pi: aligned) before t = 5
+    check(f"N = {N}, {solver}: the crank turns past 5 pi (five singular positions)", ref.max() > 5 * math.pi,
+          f"max phi {ref.max()}")
+    check(f"N = {N}, {solver}: the first crank's tip within 1e-3 of the 1-DOF reduction (max {err.max():.2e})",
+          err.max() < 1e-3, f"worst at t = {t[err.argmax()]}")
+    check(f"N = {N}, {solver}: the results name the {3 * N} dropped rows of Gamma",
+          len(dropped) == 3 * N and all(" row " in d for d in dropped), f"{len(dropped)}: {dropped[:4]}")
+    print(f"  N = {N}, {solver}: max tip error {err.max():.3e}, singular solves {singular}")
+
+deck, out, p = run(N, "Direct", 0.01)
+info = subprocess.run([CATENA, "info", deck], capture_output=True, text=True)
+check("catena info names the dropped rows", info.returncode == 0 and
+      f"redundant     {3 * N} of {5 * N} rows of Gamma dropped" in info.stdout and
+      "'coupler0-crank1' row" in info.stdout, info.stdout + info.stderr)
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
