@@ -4,7 +4,7 @@ and 20 s runs against N, before and after the redundant rows of Gamma are
 dropped, in one run.
 
     bench/four_bar_ladder.py CATENA [--n 10,20,40,80] [--final-time 20] [--repeat 2000]
-                             [--before-runs 10,20] [--out bench/results/four-bar-ladder.csv]
+                             [--before-runs 10] [--runs 10,20,40,80] [--out bench/results/four-bar-ladder.csv]
 
 "before" is `Solver Type` `Dense`: Gamma assembled densely and solved in the
 minimum-norm sense by its eigendecomposition, what every solve of a
@@ -98,11 +98,13 @@ def main():
     ap.add_argument("--final-time", type=float, default=20.0)
     ap.add_argument("--repeat", type=int, default=2000)
     ap.add_argument("--before-runs", default="10", help="N for which the 'before' solver runs the whole trajectory")
+    ap.add_argument("--runs", default="10,20,40,80", help="N for which the 'after' solvers run the whole trajectory")
     ap.add_argument("--timeout", type=float, default=300.0)
     ap.add_argument("--out", default=os.path.join(HERE, "results", "four-bar-ladder.csv"))
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="catena-ladder-bench-")
     before_runs = {int(x) for x in a.before_runs.split(",") if x}
+    after_runs = {int(x) for x in a.runs.split(",") if x}
     rows = []
     for n in [int(x) for x in a.n.split(",")]:
         tree = os.path.join(tmp, f"tree-{n}.xml")
@@ -116,7 +118,7 @@ def main():
             row = {"N": n, "bodies": 2 * n + 1, "solver": label, "gamma_rows": before, "gamma_rows_kept": after,
                    "eval_median_us": med / 1e3, "eval_min_us": mn / 1e3, "tree_sweep_us": tree_med / 1e3,
                    "eval_over_tree": med / tree_med}
-            if solver != "Dense" or n in before_runs:
+            if (solver != "Dense" and n in after_runs) or (solver == "Dense" and n in before_runs):
                 row.update(run(a.catena, deck, n, a.timeout))
             rows.append(row)
             print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()), flush=True)

@@ -82,6 +82,11 @@ TEST_P(ClosedLoopDeck, MatchesLagrangeMultipliersAlongATrajectory)
   const decks::Deck deck = decks::readDeck(GetParam());
   const model::Model& m = deck.model;
   ASSERT_FALSE(m.loopJoints().empty());
+  // a deck whose whole run is shorter than the states sampled here (the
+  // seven-body mechanism: 0.03 s at up to 1e3 rad/s, where the Lagrange
+  // solution's central differences, 1e-5 s, are good to 1e-5 only) is held
+  // to its published reference instead (tests/seven_body_test.py)
+  if (deck.finalTime < 0.25) GTEST_SKIP() << GetParam() << " runs " << deck.finalTime << " s only";
   dynamics::DenseCutSolver direct, directAll, directRun;
   for (dynamics::DenseCutSolver* s : {&direct, &directAll, &directRun}) s->setWarningSink({});
   const model::CutSet cuts = deck.cuts.cutSet(m, 2), all = model::CutSet::all(m);
