@@ -81,7 +81,7 @@ struct TrilinosCutSolver::Impl {
   long long detections = 0;
   std::vector<model::CutJoint> cutsSeen;  ///< the cut set's joints, for the dropped rows' names
   /// Assembles Gamma on every rank and finds its redundant rows; true when
-  /// the selection changed. With `onlyMore`, a selection that keeps no more
+  /// the selection changed. With `onlyMore`, a selection that keeps fewer
   /// rows than the current one is not taken.
   bool detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool onlyMore);
   bool lastSingular = false;  ///< the last solve was solveSingular()'s
@@ -419,9 +419,12 @@ bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
     pivotRatio = 0.0;
     return false;
   }
-  const Eigen::VectorXd d = ldlt.vectorD().cwiseAbs();
+  // below kIllConditionedPivotRatio the rank-revealing solve decides (a
+  // switch at kSingularPivotRatio instead: 9e-5 instead of 7e-6 on the
+  // ladder of bench/README.md)
+  const Eigen::VectorXd raw = ldlt.vectorD(), d = raw.cwiseAbs();
   pivotRatio = d.size() > 0 && d.maxCoeff() > 0.0 ? d.minCoeff() / d.maxCoeff() : 1.0;
-  return pivotRatio >= dynamics::kIllConditionedPivotRatio;
+  return (raw.size() == 0 || raw.minCoeff() > 0.0) && pivotRatio >= dynamics::kIllConditionedPivotRatio;
 }
 
 Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& cuts,
@@ -441,9 +444,11 @@ bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::
   assembleGlobal(cuts, values);
   RowSelection found = findRedundantRows(sparse);
   ++detections;
-  // looking again (a dropped row's residual), only more independent rows
-  // count: fewer are a singular position, which solveSingular() handles
-  if (onlyMore && found.kept() <= selection.kept()) return false;
+  // looking again (a dropped row's residual): fewer independent rows are a
+  // singular position, which solveSingular() handles; as many or more are
+  // taken (chi's rows turn with the joint, so the rows that repeat others
+  // can change while their number does not)
+  if (onlyMore && found.kept() < selection.kept()) return false;
   const bool changed = found != selection;
   selection = std::move(found);
   droppedIndex.assign(cuts.rowCount(), -1);
