@@ -23,10 +23,9 @@
      l0 = 0.07785 m from C = (xc, yc) to D. Torque mom = 0.033 N m on beta.
      The three loops close with spatial revolute joints at F: Gamma has 15
      rows of rank 6 (each planar loop repeats 3 constraints).
-     Solver: 'Dense' (the whole Gamma, minimum-norm by its eigenvalues). The
-     sparse 'Direct' solve with the redundant rows dropped gives the same
-     initial accelerations but stops at t = 0.011 s, where Gamma is badly
-     conditioned (an open problem of the rank-revealing sparse solve there).
+     Solver: 'Direct' (sparse, the 9 redundant rows dropped and each loop's
+     rows turned onto its own row space; with the rows kept as detected at
+     t = 0 it stopped at t = 0.011 s, where they turn nearly parallel).
      Initial state: the test set's consistent angles, at rest. Its reference
      at t = 0.03 s (PSIDE at 1e-14; tests/seven_body_test.py):
        beta 15.81077119629904, Theta -15.75637105984298,
@@ -168,6 +167,6 @@
     <Parameter name="Progress Interval" type="double" value="0"/>
   </ParameterList>
   <ParameterList name="Linear Solver">
-    <Parameter name="Solver Type" type="string" value="Dense"/>
+    <Parameter name="Solver Type" type="string" value="Direct"/>
   </ParameterList>
 </ParameterList>

@@ -4,7 +4,7 @@ one-degree-of-freedom reduction J phi'' = -G cos(phi) (derived in that
 script): the tip of the first crank, (cos phi, sin phi), within 1e-3 of the
 reduction at every output row through t = 5 s, through five singular
 positions (phi = k pi: every crank and coupler on one line). Measured:
-1.7e-4 with the sparse direct solve (the dense minimum-norm solve of the
+1.0e-4 with the sparse direct solve (the dense minimum-norm solve of the
 whole Gamma, `Dense`, is at 1.2e-7: bench/README.md). Also: the 3N
 redundant rows of Gamma are named by `catena info` and in the results file.
 (Belos CG on the same deck ends at 3e-2: bench/README.md, not asserted.)

@@ -10,13 +10,14 @@ find_package(PikeBlackBox REQUIRED)
 add_library(catena_component
   src/Catena_Evaluator.cpp
   src/Catena_Output.cpp
+  src/Catena_Poses.cpp
   src/Catena_Simulation.cpp)
 foreach(adapter Catena_ThyraModelEvaluator Catena_PikeBlackBox)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${adapter}.cpp)
     target_sources(catena_component PRIVATE src/${adapter}.cpp)
   endif()
 endforeach()
-catena_package_target(catena_component component PRIVATE_HEADERS Catena_Output.hpp Catena_Evaluator.hpp)
+catena_package_target(catena_component component PRIVATE_HEADERS Catena_Output.hpp Catena_Evaluator.hpp Catena_Poses.hpp)
 # its public headers name Teuchos, Thyra and Pike types: consumers need their
 # include folders (one folder on Debian) and libraries
 target_link_libraries(catena_component
@@ -35,4 +36,5 @@ if(CATENA_BUILD_TESTS)
     add_test(NAME component_test_np${np} COMMAND ${CATENA_MPIEXEC} -np ${np} $<TARGET_FILE:component_test>)
     set_tests_properties(component_test_np${np} PROPERTIES LABELS mpi PROCESSORS ${np} TIMEOUT 300)
   endforeach()
+  catena_sanitize_tests(GTEST component_test)
 endif()

@@ -22,6 +22,7 @@
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_StatePartition.hpp"
+#include "Results_Xdmf.hpp"
 #include "Results_Reader.hpp"
 #include "Results_Writer.hpp"
 
@@ -414,11 +415,13 @@ void Simulation::openResults(const std::string& path, bool overwrite)
   // the dropped rows of Gamma are written with the series: found now if no solve has run yet
   const std::vector<std::string> dropped = droppedGammaRows();
   if (impl_->writer) {
-    impl_->rows->setWriter(impl_->writer.get(), component::defineSeries(*impl_->writer, d.model, impl_->ev));
+    impl_->rows->setWriter(impl_->writer.get(), component::defineSeries(*impl_->writer, d.model, impl_->ev,
+                                                                        d.output.poses ? &d.visualSize : nullptr));
     if (!dropped.empty())
       impl_->writer->writeLabels("cuts/dropped_rows", dropped,
-                                 "rows of Gamma dropped as repeating the constraints of the kept ones (their loads are "
-                                 "zero in /cuts/loads): cut joint and load measure number from 1");
+                                 "rows of Gamma dropped as repeating the constraints of the kept ones (with Direct the "
+                                 "loads in /cuts/loads are the minimum-norm ones over each cut's rows, with a Belos "
+                                 "solver the dropped rows' are zero): cut joint and load measure number from 1");
   }
   impl_->resultsPath = path;
   impl_->rowsWritten = impl_->restartRows;
@@ -525,7 +528,23 @@ double Simulation::lastRowEnergy() const { return impl_->rowEnergy; }
 
 void Simulation::closeResults(const std::string& status)
 {
-  if (impl_->writer) impl_->writer->close(status);
+  if (impl_->writer) {
+    impl_->writer->close(status);
+    // the XDMF file beside it, for the rows it holds; a run that stopped
+    // early keeps its results even where this fails
+    if (impl_->deck.output.poses && impl_->writer->rowsFlushed() > 0) {
+      try {
+        results::writeXdmf(impl_->writer->path());
+      } catch (const std::exception&) {
+        if (status == "complete") {
+          impl_->rows->setWriter(nullptr, component::Series{});
+          impl_->writer.reset();
+          impl_->resultsPath.clear();
+          throw;
+        }
+      }
+    }
+  }
   impl_->rows->setWriter(nullptr, component::Series{});
   impl_->writer.reset();
   impl_->resultsPath.clear();

@@ -43,6 +43,15 @@ constexpr double kRedundancyTolerance = 1e-9;
 /// The dropped rows' residual, relative to the mean size of a row's terms,
 /// above which the redundant rows are detected again (a rank change).
 constexpr double kDroppedResidualTolerance = 1e-6;
+/// At a singular position (TrilinosCutSolver): sin^2 under which a row is a
+/// suspect, one whose dependence is decided by the suspects' Schur
+/// complement, and the cutoff of that complement's eigenvalues against
+/// Gamma's largest diagonal (below it: a null direction of the singular
+/// position). Measured on the N four-bar ladder (bench/README.md): a cutoff
+/// of 1e-8 keeps N = 5, 10, 20 and 40 within 2e-4 through five singular
+/// positions; 1e-11 (the dense solve's) switches branch at N = 5.
+constexpr double kSuspectTolerance = 1e-6;
+constexpr double kSingularCutoff = 1e-8;
 
 /// Which rows of Gamma a solve uses.
 struct RowSelection {

@@ -24,8 +24,10 @@
 #include <Tpetra_Import.hpp>
 #include <Tpetra_Vector.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 
+#include "CutJoint_RankReduction.hpp"
 #include "CutJoint_Redundancy.hpp"
 #include "CutJoint_SolverTypes.hpp"
 #include "CutJoint_WarmStart.hpp"
@@ -79,7 +81,7 @@ struct TrilinosCutSolver::Impl {
   std::vector<int> droppedIndex;  ///< (rows) position in selection.dropped, -1 if kept
   double decoupledDiagonal = 1.0; ///< the kept rows' mean diagonal at the detection
   long long detections = 0;
-  std::vector<model::CutJoint> cutsSeen;  ///< the cut set's joints, for the dropped rows' names
+  std::vector<model::CutJoint> cutsSeen;
   /// Assembles Gamma on every rank and finds its redundant rows; true when
   /// the selection changed. With `onlyMore`, a selection that keeps fewer
   /// rows than the current one is not taken.
@@ -87,21 +89,41 @@ struct TrilinosCutSolver::Impl {
   bool lastSingular = false;  ///< the last solve was solveSingular()'s
   /// Zeroes the dropped rows and columns of `sparse` (their diagonal: decoupledDiagonal) and of psiGlobal.
   void decouple();
+  // cuts whose dropped rows repeat their own kept rows (a planar loop's):
+  // their rows are turned, at every solve, onto the eigenvectors of their
+  // diagonal block Gamma_cc, the largest on the kept rows' places, so that
+  // the kept rows are the best conditioned basis of the cut's constraints
+  // there (the rows kept at the detection can turn nearly parallel near a
+  // singular position, though the cut's constraints are as well posed as
+  // before: its rows are then a poor basis, not a dependent one)
+  std::vector<char> turned;            ///< (cuts) 1: the cut's rows are turned
+  std::vector<Eigen::MatrixXd> basis;  ///< (cuts) Q_c: rows x rows, orthogonal; column i is row rowAdr+i's
+  /// Sets `turned` after a detection, from the unturned `sparse`.
+  void chooseTurned(const model::CutSet& cuts);
+  /// x in the turned rows to x in the cut joints' own: x_c = Q_c x'_c.
+  void unturn(const model::CutSet& cuts, Eigen::VectorXd& x) const;
   /// Psi_D - Gamma_D x over every rank against the mean size of the terms of the
   /// rows of the cuts with dropped rows: true when above kDroppedResidualTolerance.
   bool droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
                         const std::vector<double>& x) const;
   /// The decoupled Gamma is singular or nearly (a singular position of the
-  /// mechanism): the rows dependent here found as at the detection (same
-  /// tolerance), Psi's part along the null vectors they give removed, Gamma
-  /// solved on the other rows (sparse LDL^T) and the result's part along
-  /// those null vectors removed: the minimum-norm solution to the tolerance.
+  /// mechanism): the suspects S, rows nearly in the span of the rows before
+  /// them (sin^2 < kSuspectTolerance), are solved through their Schur
+  /// complement Sc = Gamma_SS - Gamma_SK Gamma_KK^-1 Gamma_KS (|S| x |S|,
+  /// dense; sparse LDL^T of Gamma_KK for the rest); Sc's eigenvalues under
+  /// kSingularCutoff of Gamma's largest diagonal are the null directions:
+  /// Psi's part along them is dropped and the result is taken off the null
+  /// vectors they give, the minimum-norm solution to that cutoff.
   Eigen::VectorXd solveSingular(dynamics::GammaConditioning& cond);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> localLdlt;
   bool localAnalyzed = false;
-  bool sparseDirect() const { return solverType == "Direct" && directName == "Sparse LDLT"; }
+  bool sparseDirect() const { return solverType == "Direct" && (directName == "Sparse LDLT" || directName == "Summed LDLT"); }
+  /// "Sparse LDLT" on several ranks whose cuts between ranks join neighbours
+  /// only, without loops: the elimination over the ranks instead of the sum
+  std::unique_ptr<RankReduction> reduction;
   /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
-  void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
+  /// With `turn`, the turned cuts' rows (below) are turned.
+  void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool turn = true);
   Eigen::VectorXd psiGlobal;
   /// Factors the assembled Gamma; false where its pivots say it is (nearly) singular.
   bool factorSparse(double& pivotRatio);
@@ -153,7 +175,7 @@ const SolveStats& TrilinosCutSolver::stats() const { return impl_->stats; }
 
 std::string TrilinosCutSolver::description() const
 {
-  if (impl_->sparseDirect()) return "Direct (sparse LDL^T)";
+  if (impl_->sparseDirect()) return impl_->reduction ? "Direct (sparse LDL^T, eliminated over the ranks)" : "Direct (sparse LDL^T)";
   if (impl_->solverType == "Direct") return "Direct (Amesos2 " + impl_->directName + ")";
   return impl_->solverType + " + " + impl_->precType + impl_->note + ", hold order " +
          std::to_string(impl_->hold.order());
@@ -309,7 +331,7 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
       if (symmetric) problem->setLeftPrec(prec);
       else problem->setRightPrec(prec);
     }
-    Belos::SolverFactory<SC, mv_type, op_type> factory;
+    belos_factory_type factory = belosFactory();
     try {
       belos = factory.create(solverType, Teuchos::parameterList());
     } catch (const std::exception& e) {
@@ -379,7 +401,8 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
   psi->doExport(*psiOverlap, *exporter, Tpetra::ADD);
 }
 
-void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
+void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                             bool turn)
 {
   std::fill(flat.begin(), flat.end(), 0.0);
   for (const auto& b : values.gamma) {
@@ -394,6 +417,42 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
   if (comm->getSize() > 1) {
     const std::vector<double> mine = flat;
     Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, static_cast<int>(flat.size()), mine.data(), flat.data());
+  }
+  if (turn) {
+    // Q_c from the eigenvectors of Gamma_cc: the largest on the kept rows'
+    // places (in increasing order), the others on the dropped rows' places;
+    // then Gamma_ab -> Q_a^T Gamma_ab Q_b and Psi_c -> Q_c^T Psi_c
+    for (std::size_t c = 0; c < turned.size(); ++c) {
+      if (!turned[c]) continue;
+      const model::CutJoint& cut = cuts.cuts()[c];
+      const BlockSlot& sl = slots[slotOf.at({static_cast<int>(c), static_cast<int>(c)})];
+      const Eigen::MatrixXd g = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          flat.data() + sl.offset, cut.rows, cut.rows);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g);
+      Eigen::MatrixXd& Q = basis[c];
+      Q.resize(cut.rows, cut.rows);
+      int small = 0, large = cut.rows - 1;
+      std::vector<int> keptPlaces, droppedPlaces;
+      for (int i = 0; i < cut.rows; ++i) (droppedIndex[cut.rowAdr + i] < 0 ? keptPlaces : droppedPlaces).push_back(i);
+      for (int k = static_cast<int>(keptPlaces.size()) - 1; k >= 0; --k) Q.col(keptPlaces[k]) = eig.eigenvectors().col(large--);
+      for (int place : droppedPlaces) Q.col(place) = eig.eigenvectors().col(small++);
+    }
+    for (const BlockSlot& sl : slots) {
+      const bool ta = turned[sl.rowCut], tb = turned[sl.colCut];
+      if (!ta && !tb) continue;
+      const int rr = cuts.cuts()[sl.rowCut].rows, rc = cuts.cuts()[sl.colCut].rows;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> B(flat.data() + sl.offset, rr, rc);
+      Eigen::MatrixXd turnedB = B;
+      if (ta) turnedB = basis[sl.rowCut].transpose() * turnedB;
+      if (tb) turnedB = turnedB * basis[sl.colCut];
+      B = turnedB;
+    }
+    for (std::size_t c = 0; c < turned.size(); ++c) {
+      if (!turned[c]) continue;
+      const model::CutJoint& cut = cuts.cuts()[c];
+      Eigen::Map<Eigen::VectorXd> p(psiFlat + cut.rowAdr, cut.rows);
+      p = (basis[c].transpose() * p).eval();
+    }
   }
   std::vector<Eigen::Triplet<double>> entries;
   for (const BlockSlot& sl : slots) {
@@ -419,9 +478,8 @@ bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
     pivotRatio = 0.0;
     return false;
   }
-  // below kIllConditionedPivotRatio the rank-revealing solve decides (a
-  // switch at kSingularPivotRatio instead: 9e-5 instead of 7e-6 on the
-  // ladder of bench/README.md)
+  // below kIllConditionedPivotRatio (or with a pivot not positive) the
+  // rank-revealing solve decides
   const Eigen::VectorXd raw = ldlt.vectorD(), d = raw.cwiseAbs();
   pivotRatio = d.size() > 0 && d.maxCoeff() > 0.0 ? d.minCoeff() / d.maxCoeff() : 1.0;
   return (raw.size() == 0 || raw.minCoeff() > 0.0) && pivotRatio >= dynamics::kIllConditionedPivotRatio;
@@ -441,7 +499,7 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& c
 bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
                                      bool onlyMore)
 {
-  assembleGlobal(cuts, values);
+  assembleGlobal(cuts, values, false);
   RowSelection found = findRedundantRows(sparse);
   ++detections;
   // looking again (a dropped row's residual): fewer independent rows are a
@@ -457,6 +515,7 @@ bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::
   for (int i = 0; i < selection.rows(); ++i)
     if (selection.keep[i]) sum += sparse.coeff(i, i);
   decoupledDiagonal = selection.kept() > 0 && sum > 0.0 ? sum / selection.kept() : 1.0;
+  chooseTurned(cuts);
   return changed;
 }
 
@@ -516,16 +575,46 @@ bool TrilinosCutSolver::Impl::droppedRowsMoved(const model::CutSet& cuts, const 
   return worst > kDroppedResidualTolerance * mean && worst > 0.0;
 }
 
+void TrilinosCutSolver::Impl::chooseTurned(const model::CutSet& cuts)
+{
+  // a cut is turned where its diagonal block's rank (eigenvalues above
+  // kRedundancyTolerance of its largest) is the number of its kept rows:
+  // its dropped rows depend on its own kept rows only
+  turned.assign(cuts.cuts().size(), 0);
+  basis.assign(cuts.cuts().size(), Eigen::MatrixXd());
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts.cuts()[c];
+    int kept = 0;
+    for (int i = 0; i < cut.rows; ++i) kept += droppedIndex[cut.rowAdr + i] < 0;
+    if (kept == cut.rows || kept == 0) continue;
+    const Eigen::MatrixXd g = Eigen::MatrixXd(sparse.block(cut.rowAdr, cut.rowAdr, cut.rows, cut.rows));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g, Eigen::EigenvaluesOnly);
+    const double top = eig.eigenvalues()[cut.rows - 1];
+    int rank = 0;
+    for (int i = 0; i < cut.rows; ++i) rank += eig.eigenvalues()[i] > kRedundancyTolerance * top;
+    turned[c] = top > 0.0 && rank == kept;
+  }
+}
+
+void TrilinosCutSolver::Impl::unturn(const model::CutSet& cuts, Eigen::VectorXd& x) const
+{
+  for (std::size_t c = 0; c < turned.size(); ++c) {
+    if (!turned[c]) continue;
+    const model::CutJoint& cut = cuts.cuts()[c];
+    x.segment(cut.rowAdr, cut.rows) = basis[c] * x.segment(cut.rowAdr, cut.rows);
+  }
+}
+
 Eigen::VectorXd TrilinosCutSolver::Impl::solveSingular(dynamics::GammaConditioning& cond)
 {
   const int m = static_cast<int>(sparse.rows());
-  // the rows that depend on the others here; rows dropped for good are
-  // decoupled already (a pivot of their own) and stay kept
-  const RowSelection local = findRedundantRows(sparse, kRedundancyTolerance);
-  std::vector<int> dependent;
-  for (int i : local.dropped) dependent.push_back(i);
+  // the suspects S: rows nearly in the span of the rows before them (rows
+  // dropped for good are decoupled already, a pivot of their own, and are
+  // no suspects); K: the others, whose Gamma_KK is well conditioned
+  const RowSelection local = findRedundantRows(sparse, kSuspectTolerance);
+  const std::vector<int>& S = local.dropped;
+  const int ns = static_cast<int>(S.size());
   Eigen::SparseMatrix<double> g = sparse;
-  Eigen::VectorXd rhs = psiGlobal;
   for (int j = 0; j < g.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(g, j); it; ++it)
       if (!local.keep[it.row()] || !local.keep[it.col()])
@@ -535,29 +624,61 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveSingular(dynamics::GammaConditioni
   localLdlt.factorize(g);
   if (localLdlt.info() != Eigen::Success)
     throw std::runtime_error("Linear Solver: Gamma's independent rows could not be factored at a singular position");
-  // null vectors n_i = e_i - Gamma_KK^-1 Gamma_Ki of the dependent rows i
-  // (Gamma n_i = the pivot d_i e_i, below the cutoff). Psi without its part
-  // in their span (the part no loads can meet: drift, rounding) is met by
-  // the kept rows' solve, and that solution without its part in their span
-  // is the minimum-norm one: Gamma^+ Psi to the cutoff, as the dense solve
-  Eigen::MatrixXd N(m, dependent.size());
-  for (std::size_t k = 0; k < dependent.size(); ++k) {
-    const int i = dependent[k];
+  // Y = Gamma_KK^-1 Gamma_KS, and the suspects' Schur complement
+  // Sc = Gamma_SS - Gamma_SK Y (ns x ns, dense: ns is the number of rows
+  // the singular position makes dependent, small)
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, ns);
+  Eigen::MatrixXd GSK = Eigen::MatrixXd::Zero(ns, m);  // Gamma_SK (K columns only)
+  Eigen::MatrixXd Sc(ns, ns);
+  for (int k = 0; k < ns; ++k) {
     Eigen::VectorXd col = Eigen::VectorXd::Zero(m);
-    for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, i); it; ++it)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, S[k]); it; ++it)
       if (local.keep[it.row()]) col[it.row()] = it.value();
-    N.col(k) = -localLdlt.solve(col);
-    N(i, k) = 1.0;
+    GSK.row(k) = col.transpose();
+    Y.col(k) = localLdlt.solve(col);
   }
-  const Eigen::LDLT<Eigen::MatrixXd> gram(N.transpose() * N);
-  auto offNullSpace = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
-    return dependent.empty() ? y : Eigen::VectorXd(y - N * gram.solve(N.transpose() * y));
-  };
-  rhs = offNullSpace(rhs);
-  for (int i : dependent) rhs[i] = 0.0;
-  const Eigen::VectorXd x = offNullSpace(localLdlt.solve(rhs));
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) Sc(a, b) = sparse.coeff(S[a], S[b]) - GSK.row(a).dot(Y.col(b));
+  Sc = 0.5 * (Sc + Sc.transpose()).eval();
+  // Gamma x = Psi by blocks: Sc x_S = Psi_S - Y^T Psi_K, x_K = Gamma_KK^-1 Psi_K - Y x_S;
+  // Sc's eigenvalues below the dense solve's cutoff (kSingularPivotRatio
+  // times Gamma's largest diagonal) are the singular position's null
+  // directions: Psi's part along them is dropped (no loads can meet it)
+  double top = 0.0;
+  for (int i = 0; i < m; ++i) top = std::max(top, sparse.coeff(i, i));
+  const double cutoff = kSingularCutoff * top;
+  Eigen::VectorXd psiK = psiGlobal;
+  for (int i : S) psiK[i] = 0.0;
+  const Eigen::VectorXd z = localLdlt.solve(psiK);
+  Eigen::VectorXd rS(ns);
+  for (int k = 0; k < ns; ++k) rS[k] = psiGlobal[S[k]] - GSK.row(k).dot(z);
+  Eigen::VectorXd xS = Eigen::VectorXd::Zero(ns);
+  std::vector<int> nullDirs;
+  Eigen::MatrixXd W;
+  if (ns > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sc);
+    W = eig.eigenvectors();
+    for (int j = 0; j < ns; ++j) {
+      if (eig.eigenvalues()[j] > cutoff) xS += W.col(j) * (W.col(j).dot(rS) / eig.eigenvalues()[j]);
+      else nullDirs.push_back(j);
+    }
+  }
+  Eigen::VectorXd x = z - Y * xS;
+  for (int k = 0; k < ns; ++k) x[S[k]] = xS[k];
+  // the null vectors n_j = [-Y w_j; w_j] (Gamma n_j = Sc's small eigenvalue
+  // times w_j): the minimum-norm solution has no part along them
+  if (!nullDirs.empty()) {
+    Eigen::MatrixXd N(m, nullDirs.size());
+    for (std::size_t j = 0; j < nullDirs.size(); ++j) {
+      const Eigen::VectorXd w = W.col(nullDirs[j]);
+      N.col(j) = -Y * w;
+      for (int k = 0; k < ns; ++k) N(S[k], j) = w[k];
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> gram(N.transpose() * N);
+    x -= N * gram.solve(N.transpose() * x);
+  }
   cond.rows = selection.kept() > 0 ? selection.kept() : m;
-  cond.rank = cond.rows - static_cast<int>(dependent.size());
+  cond.rank = cond.rows - static_cast<int>(nullDirs.size());
   cond.dependentCuts.clear();
   return x;
 }
@@ -568,7 +689,8 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
   Impl& d = *impl_;
   if (!d.initialized) {
     d.initialize(cuts, values);
-    d.detect(cuts, values, false);
+    if (d.sparseDirect() && d.directName == "Sparse LDLT") d.reduction = RankReduction::plan(cuts, values, d.comm);
+    if (!d.reduction) d.detect(cuts, values, false);
     if (!d.selection.dropped.empty()) {
       std::ostringstream os;
       os << "Gamma: " << d.selection.dropped.size() << " of " << d.selection.rows()
@@ -578,6 +700,14 @@ void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSyst
       if (names.size() > 6) os << ", ... (catena info lists them)";
       warn(os.str());
     }
+  }
+  if (d.reduction) {
+    // exact, and not checked: the residual is not measured here (0)
+    d.reduction->solve(cuts, values, lambda);
+    d.stats.residual = 0.0;
+    d.stats.iterations = 0;
+    ++d.stats.solves;
+    return;
   }
   solveOnce(cuts, values, t, discontinuity, lambda);
   if (!d.lastSingular && d.droppedRowsMoved(cuts, values, lambda)) {
@@ -607,8 +737,9 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
     d.lastSingular = !d.factorSparse(cond.pivotRatio);
     x = d.lastSingular ? d.solveSingular(cond) : Eigen::VectorXd(d.ldlt.solve(d.psiGlobal));
     reportConditioning(cuts, t, cond);
-    std::copy(x.data(), x.data() + x.size(), lambda.begin());
     d.stats.residual = (d.sparse * x - d.psiGlobal).norm() / std::max(d.psiGlobal.norm(), 1e-300);
+    d.unturn(cuts, x);
+    std::copy(x.data(), x.data() + x.size(), lambda.begin());
     d.stats.iterations = 0;
     ++d.stats.solves;
     d.stats.maxResidual = std::max(d.stats.maxResidual, d.stats.residual);
@@ -653,15 +784,32 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
         d.singular = d.lastSingular = true;
       }
       reportConditioning(cuts, t, cond);
+      d.unturn(cuts, xs);
       auto xv = d.x->getDataNonConst(0);
       for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
         xv[i] = xs[d.ownedMap->getGlobalElement(i)];
       st.iterations = 0;
     };
+    // the preconditioner's own factorizations can fail at a singular
+    // position (a block LU of BLOCK_RELAXATION finding its block singular):
+    // with loops that is handed to the sparse solve too, on every rank alike
+    std::string precFailure;
+    if (!d.singular && !d.prec.is_null()) {
+      try {
+        d.prec->compute();
+      } catch (const std::exception& e) {
+        precFailure = e.what();
+      }
+      int failedHere = precFailure.empty() ? 0 : 1, failedAny = failedHere;
+      if (d.comm->getSize() > 1) Teuchos::reduceAll(*d.comm, Teuchos::REDUCE_MAX, 1, &failedHere, &failedAny);
+      if (failedAny && !cuts.hasLoops())
+        throw std::runtime_error("Linear Solver: the preconditioner could not be computed at t = " + std::to_string(t) +
+                                 (precFailure.empty() ? std::string(" (on another rank)") : ": " + precFailure));
+      if (failedAny) d.singular = true;
+    }
     if (d.singular) {
       sparseSolve();
     } else {
-      if (!d.prec.is_null()) d.prec->compute();
       d.problem->setProblem(d.x, d.psi);
       d.belos->setProblem(d.problem);
       // Belos throws on a breakdown (NaN in the residual, as CG on a singular Gamma can give)

@@ -71,7 +71,7 @@ bool isOwnKey(const std::string& key)
 
 Teuchos::RCP<const Teuchos::ParameterList> belosValidParameters(const std::string& type)
 {
-  Belos::SolverFactory<SC, mv_type, op_type> factory;
+  belos_factory_type factory = belosFactory();
   return factory.create(type, Teuchos::null)->getValidParameters();
 }
 
@@ -81,7 +81,7 @@ void TrilinosCutSolver::validate(const Teuchos::ParameterList& ls, const Teuchos
 {
   const std::string type = valueOr<std::string>(ls, "Solver Type", "Pseudo Block CG");
   if (type != "Direct" && type != "Dense") {
-    Belos::SolverFactory<SC, mv_type, op_type> factory;
+    belos_factory_type factory = belosFactory();
     if (!factory.isSupported(type)) {
       Teuchos::Array<std::string> names = factory.supportedSolverNames();
       throw std::invalid_argument("Linear Solver: 'Solver Type' = '" + type + "' is not Direct, Dense or a Belos solver" +
@@ -138,7 +138,7 @@ void TrilinosCutSolver::validate(const Teuchos::ParameterList& ls, const Teuchos
     auto p = Teuchos::rcp(new Teuchos::ParameterList(ls));
     for (const char* k : kOwnKeys) p->remove(k, false);
     try {
-      Belos::SolverFactory<SC, mv_type, op_type>().create(type, p);
+      belosFactory().create(type, p);
     } catch (const std::exception& e) {
       throw std::invalid_argument("Linear Solver: Belos' " + type + " refuses these parameters: " + model::trilinosReason(e.what()));
     }
@@ -152,7 +152,9 @@ void TrilinosCutSolver::validParameters(Teuchos::ParameterList& ls, Teuchos::Par
          "Direct, Dense, or a Belos solver: Pseudo Block CG, Block CG, GMRES, MINRES, TFQMR, BiCGStab, ...");
   ls.set("Hold Order", 1, "warm start: 0, 1 or 2 (zero-, first-, second-order hold of earlier F_c)");
   ls.set("Direct Solver", std::string("Sparse LDLT"),
-         "Solver Type = Direct: Sparse LDLT (any ranks) or an Amesos2 solver such as KLU2 (one rank)");
+         "Solver Type = Direct: Sparse LDLT (any ranks; eliminated over the ranks where their cuts join neighbours "
+         "only, without loops, else summed on every rank), Summed LDLT (always summed), or an Amesos2 solver such as "
+         "KLU2 (one rank)");
   const Teuchos::RCP<const Teuchos::ParameterList> belos = belosValidParameters(belosSolver);
   for (auto it = belos->begin(); it != belos->end(); ++it)
     if (!ls.isParameter(belos->name(it)) && deckType(belos->entry(it)) && !belos->entry(it).isList())

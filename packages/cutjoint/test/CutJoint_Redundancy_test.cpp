@@ -229,6 +229,7 @@ TEST(Redundancy, HybridWithRowsDroppedMatchesTheReducedMassMatrixSolution)
   EXPECT_LT(test::relativeDifference(reduced, lagrange), 1e-8);
 
   auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
+  double directLoadNorm = -1.0;  // (Direct runs first)
   for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
                                    {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "BLOCK_RELAXATION"},
                                    {"GMRES", "RELAXATION"}, {"MINRES", "NONE"}}) {
@@ -247,11 +248,22 @@ TEST(Redundancy, HybridWithRowsDroppedMatchesTheReducedMassMatrixSolution)
     ASSERT_EQ(warnings.size(), 1u) << type;
     EXPECT_NE(warnings[0].find("15 of 25 rows"), std::string::npos) << warnings[0];
     EXPECT_NE(warnings[0].find("'close0' row"), std::string::npos) << warnings[0];
-    // the loads of the dropped rows are zero
-    for (const auto& [joint, row] : solver.droppedRowComponents()) {
-      int c = 0;
-      while (cuts.cuts()[c].name != joint) ++c;
-      EXPECT_EQ(hyb.cutLoads()[cuts.cuts()[c].rowAdr + row - 1], 0.0);
+    // the loads are not unique here: a Belos solver leaves the dropped rows'
+    // at zero; Direct turns each cut's rows onto its own row space and so
+    // gives the minimum-norm loads, no larger than any other equivalent ones
+    double loadNorm = 0.0;
+    for (double f : hyb.cutLoads()) loadNorm += f * f;
+    loadNorm = std::sqrt(loadNorm);
+    if (type == "Direct") {
+      directLoadNorm = loadNorm;
+    } else {
+      for (const auto& [joint, row] : solver.droppedRowComponents()) {
+        int c = 0;
+        while (cuts.cuts()[c].name != joint) ++c;
+        EXPECT_EQ(hyb.cutLoads()[cuts.cuts()[c].rowAdr + row - 1], 0.0);
+      }
+      EXPECT_LE(directLoadNorm, loadNorm * (1.0 + 1e-9)) << type;
+      EXPECT_GT(directLoadNorm, 0.0);
     }
     // a second evaluation elsewhere neither detects again nor warns
     std::vector<double> q2, v2;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <unordered_map>
 
 #include <unistd.h>
@@ -61,6 +62,30 @@ std::string normalizeSeriesPath(const std::string& in)
     start = end + 1;
   }
   return p;
+}
+
+/// "conservative" when the total energy (kinetic, gravity, springs,
+/// tensions) of the model is constant, else what changes it
+std::string energyBalance(const model::Model& m)
+{
+  std::vector<std::string> why;
+  auto add = [&](const std::string& w) {
+    if (why.size() < 4) why.push_back(w);
+    else if (why.size() == 4) why.push_back("...");
+  };
+  for (int k = 0; k < m.nbody(); ++k) {
+    const model::JointLoad& l = m.jointLoads()[k];
+    if (l.damping != 0.0) add("damping in joint '" + m.joint(k).name + "'");
+    if (!l.constant.empty() || !l.table.empty()) add("applied force in joint '" + m.joint(k).name + "'");
+    if (m.isPrescribed(k)) add("specified motion of joint '" + m.joint(k).name + "'");
+  }
+  if (!m.bodyLoads().empty()) add("body loads");
+  for (const model::PointToPointElement& e : m.pointToPoint())
+    if (e.damping != 0.0) add("damping in element '" + e.name + "'");
+  if (why.empty()) return "conservative";
+  std::string s = "not conservative:";
+  for (std::size_t i = 0; i < why.size(); ++i) s += (i ? ", " : " ") + why[i];
+  return s;
 }
 
 }  // namespace
@@ -281,6 +306,7 @@ struct ResultsWriter::Impl {
     detail::writeDoubleAttribute(g, "gravity", {m.gravity()[0], m.gravity()[1], m.gravity()[2]}, ctx);
     detail::writeStringAttribute(g, "catena_version", CATENA_VERSION_STRING, ctx);
     detail::writeStringAttribute(g, "deck_path", deckPath, ctx);
+    detail::writeStringAttribute(g, "energy_balance", energyBalance(m), ctx);
     detail::writeStringAttribute(
         g, "description",
         "Model as simulated: bodies and joints in topological (model) order, body k's inboard "
@@ -343,6 +369,39 @@ struct ResultsWriter::Impl {
     annotate("speed_names", "names of the columns of v and qdd", "");
     detail::writeString(g, "deck.xml", deckText, ctx);
     annotate("deck.xml", "the input deck text", "");
+  }
+
+  template <class T>
+  void writeTable(const std::string& path, const std::vector<T>& values,
+                  const std::vector<unsigned long long>& dims, const std::string& description)
+  {
+    if (closed) throw std::logic_error(ctx + ": writeTable() after close()");
+    const std::string p = normalizeSeriesPath(path);
+    unsigned long long n = 1;
+    for (unsigned long long k : dims) n *= k;
+    if (n != values.size())
+      throw std::invalid_argument("results table '" + p + "': " + std::to_string(values.size()) +
+                                  " values for a shape of " + std::to_string(n));
+    QuietErrors quiet;
+    if (swmrActive) {
+      flush();
+      leaveSwmr();
+    }
+    // the groups on the way, as defineSeries() makes them
+    std::size_t slash = p.find('/');
+    while (slash != std::string::npos) {
+      const std::string g = p.substr(0, slash);
+      if (H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0)
+        Id group(check(H5Gcreate2(file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), ctx, "create group '" + g + "'"));
+      slash = p.find('/', slash + 1);
+    }
+    const std::vector<hsize_t> shape(dims.begin(), dims.end());
+    if constexpr (std::is_same_v<T, int>)
+      detail::writeInts(file, p, values, shape, ctx);
+    else
+      detail::writeDoubles(file, p, values, shape, ctx);
+    Id dset(check(H5Dopen2(file, p.c_str(), H5P_DEFAULT), ctx, "open '" + p + "'"));
+    detail::writeStringAttribute(dset, "description", description, ctx);
   }
 
   Series& at(int id, const char* fn)
@@ -505,6 +564,18 @@ void ResultsWriter::writeLabels(const std::string& path, const std::vector<std::
   detail::writeStrings(d.file, p, labels, d.ctx);
   Id dset(check(H5Dopen2(d.file, p.c_str(), H5P_DEFAULT), d.ctx, "open '" + p + "'"));
   detail::writeStringAttribute(dset, "description", description, d.ctx);
+}
+
+void ResultsWriter::writeTable(const std::string& path, const std::vector<int>& values,
+                               const std::vector<unsigned long long>& dims, const std::string& description)
+{
+  impl_->writeTable(path, values, dims, description);
+}
+
+void ResultsWriter::writeTable(const std::string& path, const std::vector<double>& values,
+                               const std::vector<unsigned long long>& dims, const std::string& description)
+{
+  impl_->writeTable(path, values, dims, description);
 }
 
 bool ResultsWriter::hasSeries(const std::string& path) const { return seriesId(path) >= 0; }
