@@ -213,7 +213,9 @@ void RankReduction::solve(const model::CutSet& cuts, const dynamics::CutSystemVa
   Eigen::VectorXd yi, gb;
   if (ni > 0) {
     const Eigen::LLT<Eigen::MatrixXd> llt = factor(Eigen::MatrixXd(K.topLeftCorner(ni, ni)), d.local[0]);
-    Xi = llt.solve(K.topRightCorner(ni, nb));
+    // (Eigen's triangular solve binds a reference to the data of an empty
+    // right-hand side: UBSan's report; a rank without boundary rows has one)
+    Xi = nb > 0 ? Eigen::MatrixXd(llt.solve(K.topRightCorner(ni, nb))) : Eigen::MatrixXd(ni, 0);
     yi = llt.solve(psi.head(ni));
     Sb = K.bottomRightCorner(nb, nb) - K.bottomLeftCorner(nb, ni) * Xi;
     gb = psi.tail(nb) - K.bottomLeftCorner(nb, ni) * yi;

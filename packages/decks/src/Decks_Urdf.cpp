@@ -265,6 +265,21 @@ std::string urdfModelXml(const std::string& path)
   Collect collect;
   console_bridge::useOutputHandler(&collect);
   urdf::ModelInterfaceSharedPtr robot;
+  // urdfdom's links hold their children by shared_ptr: a URDF whose joints
+  // close a loop (refused by the converter) makes a cycle of them that
+  // would never be freed; the children are let go when the model is
+  struct BreakCycles {
+    urdf::ModelInterfaceSharedPtr& model;
+    ~BreakCycles()
+    {
+      if (!model) return;
+      for (auto& named : model->links_)
+        if (named.second) {
+          named.second->child_links.clear();
+          named.second->child_joints.clear();
+        }
+    }
+  } breakCycles{robot};
   try {
     robot = urdf::parseURDF(text.str());
   } catch (const std::exception& e) {
