@@ -122,7 +122,7 @@ struct TrilinosCutSolver::Impl {
   /// only, without loops: the elimination over the ranks instead of the sum
   std::unique_ptr<RankReduction> reduction;
   /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
-  /// With `turn`, the turned cuts' rows (below) are turned.
+  /// With `turn`, the turned cuts' rows (below) are turned (none before the first detection).
   void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool turn = true);
   Eigen::VectorXd psiGlobal;
   /// Factors the assembled Gamma; false where its pivots say it is (nearly) singular.
@@ -418,7 +418,7 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
     const std::vector<double> mine = flat;
     Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, static_cast<int>(flat.size()), mine.data(), flat.data());
   }
-  if (turn) {
+  if (turn && turned.size() == cuts.cuts().size()) {
     // Q_c from the eigenvectors of Gamma_cc: the largest on the kept rows'
     // places (in increasing order), the others on the dropped rows' places;
     // then Gamma_ab -> Q_a^T Gamma_ab Q_b and Psi_c -> Q_c^T Psi_c
