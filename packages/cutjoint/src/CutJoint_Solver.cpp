@@ -121,6 +121,17 @@ struct TrilinosCutSolver::Impl {
   /// "Sparse LDLT" on several ranks whose cuts between ranks join neighbours
   /// only, without loops: the elimination over the ranks instead of the sum
   std::unique_ptr<RankReduction> reduction;
+  /// |Psi - Gamma x| and |Psi| of the Trilinos system (collective).
+  std::pair<double, double> residualNorms() const
+  {
+    mv_type r(ownedMap, 1);
+    gamma->apply(*x, r);
+    r.update(1.0, *psi, -1.0);
+    Teuchos::Array<SC> rn(1), bn(1);
+    r.norm2(rn());
+    psi->norm2(bn());
+    return {rn[0], bn[0]};
+  }
   /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
   /// With `turn`, the turned cuts' rows (below) are turned (none before the first detection).
   void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool turn = true);
@@ -827,14 +838,9 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
       // a singular position can leave CG's recurrence "converged" while the
       // true residual is not: the explicit residual decides
       if (ret == Belos::Converged && cuts.hasLoops()) {
-        mv_type r(d.ownedMap, 1);
-        d.gamma->apply(*d.x, r);
-        r.update(1.0, *d.psi, -1.0);
-        Teuchos::Array<SC> rn(1), bn(1);
-        r.norm2(rn());
-        d.psi->norm2(bn());
+        const auto [rn, bn] = d.residualNorms();
         const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
-        if (rn[0] > 1e3 * tol * std::max(bn[0], 1e-300)) ret = Belos::Unconverged;
+        if (rn > 1e3 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;
       }
       if (ret != Belos::Converged) {
         // a singular position of a loop (or a badly conditioned Gamma)
@@ -855,13 +861,8 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
   }
   // relative residual |Psi - Gamma x| / |Psi|
   {
-    mv_type r(d.ownedMap, 1);
-    d.gamma->apply(*d.x, r);
-    r.update(1.0, *d.psi, -1.0);
-    Teuchos::Array<SC> rn(1), bn(1);
-    r.norm2(rn());
-    d.psi->norm2(bn());
-    st.residual = bn[0] > 0.0 ? rn[0] / bn[0] : rn[0];
+    const auto [rn, bn] = d.residualNorms();
+    st.residual = bn > 0.0 ? rn / bn : rn;
   }
   ++st.solves;
   st.totalIterations += st.iterations;
