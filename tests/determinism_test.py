@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Same deck, same binary, same rank count: same bits.
 
-usage: determinism_test.py CATENA_EXECUTABLE SOURCE_DIR MPIEXEC
+usage: determinism_test.py CATENA_EXECUTABLE SOURCE_DIR MPIEXEC [OTHER_CATENA]
 
 Runs every example deck twice (Final Time capped at 1 s to bound the
 suite's time; the cap is written into a copy of the deck), the decks with
@@ -9,6 +9,10 @@ loops also projecting onto their constraints, and the decks that cut joints
 twice more on 2 ranks, and requires the two results files
 to hold the same bits in every dataset but the wall-clock times. Prints
 'N passed, N failed' and exits non-zero on a failure.
+
+With OTHER_CATENA (another build of the driver: the commit before a change
+that must not change results, such as a refactoring), the second run of each
+pair is that executable's: the two builds must write the same bits.
 """
 import os
 import re
@@ -20,6 +24,7 @@ import h5py
 import numpy as np
 
 CATENA, SRC, MPIEXEC = sys.argv[1], sys.argv[2], sys.argv[3]
+OTHER = sys.argv[4] if len(sys.argv) > 4 else CATENA
 DECKS = os.path.join(SRC, "input-decks")
 TMP = tempfile.mkdtemp(prefix="catena-determinism-")
 CAP = 1.0
@@ -97,7 +102,7 @@ for d, project in runs:
         files = []
         for rep in (1, 2):
             out = os.path.join(TMP, f"{d}-{ranks}-{rep}.h5")
-            cmd = [CATENA, "run", deck, "--output", out, "--quiet", "--overwrite"]
+            cmd = [CATENA if rep == 1 else OTHER, "run", deck, "--output", out, "--quiet", "--overwrite"]
             if ranks > 1:
                 cmd = [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
             r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
@@ -107,7 +112,8 @@ for d, project in runs:
             files.append(out)
         if len(files) == 2:
             diff = same_bits(datasets(files[0]), datasets(files[1]))
-            check(f"{d} on {ranks} rank(s): two runs, the same bits", not diff, diff)
+            what = "two runs" if OTHER == CATENA else "this build and the other"
+            check(f"{d} on {ranks} rank(s): {what}, the same bits", not diff, diff)
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

@@ -10,6 +10,7 @@ add_library(catena_dynamics
   src/Dynamics_CutSystem.cpp
   src/Dynamics_LoopJoint.cpp
   src/Dynamics_LoopProjection.cpp
+  src/Dynamics_HybridPlan.cpp
   src/Dynamics_Hybrid.cpp
   src/Dynamics_HybridBaseFrame.cpp
   src/Dynamics_HybridDistributed.cpp
@@ -24,6 +25,7 @@ if(CATENA_BUILD_TESTS)
     test/Dynamics_PathState_test.cpp
     test/Dynamics_MassMatrix_test.cpp
     test/Dynamics_Hybrid_test.cpp
+    test/Dynamics_HybridPlan_test.cpp
     test/Dynamics_ClosedLoop_test.cpp
     test/Dynamics_Integrator_test.cpp)
   target_link_libraries(dynamics_test PRIVATE catena_dynamics catena_test_support GTest::gtest_main)

@@ -14,224 +14,49 @@
 
 namespace catena::dynamics {
 
+namespace {
+
+std::vector<int> ownedOrAll(const CutSet& cuts, std::optional<std::vector<int>> owned)
+{
+  if (owned) return std::move(*owned);
+  std::vector<int> all(cuts.subchains().size());
+  std::iota(all.begin(), all.end(), 0);
+  return all;
+}
+
+HybridPlanOptions optionsOf(const HybridBaseLink& link)
+{
+  HybridPlanOptions o;
+  o.link = static_cast<bool>(link);
+  o.distributedState = o.link && link.distributedState;
+  o.prefix = o.link && link.sendPrefix && link.receivePrefix;
+  o.alwaysRelativePoses = link.alwaysRelativePoses;
+  return o;
+}
+
+}  // namespace
+
 HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                                std::optional<std::vector<int>> owned, ProcessExchange exchange, BaseLink link)
-    : model_(m), cuts_(cuts), solver_(solver), owned_(owned ? std::move(*owned) : std::vector<int>{}),
-      exchange_(std::move(exchange)), link_(std::move(link)),
-      kin_(m.nbody()),
-      loads_(m.nbody(), m.nv()), rel_(m.nbody()), cutKin_(cuts.cuts().size()), lambda_(cuts.rowCount(), 0.0),
-      drive_(m.nv(), 0.0)
+    : model_(m), cuts_(cuts), solver_(solver), exchange_(std::move(exchange)), link_(std::move(link)),
+      plan_(planHybrid(m, cuts_, ownedOrAll(cuts_, std::move(owned)), link_.ownerOfSubchain, optionsOf(link_))),
+      kin_(m.nbody()), loads_(m.nbody(), m.nv()), rel_(m.nbody()), cutKin_(cuts.cuts().size()),
+      lambda_(cuts.rowCount(), 0.0), drive_(m.nv(), 0.0)
 {
-  const int ns = static_cast<int>(cuts_.subchains().size());
-  if (!owned) {
-    owned_.resize(ns);
-    std::iota(owned_.begin(), owned_.end(), 0);
-  }
-  isOwned_.assign(ns, false);
-  for (int s : owned_) isOwned_.at(s) = true;
-  // a distributed state, where asked for: every process forms the world
-  // kinematics of its own subchains alone; the bodies of loop joints and
-  // point-to-point elements that join two processes' subchains travel as
-  // states between them
-  if (link_ && link_.distributedState) {
-    if (static_cast<int>(link_.ownerOfSubchain.size()) != ns)
-      throw std::invalid_argument("HybridDynamics: the link's ownerOfSubchain needs one rank per subchain");
-    distributed_ = true;
-    std::vector<std::pair<int, int>> sent;  // (body, rank)
-    auto interact = [&](int a, int b) {
-      if (a < 0 || b < 0) return;
-      for (int pass = 0; pass < 2; ++pass, std::swap(a, b)) {
-        const int sa = cuts_.subchainOf(a), sb = cuts_.subchainOf(b);
-        if (!isOwned_[sa] || isOwned_[sb]) continue;
-        const std::pair<int, int> to{a, link_.ownerOfSubchain[sb]};
-        if (std::find(sent.begin(), sent.end(), to) == sent.end()) {
-          sent.push_back(to);
-          bodySends_.push_back({a, sb});
-        }
-        if (std::find(bodyReceives_.begin(), bodyReceives_.end(), b) == bodyReceives_.end()) bodyReceives_.push_back(b);
-      }
-    };
-    for (const model::CutJoint& c : cuts_.cuts())
-      if (c.isLoop()) interact(c.child, c.parentBody);
-    for (const model::PointToPointElement& e : m.pointToPoint()) interact(e.bodyA, e.bodyB);
-  }
-  // the owned subchains whose base's parent state comes from another
-  // process (with a link, every one of them receives it, so that sender and
-  // receiver agree from the ownership alone), and those of them swept in
-  // their base's frame meanwhile, where that costs less than the parent's
-  // path state: not those that need world kinematics before the state
-  // arrives (loop joints, body loads, point-to-point elements, an owned
-  // distal neighbour)
-  const bool prefixOffered = distributed_ && link_.sendPrefix && link_.receivePrefix && !link_.alwaysRelativePoses;
-  relativePoses_.assign(ns, 0);
-  for (int s : owned_) {
-    const model::Subchain& sc = cuts_.subchains()[s];
-    if (!link_ || sc.baseCut < 0) continue;
-    const model::CutJoint& base = cuts_.cuts()[sc.baseCut];
-    if (base.isLoop() || base.proximal < 0 || isOwned_[base.proximal]) continue;
-    remoteProximal_.push_back(s);
-    long proximalBodies = 0;  // on the path from the ground to the cut's parent (Dynamics_PathState.hpp)
-    for (int b = base.parentBody; b >= 0; b = m.parent(b)) ++proximalBodies;
-    bool relative = sc.loopCuts.empty() &&
-                    (link_.alwaysRelativePoses ||
-                     (!prefixOffered &&
-                      kRelativePoseCost * static_cast<double>(sc.bodies.size()) < kProximalPoseCost * proximalBodies));
-    for (int c : sc.distalCuts) relative = relative && !isOwned_[cuts_.cuts()[c].distal];
-    for (const model::BodyLoad& l : m.bodyLoads()) relative = relative && cuts_.subchainOf(l.body) != s;
-    for (const model::PointToPointElement& e : m.pointToPoint())
-      for (int b : {e.bodyA, e.bodyB}) relative = relative && (b < 0 || cuts_.subchainOf(b) != s);
-    relativePoses_[s] = relative;
-  }
-  // the kinematics this process needs: everything of its own subchains;
-  // poses and twists of those proximal to them (their bases' motion comes
-  // from there, unless they form their poses relative to their base) and of loop and
-  // point-to-point partners; the base body of its distal neighbours (their
-  // cut geometry, eqs. 31-33). A subchain whose poses are needed that way
-  // stays in world.
-  // Path states round differently from the sweeps. The cut joints' geometry
-  // is then made consistent from the states the link carries
-  // (receiveBaseStates()); a loop joint's, formed by both of its processes
-  // from their world poses, is not: with loops, the proximal poses.
-  const bool pathStates = !distributed_ && link_ &&
-      std::none_of(cuts_.cuts().begin(), cuts_.cuts().end(), [](const model::CutJoint& c) { return c.isLoop(); });
-  // the process forms the kinematics of its own subchains alone (and its
-  // distal neighbours' bases)
-  const bool ownOnly = pathStates || distributed_;
-  for (bool settled = false; !settled;) {
-    need_.assign(ns, 0);
-    auto markProximal = [&](int s, char what) {
-      for (; s >= 0;) {
-        need_[s] |= what;
-        if (relativePoses_[s]) return;
-        const int base = cuts_.subchains()[s].baseCut;
-        s = base >= 0 ? cuts_.cuts()[base].proximal : -1;
-        what = kNeedPoses;
-      }
-    };
-    // with a link, an owned subchain's base gets its parent's state from the
-    // path's coordinates (below) or by message where another process sweeps
-    // the parent; without, from the proximal subchains' poses
-    for (int s : owned_) {
-      if (ownOnly)
-        need_[s] |= kNeedAll;
-      else
-        markProximal(s, kNeedAll);
-    }
-    // (distributed: the partners' states come by message)
-    for (const model::CutJoint& c : cuts_.cuts())
-      if (c.isLoop() && !distributed_ && (isOwned_[c.distal] || (c.proximal >= 0 && isOwned_[c.proximal]))) {
-        markProximal(c.distal, kNeedPoses);
-        if (c.proximal >= 0) markProximal(c.proximal, kNeedPoses);
-      }
-    for (const model::PointToPointElement& e : m.pointToPoint())
-      for (int b : {e.bodyA, e.bodyB})
-        if (b >= 0 && !distributed_) markProximal(cuts_.subchainOf(b), kNeedPoses);
-    for (int s : owned_)
-      for (int c : cuts_.subchains()[s].distalCuts) need_[cuts_.cuts()[c].distal] |= kNeedBase;
-    settled = true;
-    for (int s = 0; s < ns; ++s)
-      if (relativePoses_[s] && (need_[s] & (kNeedPoses | kNeedBase))) {
-        relativePoses_[s] = 0;
-        settled = false;
-      }
-  }
-  for (int s : owned_) {
-    const int base = cuts_.subchains()[s].baseCut;
-    if (!pathStates || base < 0 || relativePoses_[s]) continue;
-    const model::CutJoint& cut = cuts_.cuts()[base];
-    if (cut.isLoop() || cut.proximal < 0 || isOwned_[cut.proximal]) continue;
-    pathStates_.emplace_back(m, cut.parentBody);
-  }
-  // the parallel prefix (HybridBaseLink::sendPrefix): the cuts between two
-  // processes' subchains, each with the nearest one below it (-1: none)
-  prefix_ = prefixOffered;
-  const int nc = static_cast<int>(cuts_.cuts().size());
-  std::vector<int> below(nc, -1);
-  auto crosses = [&](int c) {
-    const model::CutJoint& cut = cuts_.cuts()[c];
-    return !cut.isLoop() && cut.proximal >= 0 && link_.ownerOfSubchain[cut.proximal] != link_.ownerOfSubchain[cut.distal];
-  };
-  if (prefix_) {
-    for (int c = 0; c < nc; ++c) {
-      if (!crosses(c)) continue;
-      for (int p = cuts_.cuts()[c].proximal;;) {
-        const int b = cuts_.subchains()[p].baseCut;
-        if (b < 0 || cuts_.cuts()[b].proximal < 0) break;
-        if (crosses(b)) {
-          below[c] = b;
-          break;
-        }
-        p = cuts_.cuts()[b].proximal;
-      }
-    }
-    // pointer jumping: in each round, every cut's partial state takes in that
-    // of the cut it points to, and points to where that one pointed
-    // (a cut's partial state is held by the process of its proximal subchain)
-    for (std::vector<int> jump = below;;) {
-      std::vector<PrefixStep> sends, steps;
-      std::vector<int> next(nc, -1);
-      for (int c = 0; c < nc; ++c) {
-        if (!crosses(c) || jump[c] < 0) continue;
-        next[c] = jump[jump[c]];
-        const bool mine = isOwned_[cuts_.cuts()[c].proximal], fromMine = isOwned_[cuts_.cuts()[jump[c]].proximal];
-        if (mine) steps.push_back({c, jump[c]});
-        else if (fromMine) sends.push_back({c, jump[c]});
-      }
-      if (std::all_of(jump.begin(), jump.end(), [](int j) { return j < 0; })) break;
-      prefixSends_.push_back(std::move(sends));
-      prefixSteps_.push_back(std::move(steps));
-      jump = std::move(next);
-    }
+  const int ns = static_cast<int>(cuts_.subchains().size()), nc = static_cast<int>(cuts_.cuts().size());
+  for (int parent : plan_.pathStateParents) pathStates_.emplace_back(m, parent);
+  if (plan_.prefix) {
     partial_.assign(static_cast<std::size_t>(nc) * kBaseStateSize, 0.0);
     nextPartial_ = partial_;
     prefixKin_ = BodyKinematics(m.nbody());
   }
   remoteDistal_.resize(ns);
-  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
-    const model::CutJoint& cut = cuts_.cuts()[c];
-    const bool touches = isOwned_[cut.distal] || (cut.proximal >= 0 && isOwned_[cut.proximal]);
-    if (touches) touchingCuts_.push_back(static_cast<int>(c));
-    if (isOwned_[cut.distal]) ownedRowCuts_.push_back(static_cast<int>(c));
-    if (!distributed_ || cut.isLoop() || cut.proximal < 0 || !isOwned_[cut.proximal] || isOwned_[cut.distal] ||
-        relativePoses_[cut.proximal])
-      continue;
-    // the parent's path from the proximal subchain's base's parent (the ground for a world subchain)
-    // (with the prefix: from the parent of the nearest such cut below, or the ground)
-    const int from = prefix_ ? (below[c] >= 0 ? cuts_.cuts()[below[c]].parentBody : -1)
-                             : m.parent(cuts_.subchains()[cut.proximal].bodies[0]);
-    remoteDistal_[cut.proximal].push_back({static_cast<int>(c), BodyPathState(m, cut.parentBody, from), {}});
-  }
-  if (distributed_) {
+  for (int s = 0; s < ns; ++s)
+    for (const HybridPlan::RemoteDistal& r : plan_.remoteDistal[s])
+      remoteDistal_[s].push_back({r.cut, BodyPathState(m, r.parentBody, r.from), {}});
+  if (plan_.distributed) {
     ghostQ_.assign(m.nq(), 0.0);
     ghostV_.assign(m.nv(), 0.0);
-    formedCuts_ = touchingCuts_;
-  } else {
-    formedCuts_.resize(cuts_.cuts().size());
-    std::iota(formedCuts_.begin(), formedCuts_.end(), 0);
-  }
-  anyRelative_ = std::any_of(relativePoses_.begin(), relativePoses_.end(), [](char r) { return r != 0; });
-  needsAll_ = std::all_of(need_.begin(), need_.end(), [](char n) { return (n & kNeedAll) != 0; });
-  // the bodies whose applied loads this process reads: those of its own
-  // subchains, the bodies of cut joints (applyCutJointLoads()), and every
-  // body of a body load or point-to-point element, which
-  // evaluateAppliedLoads() adds to (their kinematics are there: need_)
-  {
-    std::vector<char> wanted(m.nbody(), 0);
-    for (int s : owned_)
-      for (int k : cuts_.subchains()[s].bodies) wanted[k] = 1;
-    // (distributed: the others' q and v are not here; a distal base's
-    // joint loads come from its cut joint's state by message)
-    if (!distributed_)
-      for (const model::CutJoint& c : cuts_.cuts()) {
-        if (c.child >= 0) wanted[c.child] = 1;
-        if (c.parentBody >= 0) wanted[c.parentBody] = 1;
-      }
-    for (const model::BodyLoad& l : m.bodyLoads()) wanted[l.body] = 1;
-    for (const model::PointToPointElement& e : m.pointToPoint())
-      for (int b : {e.bodyA, e.bodyB})
-        if (b >= 0) wanted[b] = 1;
-    for (int k = 0; k < m.nbody(); ++k)
-      if (wanted[k]) loadBodies_.push_back(k);
   }
   for (BodyKinematics* kin : {&kin_, &rel_})
     for (int k = 0; k < m.nbody(); ++k) {
@@ -240,9 +65,7 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       kin->com[k].setZero();
       kin->V[k].setZero();
     }
-  rowCuts_.assign(ns, {});
-  for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) rowCuts_[cuts_.cuts()[c].distal].push_back(static_cast<int>(c));
-  shares_.assign(cuts_.cuts().size(), CutShares{Vec6::Zero(), Vec6::Zero()});
+  shares_.assign(nc, CutShares{Vec6::Zero(), Vec6::Zero()});
   for (int k = 0; k < m.nbody(); ++k) {
     hasPrescribed_ = hasPrescribed_ || m.isPrescribed(k);
     if (!m.jointLoads()[k].table.empty()) tabulated_.push_back(k);
@@ -258,40 +81,45 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       contiguous_[s] = contiguous_[s] && speedOf_[s][i] == speedOf_[s][i - 1] + 1;
   }
   handles_.resize(ns);
-  for (int s = 0; s < ns; ++s) {
-    const model::Subchain& sc = cuts_.subchains()[s];
-    const SubchainData& d = data_[s];
-    Handles& h = handles_[s];
-    std::vector<int> local(m.nbody(), -1);
-    for (int j = 0; j < d.nbody; ++j) local[d.body[j]] = j;
-    auto handleOf = [&](int j) {
-      for (int i = 0; i < h.nh(); ++i)
-        if (h.body[i] == j) return i;
-      h.body.push_back(j);
-      return h.nh() - 1;
-    };
-    if (sc.baseCut >= 0) h.touch.push_back({sc.baseCut, handleOf(0), true, Mat6::Zero()});
-    for (int c : sc.distalCuts)
-      h.touch.push_back({c, handleOf(local[cuts_.cuts()[c].parentBody]), false, Mat6::Zero()});
-    for (int c : sc.loopCuts) {
-      const model::CutJoint& cut = cuts_.cuts()[c];
-      if (cuts_.subchainOf(cut.child) == s) h.touch.push_back({c, handleOf(local[cut.child]), true, Mat6::Zero()});
-      if (cut.parentBody >= 0 && cuts_.subchainOf(cut.parentBody) == s)
-        h.touch.push_back({c, handleOf(local[cut.parentBody]), false, Mat6::Zero()});
-    }
-    h.through.assign(d.nbody, {});
+  for (int s = 0; s < ns; ++s) layOutHandles(s);
+}
+
+void HybridDynamics::layOutHandles(int s)
+{
+  // the handles of subchain s: its base for its own cut (tree or loop child),
+  // the parent of each distal cut, the bodies of its loop joints; for each
+  // body, the handles whose path to the base passes it
+  const model::Subchain& sc = cuts_.subchains()[s];
+  const SubchainData& d = data_[s];
+  Handles& h = handles_[s];
+  std::vector<int> local(model_.nbody(), -1);
+  for (int j = 0; j < d.nbody; ++j) local[d.body[j]] = j;
+  auto handleOf = [&](int j) {
     for (int i = 0; i < h.nh(); ++i)
-      for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
-    h.path.assign(h.nh(), {});
-    for (int i = 0; i < h.nh(); ++i)
-      for (int j = h.body[i]; j >= 0; j = d.parent[j])
-        if (d.vNum[j] > 0) h.path[i].push_back(j);
-    h.V.assign(h.nh() * d.nv, Vec8::Zero());
-    h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
-    h.A0.assign(h.nh(), Vec6::Zero());
-    h.f.assign(h.nh(), Vec8::Zero());
-    h.walk.resize(h.nh());
+      if (h.body[i] == j) return i;
+    h.body.push_back(j);
+    return h.nh() - 1;
+  };
+  if (sc.baseCut >= 0) h.touch.push_back({sc.baseCut, handleOf(0), true, Mat6::Zero()});
+  for (int c : sc.distalCuts) h.touch.push_back({c, handleOf(local[cuts_.cuts()[c].parentBody]), false, Mat6::Zero()});
+  for (int c : sc.loopCuts) {
+    const model::CutJoint& cut = cuts_.cuts()[c];
+    if (cuts_.subchainOf(cut.child) == s) h.touch.push_back({c, handleOf(local[cut.child]), true, Mat6::Zero()});
+    if (cut.parentBody >= 0 && cuts_.subchainOf(cut.parentBody) == s)
+      h.touch.push_back({c, handleOf(local[cut.parentBody]), false, Mat6::Zero()});
   }
+  h.through.assign(d.nbody, {});
+  for (int i = 0; i < h.nh(); ++i)
+    for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
+  h.path.assign(h.nh(), {});
+  for (int i = 0; i < h.nh(); ++i)
+    for (int j = h.body[i]; j >= 0; j = d.parent[j])
+      if (d.vNum[j] > 0) h.path[i].push_back(j);
+  h.V.assign(h.nh() * d.nv, Vec8::Zero());
+  h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
+  h.A0.assign(h.nh(), Vec6::Zero());
+  h.f.assign(h.nh(), Vec8::Zero());
+  h.walk.resize(h.nh());
 }
 
 HybridDynamics::~HybridDynamics() = default;
@@ -307,7 +135,7 @@ Vec6 HybridDynamics::cutLoad(int c) const
 
 int HybridDynamics::relativePoseSubchains() const
 {
-  return static_cast<int>(std::count(relativePoses_.begin(), relativePoses_.end(), 1));
+  return static_cast<int>(std::count(plan_.relativePoses.begin(), plan_.relativePoses.end(), 1));
 }
 
 const BodyKinematics& HybridDynamics::kinematics() const
@@ -315,9 +143,9 @@ const BodyKinematics& HybridDynamics::kinematics() const
   if (!kinComplete_) {
     // proximal subchains first: the others' bases' motion comes from there
     for (std::size_t s = 0; s < data_.size(); ++s)
-      if (relativePoses_[s])
+      if (plan_.relativePoses[s])
         baseFrameToWorld(data_[s], rel_, kin_.R[data_[s].body[0]], kin_.com[data_[s].body[0]], kin_);
-      else if (!(need_[s] & kNeedAll) && !(need_[s] & kNeedPoses))
+      else if (!(plan_.need[s] & HybridPlan::kNeedAll) && !(plan_.need[s] & HybridPlan::kNeedPoses))
         computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
     kinComplete_ = true;
   }
@@ -327,7 +155,7 @@ const BodyKinematics& HybridDynamics::kinematics() const
 double HybridDynamics::positionViolation() const
 {
   double worst = 0.0;
-  for (int c : touchingCuts_)
+  for (int c : plan_.touchingCuts)
     if (cuts_.cuts()[c].isLoop()) worst = std::max(worst, cutKin_[c].positionError.norm());
   return worst;
 }
@@ -335,14 +163,14 @@ double HybridDynamics::positionViolation() const
 double HybridDynamics::velocityViolation() const
 {
   double worst = 0.0;
-  for (int c : touchingCuts_)
+  for (int c : plan_.touchingCuts)
     if (cuts_.cuts()[c].isLoop()) worst = std::max(worst, cutKin_[c].velocityError.norm());
   return worst;
 }
 
 void HybridDynamics::formCutKinematics()
 {
-  for (int c : formedCuts_) {
+  for (int c : plan_.formedCuts) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     if (cut.isLoop()) {
       cutKin_[c] = evaluateLoopJoint(model_, cut.loop, kin_);
@@ -366,7 +194,7 @@ void HybridDynamics::applyCutJointLoads()
 {
   // a cut joint's own spring, damper and forces act as an equal and opposite
   // pair of loads along its free directions: F = P (P^T P)^-1 tau on the child
-  for (int c : formedCuts_) {
+  for (int c : plan_.formedCuts) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
     const bool pushed = external_ && !external_->joint.empty();  // the caller's joint forces, maybe zero
@@ -427,7 +255,7 @@ CATENA_FLATTEN void HybridDynamics::sweep(double t, int s)
   const Handles& h = handles_[s];
   SubchainData& d = data_[s];
   const bool baseOnly = h.nh() == 1 && h.body[0] == 0;
-  if (relativePoses_[s]) {
+  if (plan_.relativePoses[s]) {
     const Mat3 RbT = kin_.R[d.body[0]].transpose();
     for (int k : cuts_.subchains()[s].bodies) loads_.R[k] = spatial::turnHalves(RbT, loads_.R[k]);
     if (baseOnly) {
@@ -502,7 +330,7 @@ void HybridDynamics::backSubstitute(double t, int s)
     const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
     h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
   }
-  if (relativePoses_[s]) {
+  if (plan_.relativePoses[s]) {
     const Mat3 RbT = kin_.R[d.body[0]].transpose();
     for (Vec8& f : h.f) f.head<6>() = spatial::turnHalves(RbT, f.head<6>());
   }
@@ -527,18 +355,18 @@ void HybridDynamics::formCutJointShares()
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
     if (cut.isLoop() || ck.nu == 0) continue;  // a loop joint has no coordinates of its own
-    const bool child = isOwned_[cut.distal], parent = cut.proximal >= 0 && isOwned_[cut.proximal];
+    const bool child = plan_.isOwned[cut.distal], parent = cut.proximal >= 0 && plan_.isOwned[cut.proximal];
     if (!child && !parent) continue;
     const Mat6x P = ck.P.leftCols(ck.nu);
     const auto ls = (P.transpose() * P).ldlt();
     if (child)
-      shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (toWorld(cut.distal, data_[cut.distal].Abar[0]) - ck.kappa));
+      shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (toWorld(cut.distal, data_[cut.distal].etaBar[0]) - ck.kappa));
     if (parent) {
       const SubchainData& dp = data_[cut.proximal];
       int jp = 0;
       while (dp.body[jp] != cut.parentBody) ++jp;
       shares_[c].parent.head(ck.nu) =
-          ls.solve(P.transpose() * -ck.S.shiftMotion(toWorld(cut.proximal, dp.At[jp] + dp.Abar[jp])));
+          ls.solve(P.transpose() * -ck.S.shiftMotion(toWorld(cut.proximal, dp.At[jp] + dp.etaBar[jp])));
     }
   }
 }
@@ -570,7 +398,7 @@ void HybridDynamics::transferSection(int s, bool pack, const double*& cursor, do
   };
   block(d.eta, qdd);
   if (hasPrescribed_) block(d.drive, drive_.data());
-  for (int c : rowCuts_[s]) {
+  for (int c : plan_.rowCuts[s]) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     io(lambda_.data() + cut.rowAdr, lambda_.data() + cut.rowAdr, cut.rows, false);
     if (!cut.isLoop() && model_.vNum(cut.joint) > 0)
@@ -600,20 +428,20 @@ void HybridDynamics::phaseEnds(double& sumNs)
 void HybridDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
   if (timePhases_) mark_ = std::chrono::steady_clock::now();
-  if (distributed_) {
+  if (plan_.distributed) {
     distributedKinematics(q, v);
   } else {
     replicatedKinematics(q, v);
   }
-  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &loadBodies_, external_);
+  evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &plan_.loadBodies, external_);
   // the cut joints of other processes' distal bases: their own springs and
   // dampers act on the parents here too (applyCutJointLoads()), from their
-  // state by message (the body may be in loadBodies_, as a point-to-point
+  // state by message (the body may be in plan_.loadBodies, as a point-to-point
   // element's, its joint forces then formed from q and v's stale entries)
-  if (distributed_)
-    for (int c : touchingCuts_) {
+  if (plan_.distributed)
+    for (int c : plan_.touchingCuts) {
       const model::CutJoint& cut = cuts_.cuts()[c];
-      if (cut.isLoop() || isOwned_[cut.distal]) continue;
+      if (cut.isLoop() || plan_.isOwned[cut.distal]) continue;
       std::fill_n(loads_.tau.begin() + model_.vAdr(cut.joint), model_.vNum(cut.joint), 0.0);
       addJointLoad(model_, cut.joint, t, ghostQ_.data(), ghostV_.data(), loads_.tau.data());
       if (external_ && !external_->joint.empty())
@@ -624,7 +452,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   applyCutJointLoads();
   values_.gamma.clear();
   values_.psi.clear();
-  for (int s : owned_) {
+  for (int s : plan_.owned) {
     sweep(t, s);
     contribute(s);
   }
@@ -638,10 +466,10 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     solvedOnce_ = true;
   }
   phaseEnds(phaseTimes_.solveNs);
-  for (int s : owned_) backSubstitute(t, s);
+  for (int s : plan_.owned) backSubstitute(t, s);
   phaseEnds(phaseTimes_.backSubstitutionNs);
   formCutJointShares();
-  if (distributed_)
+  if (plan_.distributed)
     distributedResults(qdd);
   else
     gatherResults(qdd);
@@ -657,34 +485,34 @@ void HybridDynamics::replicatedKinematics(const double* q, const double* v)
   // anything else: those wait for them
   auto proximalRelative = [&](int s) {
     const int base = cuts_.subchains()[s].baseCut;
-    return base >= 0 && cuts_.cuts()[base].proximal >= 0 && relativePoses_[cuts_.cuts()[base].proximal];
+    return base >= 0 && cuts_.cuts()[base].proximal >= 0 && plan_.relativePoses[cuts_.cuts()[base].proximal];
   };
   auto sendParents = [&](int s) {
     for (int c : cuts_.subchains()[s].distalCuts)
-      if (!isOwned_[cuts_.cuts()[c].distal]) sendBaseState(cuts_.cuts()[c].distal, cuts_.cuts()[c].parentBody);
+      if (!plan_.isOwned[cuts_.cuts()[c].distal]) sendBaseState(cuts_.cuts()[c].distal, cuts_.cuts()[c].parentBody);
   };
   for (BodyPathState& p : pathStates_) p.compute(q, v, kin_);
   for (std::size_t s = 0; s < data_.size(); ++s) {
-    const char n = need_[s];
-    if (relativePoses_[s]) continue;
-    if (n & kNeedAll) {
+    const char n = plan_.need[s];
+    if (plan_.relativePoses[s]) continue;
+    if (n & HybridPlan::kNeedAll) {
       computeKinematicsBaseToTip(model_, q, v, data_[s], kin_);
-      if (link_ && isOwned_[s]) sendParents(static_cast<int>(s));
+      if (link_ && plan_.isOwned[s]) sendParents(static_cast<int>(s));
       continue;
     }
-    if (n & kNeedPoses) computePosesAndTwistsBaseToTip(model_, q, v, data_[s], kin_);
-    if ((n & kNeedBase) && !proximalRelative(static_cast<int>(s)))
+    if (n & HybridPlan::kNeedPoses) computePosesAndTwistsBaseToTip(model_, q, v, data_[s], kin_);
+    if ((n & HybridPlan::kNeedBase) && !proximalRelative(static_cast<int>(s)))
       computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
   }
   // the subchains whose base's state comes by message: their poses relative
   // to the base meanwhile
-  for (int s : owned_)
-    if (relativePoses_[s]) startInBaseFrame(s, q, v);
-  if (!needsAll_) {
+  for (int s : plan_.owned)
+    if (plan_.relativePoses[s]) startInBaseFrame(s, q, v);
+  if (!plan_.needsAll) {
     lastQ_.assign(q, q + model_.nq());
     lastV_.assign(v, v + model_.nv());
   }
-  kinComplete_ = needsAll_ && !anyRelative_;
+  kinComplete_ = plan_.needsAll && !plan_.anyRelative;
   phaseEnds(phaseTimes_.kinematicsNs);
   receiveBaseStates(q, v);
   phaseEnds(phaseTimes_.baseStateNs);
@@ -696,10 +524,10 @@ void HybridDynamics::gatherResults(double* qdd)
   // joints' from the accelerations on either side (eq. 31); what the other
   // processes computed arrives in their packets
   packet_.clear();
-  packet_.push_back(static_cast<double>(owned_.size()));
-  for (int s : owned_) packet_.push_back(s);
+  packet_.push_back(static_cast<double>(plan_.owned.size()));
+  for (int s : plan_.owned) packet_.push_back(s);
   const double* unused = nullptr;
-  for (int s : owned_) transferSection(s, true, unused, qdd);
+  for (int s : plan_.owned) transferSection(s, true, unused, qdd);
   const std::vector<double>* all = &packet_;
   if (exchange_) {
     exchange_(packet_, packets_);

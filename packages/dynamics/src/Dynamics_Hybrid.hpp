@@ -32,6 +32,7 @@
 
 #include "Dynamics_CutSystem.hpp"
 #include "Dynamics_Evaluator.hpp"
+#include "Dynamics_HybridPlan.hpp"
 #include "Dynamics_LoopJoint.hpp"
 #include "Dynamics_PathState.hpp"
 #include "Dynamics_SubchainData.hpp"
@@ -108,17 +109,10 @@ public:
 
   static constexpr int kBaseStateSize = HybridBaseLink::kStateSize;
   using BaseLink = HybridBaseLink;
-  /// The costs that choose between the two ways of forming the motion of a
-  /// subchain whose proximal neighbour another process sweeps, per body, in
-  /// units of a body's plain sweep (bench/results/recursion-passes.csv):
-  /// swept in its base's frame (Dynamics_RelativePoses.hpp), its sweep split
-  /// around the base's state, per body of its own; or its base's parent's
-  /// state straight from the coordinates (Dynamics_PathState.hpp), per body
-  /// on that parent's path from the ground. With one subchain per rank on a
-  /// chain the first wins for the last rank from about seven ranks on; with
-  /// the link's parallel prefix (HybridBaseLink::sendPrefix) no path runs
-  /// from the ground and the base frame is not chosen.
-  static constexpr double kRelativePoseCost = 0.35, kProximalPoseCost = 0.06;
+  /// The costs that choose how a subchain whose proximal neighbour another
+  /// process sweeps forms its motion (HybridPlan, which decides).
+  static constexpr double kRelativePoseCost = HybridPlan::kRelativePoseCost,
+                          kProximalPoseCost = HybridPlan::kProximalPoseCost;
 
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains). A
@@ -185,14 +179,14 @@ public:
   /// How many of their bases' parents' states this process forms from their paths (Dynamics_PathState.hpp).
   int pathStates() const { return static_cast<int>(pathStates_.size()); }
   /// Whether the state is distributed (see the constructor).
-  bool distributedState() const { return distributed_; }
+  bool distributedState() const { return plan_.distributed; }
   /// The bodies of this process's subchains, ascending: the share of the
   /// state it integrates when the state is distributed.
   std::vector<int> ownedBodies() const;
   /// The cut joints whose rows of F_c this process owns (its subchains are
   /// their distal ones): where each row's value is current with a
   /// distributed state.
-  const std::vector<int>& ownedRowCuts() const { return ownedRowCuts_; }
+  const std::vector<int>& ownedRowCuts() const { return plan_.ownedRowCuts; }
   const CutKinematics& cutKinematics(int c) const { return cutKin_[c]; }
   /// Starts (or stops) summing phaseTimes() from zero; off by default, as
   /// it reads the clock five times per call.
@@ -207,8 +201,12 @@ public:
   double positionViolation() const;
   double velocityViolation() const;
 
+  /// What this process forms and sends (decided at construction).
+  const HybridPlan& plan() const { return plan_; }
+
 private:
   struct Handles;
+  void layOutHandles(int s);
   void formCutKinematics();
   void applyCutJointLoads();
   void sweep(double t, int s);
@@ -253,31 +251,20 @@ private:
   const Model& model_;
   CutSet cuts_;
   CutSystemSolver& solver_;
-  std::vector<int> owned_;
   ProcessExchange exchange_;
   BaseLink link_;
-  std::vector<bool> isOwned_;
+  const HybridPlan plan_;
   mutable BodyKinematics kin_;
   AppliedLoads loads_;
   mutable std::vector<SubchainData> data_;  ///< per subchain (only owned ones are swept)
-  /// Per subchain, the kinematics this process forms in every call: a mask of
-  /// kNeedAll (everything), kNeedPoses (poses and twists of all bodies),
-  /// kNeedBase (everything of the base body alone: a distal neighbour's cut geometry).
-  static constexpr char kNeedAll = 1, kNeedPoses = 2, kNeedBase = 4;
-  std::vector<char> need_;
-  bool needsAll_ = true;
-  /// per subchain: swept in its base's frame (see the constructor)
-  std::vector<char> relativePoses_;
-  bool anyRelative_ = false;
-  /// the kinematics of those subchains in their base's frame (poses,
-  /// absolute twists); their data_ are in that frame too
+  /// the kinematics of the subchains swept in their base's frame
+  /// (plan_.relativePoses) in that frame (poses, absolute twists); their
+  /// data_ are in that frame too
   mutable BodyKinematics rel_;
-  std::vector<int> remoteProximal_;  ///< the owned subchains whose proximal one another process sweeps
   /// the parents of owned subchains' bases that another process sweeps:
   /// their state straight from their paths' coordinates, without waiting
   /// for that process's message (which then gives the cut's geometry)
   std::vector<BodyPathState> pathStates_;
-  bool distributed_ = false;
   /// with a distributed state: the cuts from an owned subchain to another
   /// process's, with their parents' states from the owned base's (formed
   /// and sent before the sweep) and that state, kept to form the distal base
@@ -288,31 +275,17 @@ private:
     double state[HybridBaseLink::kStateSize];
   };
   std::vector<std::vector<RemoteDistal>> remoteDistal_;  ///< per subchain
-  /// the parallel prefix of the parents' states (see HybridBaseLink):
-  /// whether it runs, the steps of each round (`cut`'s partial composed
-  /// with `from`'s, sent from `from`'s holder to `cut`'s where they differ),
-  /// and the partial states, kStateSize per cut (only the cuts held here)
-  struct PrefixStep {
-    int cut, from;
-  };
-  bool prefix_ = false;
-  std::vector<std::vector<PrefixStep>> prefixSends_, prefixSteps_;  ///< per round
+  /// the parallel prefix's partial states (see HybridBaseLink), kStateSize
+  /// per cut (only the cuts held here)
   std::vector<double> partial_, nextPartial_;
   BodyKinematics prefixKin_;  ///< scratch: the prefix paths' start bodies at the identity
   /// the parents' states of the owned subchains' cuts to other processes by the prefix, and sent on
   void prefixParentStates(const double* q, const double* v);
   /// the cut joints' q and v received from their distal processes (model
-  /// layout, only those entries), and the cuts this process touches
+  /// layout, only those entries)
   std::vector<double> ghostQ_, ghostV_;
-  std::vector<int> touchingCuts_, ownedRowCuts_;
-  std::vector<int> formedCuts_;
-  /// distributed: owned bodies whose states other processes need (with a
-  /// subchain of the process each goes to), and the bodies whose states come
-  std::vector<std::pair<int, int>> bodySends_;
-  std::vector<int> bodyReceives_;  ///< the cuts whose geometry this process forms: all, or those it touches (distributed)
-  std::vector<int> loadBodies_;  ///< the bodies whose applied loads this process forms
   mutable bool kinComplete_ = true;
-  std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !needsAll_)
+  std::vector<double> lastQ_, lastV_;  ///< the state of the last call, for kinematics() (when !plan_.needsAll)
   std::vector<Handles> handles_;        ///< per subchain
   std::vector<CutKinematics> cutKin_;   ///< per cut
   CutSystemValues values_;
@@ -326,7 +299,6 @@ private:
   /// base's 6 left out), and whether they are one contiguous run
   std::vector<std::vector<int>> speedOf_;
   std::vector<char> contiguous_;
-  std::vector<std::vector<int>> rowCuts_;  ///< per subchain: the cuts whose F_c rows its process sends (distal == s)
   struct CutShares {
     Eigen::Matrix<double, 6, 1> child, parent;  ///< each side's part of the cut joint's qdd (eq. 31)
   };

@@ -65,7 +65,7 @@ void HybridDynamics::rotateHandleBlocksToWorld(int s)
 
 Vec6 HybridDynamics::toWorld(int s, const Vec6& x) const
 {
-  return relativePoses_[s] ? spatial::turnHalves(kin_.R[data_[s].body[0]], x) : x;
+  return plan_.relativePoses[s] ? spatial::turnHalves(kin_.R[data_[s].body[0]], x) : x;
 }
 
 void HybridDynamics::sendBaseState(int to, int parentBody)
@@ -79,8 +79,8 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
 {
   // in subchain order, proximal first: a state received here goes on at
   // once to a subchain further out, with O(1) work
-  for (int s : remoteProximal_) {
-    if (relativePoses_[s]) {
+  for (int s : plan_.remoteProximal) {
+    if (plan_.relativePoses[s]) {
       receiveBaseStateInBaseFrame(s, q, v);
       continue;
     }
@@ -113,11 +113,11 @@ void HybridDynamics::receiveBaseStateInBaseFrame(int s, const double* q, const d
   for (int c : cuts_.subchains()[s].distalCuts) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     relativeToWorld(cut.parentBody, rel_, Rb, comb, wb, vb, kin_);
-    if (!isOwned_[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
+    if (!plan_.isOwned[cut.distal]) sendBaseState(cut.distal, cut.parentBody);
   }
   motionInBaseFrame(s, q, v);
   for (int c : cuts_.subchains()[s].distalCuts)
-    if (need_[cuts_.cuts()[c].distal] & kNeedBase) formDistalBase(c, q, v);
+    if (plan_.need[cuts_.cuts()[c].distal] & HybridPlan::kNeedBase) formDistalBase(c, q, v);
 }
 
 }  // namespace catena::dynamics

@@ -12,7 +12,7 @@ namespace catena::dynamics {
 std::vector<int> HybridDynamics::ownedBodies() const
 {
   std::vector<int> bodies;
-  for (int s : owned_) bodies.insert(bodies.end(), cuts_.subchains()[s].bodies.begin(), cuts_.subchains()[s].bodies.end());
+  for (int s : plan_.owned) bodies.insert(bodies.end(), cuts_.subchains()[s].bodies.begin(), cuts_.subchains()[s].bodies.end());
   std::sort(bodies.begin(), bodies.end());
   return bodies;
 }
@@ -22,35 +22,35 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
   // the owned bases' cut joints' state first, to the processes of their
   // parents, which form the cuts' geometry too (they need it only after
   // their own sweep)
-  for (int s : remoteProximal_) {
+  for (int s : plan_.remoteProximal) {
     const int c = cuts_.subchains()[s].baseCut, k = cuts_.cuts()[c].joint;
     double state[BaseLink::kCutStateSize];
     std::copy(q + model_.qAdr(k), q + model_.qAdr(k) + model_.qNum(k), state);
     std::copy(v + model_.vAdr(k), v + model_.vAdr(k) + model_.vNum(k), state + model_.qNum(k));
     link_.sendCutState(c, state);
   }
-  for (int s : owned_)
-    if (relativePoses_[s]) startInBaseFrame(s, q, v);
+  for (int s : plan_.owned)
+    if (plan_.relativePoses[s]) startInBaseFrame(s, q, v);
   phaseEnds(phaseTimes_.kinematicsNs);
-  if (prefix_) prefixParentStates(q, v);
+  if (plan_.prefix) prefixParentStates(q, v);
   // proximal first: a subchain's base's parent is in kin_ once its process
   // has it. The parents of the cuts to other processes go out before the
   // sweep, from their paths (a few ns per body), as the distal processes
   // wait for them.
-  for (int s : owned_) {
-    if (relativePoses_[s]) {
+  for (int s : plan_.owned) {
+    if (plan_.relativePoses[s]) {
       receiveBaseStateInBaseFrame(s, q, v);
       phaseEnds(phaseTimes_.baseStateNs);
       continue;
     }
     const int base = cuts_.subchains()[s].baseCut;
-    if (base >= 0 && cuts_.cuts()[base].proximal >= 0 && !isOwned_[cuts_.cuts()[base].proximal]) {
+    if (base >= 0 && cuts_.cuts()[base].proximal >= 0 && !plan_.isOwned[cuts_.cuts()[base].proximal]) {
       double state[kBaseStateSize];
       link_.receive(s, state);
       kin_.setState(cuts_.cuts()[base].parentBody, state);
       phaseEnds(phaseTimes_.baseStateNs);
     }
-    if (!prefix_)
+    if (!plan_.prefix)
       for (RemoteDistal& r : remoteDistal_[s]) {
         r.path.compute(q, v, kin_);
         kin_.getState(r.path.body(), r.state);
@@ -61,7 +61,7 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
   // the distal bases from the parents' states sent, which round differently
   // from the sweep's: both processes form the cut's geometry from the same
   // bits (a complement chi of P is not continuous in P: eq. 32)
-  for (int s : owned_)
+  for (int s : plan_.owned)
     for (RemoteDistal& r : remoteDistal_[s]) {
       const int parent = r.path.body();
       double swept[kBaseStateSize];
@@ -73,12 +73,12 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
   // the bodies of loop joints and point-to-point elements between processes:
   // each side's swept state to the other, so both form the loop joint's
   // geometry from the same bits
-  for (const auto& [body, to] : bodySends_) {
+  for (const auto& [body, to] : plan_.bodySends) {
     double state[kBaseStateSize];
     kin_.getState(body, state);
     link_.sendBodyState(to, body, state);
   }
-  for (int body : bodyReceives_) {
+  for (int body : plan_.bodyReceives) {
     double state[kBaseStateSize];
     link_.receiveBodyState(body, state);
     kin_.setState(body, state);
@@ -92,7 +92,7 @@ void HybridDynamics::prefixParentStates(const double* q, const double* v)
   // each cut's parent relative to the start of its path, from the own
   // coordinates alone (the start body at rest at the identity)
   static constexpr double kIdentity[kBaseStateSize] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  for (int s : owned_)
+  for (int s : plan_.owned)
     for (RemoteDistal& r : remoteDistal_[s]) {
       if (r.path.from() >= 0) prefixKin_.setState(r.path.from(), kIdentity);
       r.path.compute(q, v, prefixKin_);
@@ -102,23 +102,23 @@ void HybridDynamics::prefixParentStates(const double* q, const double* v)
   // the rounds: this round's partial states out first, then each held
   // cut's composed with the one it points to (the partial states of the
   // round before on both sides)
-  for (std::size_t round = 0; round < prefixSteps_.size(); ++round) {
+  for (std::size_t round = 0; round < plan_.prefixSteps.size(); ++round) {
     const int r = static_cast<int>(round);
-    for (const PrefixStep& p : prefixSends_[round]) link_.sendPrefix(r, p.cut, partial_.data() + p.from * kBaseStateSize);
-    for (const PrefixStep& p : prefixSteps_[round]) {
+    for (const HybridPlan::PrefixStep& p : plan_.prefixSends[round]) link_.sendPrefix(r, p.cut, partial_.data() + p.from * kBaseStateSize);
+    for (const HybridPlan::PrefixStep& p : plan_.prefixSteps[round]) {
       double received[kBaseStateSize];
       const double* outer = partial_.data() + p.from * kBaseStateSize;
-      if (!isOwned_[cuts_.cuts()[p.from].proximal]) {
+      if (!plan_.isOwned[cuts_.cuts()[p.from].proximal]) {
         link_.receivePrefix(r, p.cut, p.from, received);
         outer = received;
       }
       composeBodyStates(outer, partial_.data() + p.cut * kBaseStateSize, nextPartial_.data() + p.cut * kBaseStateSize);
     }
-    for (const PrefixStep& p : prefixSteps_[round])
+    for (const HybridPlan::PrefixStep& p : plan_.prefixSteps[round])
       std::copy_n(nextPartial_.data() + p.cut * kBaseStateSize, kBaseStateSize, partial_.data() + p.cut * kBaseStateSize);
   }
   // the world states, to the distal processes (and kept for the cuts' geometry)
-  for (int s : owned_)
+  for (int s : plan_.owned)
     for (RemoteDistal& r : remoteDistal_[s]) {
       std::copy_n(partial_.data() + r.cut * kBaseStateSize, kBaseStateSize, r.state);
       link_.send(cuts_.cuts()[r.cut].distal, r.state);
@@ -129,7 +129,7 @@ void HybridDynamics::prefixParentStates(const double* q, const double* v)
 void HybridDynamics::formDistalBase(int c, const double* q, const double* v)
 {
   const model::CutJoint& cut = cuts_.cuts()[c];
-  if (distributed_) {
+  if (plan_.distributed) {
     const int k = cut.joint, nq = model_.qNum(k);
     double state[BaseLink::kCutStateSize];
     link_.receiveCutState(c, state);
@@ -146,12 +146,12 @@ void HybridDynamics::distributedResults(double* qdd)
   // the parent's share of each cut joint's qdd to the distal process first
   // (eq. 31), then the owned speeds, a cut joint's adding the two shares in
   // the order the gathered results do (the same bits)
-  for (int s : owned_)
+  for (int s : plan_.owned)
     for (int c : cuts_.subchains()[s].distalCuts) {
       const model::CutJoint& cut = cuts_.cuts()[c];
-      if (!isOwned_[cut.distal] && model_.vNum(cut.joint) > 0) link_.sendShare(c, shares_[c].parent.data());
+      if (!plan_.isOwned[cut.distal] && model_.vNum(cut.joint) > 0) link_.sendShare(c, shares_[c].parent.data());
     }
-  for (int s : owned_) {
+  for (int s : plan_.owned) {
     const SubchainData& d = data_[s];
     const std::vector<int>& speeds = speedOf_[s];
     const int n = static_cast<int>(speeds.size()), first = d.nv - n;
@@ -164,7 +164,7 @@ void HybridDynamics::distributedResults(double* qdd)
     const int nu = model_.vNum(cut.joint), adr = model_.vAdr(cut.joint);
     if (nu == 0) continue;
     double parent[BaseLink::kShareSize] = {0, 0, 0, 0, 0, 0};
-    if (cut.proximal >= 0 && isOwned_[cut.proximal])
+    if (cut.proximal >= 0 && plan_.isOwned[cut.proximal])
       std::copy(shares_[c].parent.data(), shares_[c].parent.data() + nu, parent);
     else if (cut.proximal >= 0)
       link_.receiveShare(c, parent);

@@ -4,6 +4,16 @@
 /// step of their pass, which rides inside the triangularization
 /// (Dynamics_Hybrid.hpp has the equations). Private to Dynamics_Hybrid.cpp
 /// and Dynamics_HybridBaseFrame.cpp, which both run that pass.
+///
+/// The paper's names (section II.C) for what is formed here; a handle is any
+/// body a cut load acts on, where the paper has only the terminal body and
+/// the base:
+///   T-hat F_c (eq. 27)         Walk::Y = (W^h_k)^T: handle h's load carried to body k
+///   B_T^{ik}, B_0^{ik} (29-30) M_kk^-1 V^h_k, V = P^T W, for h the terminal
+///                              body or the base; their recursive term
+///                              -I-hat S^T P B^{i(k-1)} is the base-to-tip pass
+///   zeta^{ik} (eqs. 23, 28)    backSubstitute(): u_k += sum_h V^h_k f_h, then that pass
+///   A-bar at a handle (eq. 31) A0 (without cut loads) + sum_h' Lambda_{hh'} f_h'
 #include <vector>
 
 #include "Dynamics_Hybrid.hpp"

@@ -32,7 +32,7 @@ SubchainData::SubchainData(const Model& m, const Subchain& sc)
   At.resize(nbody);
   Ihat.resize(nbody);
   Fhat.resize(nbody);
-  Abar.resize(nbody);
+  etaBar.resize(nbody);
   P.resize(nv);
   U.resize(nv);
   u.resize(nv);

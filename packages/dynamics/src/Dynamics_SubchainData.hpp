@@ -43,7 +43,7 @@ struct SubchainData {
   std::vector<Vec6> U;      ///< I-hat P: the columns that T removes, eq. (22)            (nv)
   std::vector<double> Dinv; ///< (M_kk)^-1 = (P^T I-hat P)^-1 of eq. (22), nu x nu each
   std::vector<double> u;    ///< tau + P^T F-hat: right side of eq. (24) before the eta-bar term  (nv)
-  std::vector<Vec6> Abar;   ///< eta-bar^{ik}: the part of A^{ik} explicit in qdd, eq. (25)  (nbody)
+  std::vector<Vec6> etaBar;   ///< eta-bar^{ik}: the part of A^{ik} explicit in qdd, eq. (25)  (nbody)
   std::vector<double> eta;  ///< eta^{ik}: qdd without cut-joint loads, eq. (24)           (nv)
   std::vector<double> drive;  ///< driving generalized force of specified joints           (nv)
   /// the first coordinate of each joint, its sine and cosine (what a

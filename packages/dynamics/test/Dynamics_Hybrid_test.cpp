@@ -62,7 +62,7 @@ Vec6 reactionLoad(const Model& m, const RecursiveDynamics& rec, const AppliedLoa
     while (a >= 0 && a != k) a = m.parent(a);
     if (a != k) continue;  // not in k's subtree
     const Mat3 Ic = kin.R[j] * m.inertiaInJointFrame(j) * kin.R[j].transpose();
-    const Vec6 A = d.At[j] + d.Abar[j];
+    const Vec6 A = d.At[j] + d.etaBar[j];
     const Vec3 w = kin.V[j].head<3>();
     Vec6 inertia;
     inertia << Ic * A.head<3>() + w.cross(Ic * w), m.body(j).mass * A.tail<3>();

@@ -124,11 +124,9 @@ int ModelBuilder::jointIndex(const std::string& name) const
   return it == joint_index_.end() || it->second < 0 ? -1 : it->second;
 }
 
-Model ModelBuilder::build() const
+std::vector<int> ModelBuilder::inboardJoints() const
 {
   const int nb = bodyCount();
-  if (nb == 0) fail("the model has no bodies");
-
   // each body needs exactly one inboard joint
   std::vector<int> inboard(nb, -1);
   for (int j = 0; j < static_cast<int>(joints_.size()); ++j) {
@@ -163,6 +161,12 @@ Model ModelBuilder::build() const
     for (int x : path) state[x] = 2;
   }
 
+  return inboard;
+}
+
+std::vector<int> ModelBuilder::depthFirstOrder() const
+{
+  const int nb = bodyCount();
   // depth-first order from ground: subtrees are contiguous, parents first
   std::vector<std::vector<int>> kids(nb + 1);  // kids[0] = roots, kids[b+1] = children of b
   for (int j = 0; j < static_cast<int>(joints_.size()); ++j)
@@ -174,10 +178,13 @@ Model ModelBuilder::build() const
     order.push_back(b);
     for (auto it = kids[b + 1].rbegin(); it != kids[b + 1].rend(); ++it) stack.push_back(*it);
   }
-  std::vector<int> newIndex(nb);
-  for (int k = 0; k < nb; ++k) newIndex[order[k]] = k;
+  return order;
+}
 
-  Model m;
+void ModelBuilder::formTree(Model& m, const std::vector<int>& order, const std::vector<int>& inboard,
+                            const std::vector<int>& newIndex) const
+{
+  const int nb = bodyCount();
   m.bodies_.resize(nb);
   m.joints_.resize(nb);
   m.children_.assign(nb, {});
@@ -212,6 +219,11 @@ Model ModelBuilder::build() const
   for (int j = 0; j < static_cast<int>(joints_.size()); ++j)
     m.deck_order_[j] = newIndex[joints_[j].child];
 
+}
+
+void ModelBuilder::formConstantGeometry(Model& m)
+{
+  const int nb = m.nbody();
   // constant geometry in each body's computational frame (its child joint frame Jc)
   for (int k = 0; k < nb; ++k) {
     const Joint& jt = m.joints_[k];
@@ -228,6 +240,11 @@ Model ModelBuilder::build() const
     }
   }
 
+}
+
+void ModelBuilder::checkJointLoads(const Model& m)
+{
+  const int nb = m.nbody();
   for (int k = 0; k < nb; ++k) {
     const JointLoad& l = m.joint_loads_[k];
     const Joint& jt = m.joints_[k];
@@ -246,6 +263,10 @@ Model ModelBuilder::build() const
         fail(who + "'Force Table' times must increase strictly");
   }
 
+}
+
+void ModelBuilder::addElements(Model& m, const std::vector<int>& newIndex) const
+{
   m.body_loads_ = body_loads_;
   for (auto& l : m.body_loads_) l.body = newIndex.at(l.body);
   m.p2p_ = p2p_;
@@ -270,6 +291,21 @@ Model ModelBuilder::build() const
     l.childFrame = inComputationalFrame(l.joint.child, lj.inChild);
     m.loop_joints_.push_back(l);
   }
+}
+
+Model ModelBuilder::build() const
+{
+  const int nb = bodyCount();
+  if (nb == 0) fail("the model has no bodies");
+  const std::vector<int> inboard = inboardJoints();
+  const std::vector<int> order = depthFirstOrder();
+  std::vector<int> newIndex(nb);
+  for (int k = 0; k < nb; ++k) newIndex[order[k]] = k;
+  Model m;
+  formTree(m, order, inboard, newIndex);
+  formConstantGeometry(m);
+  checkJointLoads(m);
+  addElements(m, newIndex);
   m.gravity_ = gravity_;
   m.subchains_.resize(1);
   m.subchains_[0].bodies.resize(nb);

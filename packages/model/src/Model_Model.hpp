@@ -166,6 +166,17 @@ public:
 private:
   std::vector<Body> bodies_;
   Joint checkedJoint(const Joint& joint, const Vec3& axis) const;
+  /// build()'s steps: each body's one inboard joint (connected to ground,
+  /// no cycle); the depth-first order from ground; the model's joint tree in
+  /// that order; its constant geometry; the joint loads' sizes; the body
+  /// loads, point-to-point elements and loop joints renumbered.
+  std::vector<int> inboardJoints() const;
+  std::vector<int> depthFirstOrder() const;
+  void formTree(Model& m, const std::vector<int>& order, const std::vector<int>& inboard,
+                const std::vector<int>& newIndex) const;
+  static void formConstantGeometry(Model& m);
+  static void checkJointLoads(const Model& m);
+  void addElements(Model& m, const std::vector<int>& newIndex) const;
   std::vector<Joint> joints_, loop_joints_;
   std::vector<JointLoad> joint_loads_;
   std::vector<BodyLoad> body_loads_;
