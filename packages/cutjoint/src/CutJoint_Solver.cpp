@@ -102,6 +102,15 @@ struct TrilinosCutSolver::Impl {
   void chooseTurned(const model::CutSet& cuts);
   /// x in the turned rows to x in the cut joints' own: x_c = Q_c x'_c.
   void unturn(const model::CutSet& cuts, Eigen::VectorXd& x) const;
+  /// The sparse path's solve: Gamma assembled, decoupled and turned, the
+  /// kept rows factored, the suspects' Schur complement where they are
+  /// singular (lastSingular); x in the turned basis, cond filled.
+  Eigen::VectorXd solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                              dynamics::GammaConditioning& cond);
+  /// The Belos system's start (the hold's prediction on the owned rows) and
+  /// its end: residual, statistics, the rows every rank needs, the hold.
+  void startFromHold(double t, bool discontinuity);
+  void finishSolve(double t, std::vector<double>& lambda);
   /// Psi_D - Gamma_D x over every rank against the mean size of the terms of the
   /// rows of the cuts with dropped rows: true when above kDroppedResidualTolerance.
   bool droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
@@ -740,150 +749,171 @@ void TrilinosCutSolver::solveOnce(const model::CutSet& cuts, const dynamics::Cut
 {
   Impl& d = *impl_;
   if (d.sparseDirect()) {
-    d.assembleGlobal(cuts, values);
-    d.decouple();
-    dynamics::GammaConditioning cond;
-    cond.rows = cond.rank = d.selection.kept();
-    Eigen::VectorXd x;
-    d.lastSingular = !d.factorSparse(cond.pivotRatio);
-    x = d.lastSingular ? d.solveSingular(cond) : Eigen::VectorXd(d.ldlt.solve(d.psiGlobal));
-    reportConditioning(cuts, t, cond);
-    d.stats.residual = (d.sparse * x - d.psiGlobal).norm() / std::max(d.psiGlobal.norm(), 1e-300);
-    d.unturn(cuts, x);
-    std::copy(x.data(), x.data() + x.size(), lambda.begin());
-    d.stats.iterations = 0;
-    ++d.stats.solves;
-    d.stats.maxResidual = std::max(d.stats.maxResidual, d.stats.residual);
+    solveSparseDirect(cuts, values, t, lambda);
     return;
   }
   const bool first = d.problem.is_null() && d.direct.is_null();
   d.lastSingular = false;
   d.fill(cuts, values);
   if (first) d.setupSolvers(cuts);
-
-  // warm start: the hold of earlier solutions, on the owned rows
-  if (discontinuity) d.hold.reset();
-  d.hold.predict(t, d.guess);
-  {
-    auto xv = d.x->getDataNonConst(0);
-    for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i) {
-      const GO row = d.ownedMap->getGlobalElement(i);
-      xv[i] = d.droppedIndex[row] >= 0 ? 0.0 : d.guess[row];
-    }
-  }
-
-  SolveStats& st = d.stats;
+  d.startFromHold(t, discontinuity);
   if (!d.direct.is_null()) {
-    if (st.solves == 0) d.direct->symbolicFactorization();
+    if (d.stats.solves == 0) d.direct->symbolicFactorization();
     d.direct->numericFactorization();
     d.direct->solve(d.x.ptr(), d.psi.ptr());
-    st.iterations = 0;
+    d.stats.iterations = 0;
   } else {
-    // a singular position: the sparse regularized solve until the kept rows'
-    // Gamma is regular again (a Krylov solver would only stall again)
-    auto sparseSolve = [&]() {
-      d.assembleGlobal(cuts, values);
-      d.decouple();
-      dynamics::GammaConditioning cond;
-      cond.rows = cond.rank = d.selection.kept();
-      Eigen::VectorXd xs;
-      if (d.factorSparse(cond.pivotRatio)) {
-        xs = d.ldlt.solve(d.psiGlobal);
-        d.singular = false;
-      } else {
-        xs = d.solveSingular(cond);
-        d.singular = d.lastSingular = true;
-      }
-      reportConditioning(cuts, t, cond);
-      d.unturn(cuts, xs);
-      auto xv = d.x->getDataNonConst(0);
-      for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
-        xv[i] = xs[d.ownedMap->getGlobalElement(i)];
-      st.iterations = 0;
-    };
-    // the preconditioner's own factorizations can fail at a singular
-    // position (a block LU of BLOCK_RELAXATION finding its block singular):
-    // with loops that is handed to the sparse solve too, on every rank alike
-    std::string precFailure;
-    if (!d.singular && !d.prec.is_null()) {
-      try {
-        d.prec->compute();
-      } catch (const std::exception& e) {
-        precFailure = e.what();
-      }
-      int failedHere = precFailure.empty() ? 0 : 1, failedAny = failedHere;
-      if (d.comm->getSize() > 1) Teuchos::reduceAll(*d.comm, Teuchos::REDUCE_MAX, 1, &failedHere, &failedAny);
-      if (failedAny && !cuts.hasLoops())
-        throw std::runtime_error("Linear Solver: the preconditioner could not be computed at t = " + std::to_string(t) +
-                                 (precFailure.empty() ? std::string(" (on another rank)") : ": " + precFailure));
-      if (failedAny) d.singular = true;
-    }
-    if (d.singular) {
-      sparseSolve();
-    } else {
-      d.problem->setProblem(d.x, d.psi);
-      d.belos->setProblem(d.problem);
-      // Belos throws on a breakdown (NaN in the residual, as CG on a singular Gamma can give)
-      Belos::ReturnType ret = Belos::Unconverged;
-      std::string breakdown;
-      try {
-        ret = d.belos->solve();
-      } catch (const std::exception& e) {
-        breakdown = e.what();
-      }
-      st.iterations = d.belos->getNumIters();
-      auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
-      st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
-                         ? cg->getConditionEstimate() : -1.0;
-      // a singular position can leave CG's recurrence "converged" while the
-      // true residual is not: the explicit residual decides
-      if (ret == Belos::Converged && cuts.hasLoops()) {
-        const auto [rn, bn] = d.residualNorms();
-        const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
-        if (rn > 1e3 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;
-      }
-      if (ret != Belos::Converged) {
-        // a singular position of a loop (or a badly conditioned Gamma)
-        // stalls Krylov solvers: the sparse direct solve takes over (until
-        // Gamma is regular again)
-        if (cuts.hasLoops()) {
-          sparseSolve();
-        } else {
-          std::ostringstream os;
-          os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after "
-             << st.iterations << " iterations (relative residual " << d.belos->achievedTol() << ")";
-          if (!breakdown.empty()) os << ": it broke down (" << model::trilinosReason(breakdown) << ")";
-          os << "; raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
-          throw std::runtime_error(os.str());
-        }
-      }
-    }
+    solveKrylov(cuts, values, t);
   }
-  // relative residual |Psi - Gamma x| / |Psi|
-  {
-    const auto [rn, bn] = d.residualNorms();
-    st.residual = bn > 0.0 ? rn / bn : rn;
-  }
-  ++st.solves;
-  st.totalIterations += st.iterations;
-  st.maxResidual = std::max(st.maxResidual, st.residual);
+  d.finishSolve(t, lambda);
+}
 
-  // every rank gets the rows its subchains need
-  d.xOverlap->doImport(*d.x, *d.importer, Tpetra::INSERT);
-  auto xo = d.xOverlap->getData(0);
-  for (LO i = 0; i < static_cast<LO>(d.overlapMap->getNodeNumElements()); ++i)
-    lambda[d.overlapMap->getGlobalElement(i)] = xo[i];
-  if (d.lastSingular) {
-    // loads at a singular position predict nothing (they are not unique, and
-    // near it they are large): the next solve starts from zero
-    d.hold.reset();
-    std::fill(d.guess.begin(), d.guess.end(), 0.0);
+void TrilinosCutSolver::solveSparseDirect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
+                                          std::vector<double>& lambda)
+{
+  Impl& d = *impl_;
+  dynamics::GammaConditioning cond;
+  Eigen::VectorXd x = d.solveSparse(cuts, values, cond);
+  reportConditioning(cuts, t, cond);
+  d.stats.residual = (d.sparse * x - d.psiGlobal).norm() / std::max(d.psiGlobal.norm(), 1e-300);
+  d.unturn(cuts, x);
+  std::copy(x.data(), x.data() + x.size(), lambda.begin());
+  d.stats.iterations = 0;
+  ++d.stats.solves;
+  d.stats.maxResidual = std::max(d.stats.maxResidual, d.stats.residual);
+}
+
+void TrilinosCutSolver::sparseSolveIntoSolution(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                                double t)
+{
+  // a singular position: the sparse regularized solve until the kept rows'
+  // Gamma is regular again (a Krylov solver would only stall again)
+  Impl& d = *impl_;
+  dynamics::GammaConditioning cond;
+  Eigen::VectorXd x = d.solveSparse(cuts, values, cond);
+  d.singular = d.lastSingular;
+  reportConditioning(cuts, t, cond);
+  d.unturn(cuts, x);
+  auto xv = d.x->getDataNonConst(0);
+  for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i) xv[i] = x[d.ownedMap->getGlobalElement(i)];
+  d.stats.iterations = 0;
+}
+
+bool TrilinosCutSolver::preconditionerFails(const model::CutSet& cuts, double t)
+{
+  // the preconditioner's own factorizations can fail at a singular
+  // position (a block LU of BLOCK_RELAXATION finding its block singular):
+  // with loops that is handed to the sparse solve too, on every rank alike
+  Impl& d = *impl_;
+  std::string precFailure;
+  try {
+    d.prec->compute();
+  } catch (const std::exception& e) {
+    precFailure = e.what();
+  }
+  int failedHere = precFailure.empty() ? 0 : 1, failedAny = failedHere;
+  if (d.comm->getSize() > 1) Teuchos::reduceAll(*d.comm, Teuchos::REDUCE_MAX, 1, &failedHere, &failedAny);
+  if (failedAny && !cuts.hasLoops())
+    throw std::runtime_error("Linear Solver: the preconditioner could not be computed at t = " + std::to_string(t) +
+                             (precFailure.empty() ? std::string(" (on another rank)") : ": " + precFailure));
+  return failedAny != 0;
+}
+
+void TrilinosCutSolver::solveKrylov(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t)
+{
+  Impl& d = *impl_;
+  SolveStats& st = d.stats;
+  if (!d.singular && !d.prec.is_null() && preconditionerFails(cuts, t)) d.singular = true;
+  if (d.singular) {
+    sparseSolveIntoSolution(cuts, values, t);
     return;
   }
-  auto xv = d.x->getData(0);
-  for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i)
-    d.guess[d.ownedMap->getGlobalElement(i)] = xv[i];
-  d.hold.record(t, d.guess);
+  d.problem->setProblem(d.x, d.psi);
+  d.belos->setProblem(d.problem);
+  // Belos throws on a breakdown (NaN in the residual, as CG on a singular Gamma can give)
+  Belos::ReturnType ret = Belos::Unconverged;
+  std::string breakdown;
+  try {
+    ret = d.belos->solve();
+  } catch (const std::exception& e) {
+    breakdown = e.what();
+  }
+  st.iterations = d.belos->getNumIters();
+  auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
+  st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
+                     ? cg->getConditionEstimate() : -1.0;
+  // a singular position can leave CG's recurrence "converged" while the
+  // true residual is not: the explicit residual decides
+  if (ret == Belos::Converged && cuts.hasLoops()) {
+    const auto [rn, bn] = d.residualNorms();
+    const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
+    if (rn > 1e3 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;
+  }
+  if (ret == Belos::Converged) return;
+  // a singular position of a loop (or a badly conditioned Gamma) stalls
+  // Krylov solvers: the sparse direct solve takes over (until Gamma is
+  // regular again)
+  if (cuts.hasLoops()) {
+    sparseSolveIntoSolution(cuts, values, t);
+    return;
+  }
+  std::ostringstream os;
+  os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after " << st.iterations
+     << " iterations (relative residual " << d.belos->achievedTol() << ")";
+  if (!breakdown.empty()) os << ": it broke down (" << model::trilinosReason(breakdown) << ")";
+  os << "; raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
+  throw std::runtime_error(os.str());
+}
+
+Eigen::VectorXd TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                                     dynamics::GammaConditioning& cond)
+{
+  assembleGlobal(cuts, values);
+  decouple();
+  cond.rows = cond.rank = selection.kept();
+  const bool regular = factorSparse(cond.pivotRatio);
+  Eigen::VectorXd x = regular ? Eigen::VectorXd(ldlt.solve(psiGlobal)) : solveSingular(cond);
+  lastSingular = !regular;
+  return x;
+}
+
+void TrilinosCutSolver::Impl::startFromHold(double t, bool discontinuity)
+{
+  // warm start: the hold of earlier solutions, on the owned rows
+  if (discontinuity) hold.reset();
+  hold.predict(t, guess);
+  auto xv = x->getDataNonConst(0);
+  for (LO i = 0; i < static_cast<LO>(ownedMap->getNodeNumElements()); ++i) {
+    const GO row = ownedMap->getGlobalElement(i);
+    xv[i] = droppedIndex[row] >= 0 ? 0.0 : guess[row];
+  }
+}
+
+void TrilinosCutSolver::Impl::finishSolve(double t, std::vector<double>& lambda)
+{
+  // relative residual |Psi - Gamma x| / |Psi|
+  {
+    const auto [rn, bn] = residualNorms();
+    stats.residual = bn > 0.0 ? rn / bn : rn;
+  }
+  ++stats.solves;
+  stats.totalIterations += stats.iterations;
+  stats.maxResidual = std::max(stats.maxResidual, stats.residual);
+  // every rank gets the rows its subchains need
+  xOverlap->doImport(*x, *importer, Tpetra::INSERT);
+  auto xo = xOverlap->getData(0);
+  for (LO i = 0; i < static_cast<LO>(overlapMap->getNodeNumElements()); ++i)
+    lambda[overlapMap->getGlobalElement(i)] = xo[i];
+  if (lastSingular) {
+    // loads at a singular position predict nothing (they are not unique, and
+    // near it they are large): the next solve starts from zero
+    hold.reset();
+    std::fill(guess.begin(), guess.end(), 0.0);
+    return;
+  }
+  auto xv = x->getData(0);
+  for (LO i = 0; i < static_cast<LO>(ownedMap->getNodeNumElements()); ++i) guess[ownedMap->getGlobalElement(i)] = xv[i];
+  hold.record(t, guess);
 }
 
 int TrilinosCutSolver::gammaRows() const { return impl_->selection.rows(); }

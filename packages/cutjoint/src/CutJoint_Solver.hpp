@@ -98,6 +98,15 @@ private:
   /// One solve with the current row selection.
   void solveOnce(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
                  bool discontinuity, std::vector<double>& lambda);
+  /// Its steps: the sparse LDL^T on the kept rows (`Direct`); the Belos
+  /// solve, handing a singular position of a loop to the sparse solve; that
+  /// sparse solve into the Belos system's solution; whether the
+  /// preconditioner fails to compute on any rank (thrown without loops).
+  void solveSparseDirect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
+                         std::vector<double>& lambda);
+  void solveKrylov(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t);
+  void sparseSolveIntoSolution(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t);
+  bool preconditionerFails(const model::CutSet& cuts, double t);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
