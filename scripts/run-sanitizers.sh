@@ -19,7 +19,7 @@ labels="${LABELS:-sanitizer}"
 mkdir -p "$dir"
 cmake -S . -B "$dir" -DCMAKE_C_COMPILER="$(command -v "${SANITIZE_CC:-clang}")" -DCMAKE_CXX_COMPILER="$(command -v "${SANITIZE_CXX:-clang++}")" \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCATENA_SANITIZE=address,undefined \
-      -DCATENA_NATIVE=OFF -DCATENA_BUILD_BENCH=OFF "$@" > "$dir/configure.log" 2>&1 \
+      -DCATENA_NATIVE=OFF -DCATENA_BUILD_BENCH=OFF -DCATENA_CHECKS=ON "$@" > "$dir/configure.log" 2>&1 \
   || { cat "$dir/configure.log"; exit 1; }
 start=$SECONDS
 cmake --build "$dir" -j "$jobs"

@@ -10,6 +10,7 @@
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_RelativePoses.hpp"
 #include "Dynamics_Triangularize.hpp"
+#include "Spatial_Assert.hpp"
 #include "Spatial_Rotation.hpp"
 
 namespace catena::dynamics {
@@ -115,6 +116,7 @@ void HybridDynamics::layOutHandles(int s)
   for (int i = 0; i < h.nh(); ++i)
     for (int j = h.body[i]; j >= 0; j = d.parent[j])
       if (d.vNum[j] > 0) h.path[i].push_back(j);
+  h.nv = d.nv;
   h.V.assign(h.nh() * d.nv, Vec8::Zero());
   h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
   h.A0.assign(h.nh(), Vec6::Zero());
@@ -222,18 +224,18 @@ void HybridDynamics::formHandleCouplings(int s)
       const auto& hs = h.through[j];
       const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
       if (hs.size() < 2 || nu == 0 || model_.isPrescribed(k)) continue;
-      const double* Dinv = d.Dinv.data() + d.dAdr[j];
+      const SubchainData::ConstBlock Dinv = d.jointDinv(j);
       for (std::size_t x = 0; x < hs.size(); ++x) {
         const int i = hs[x];
-        const Vec8* Vi = h.V.data() + i * d.nv + a;
+        const Vec8* Vi = h.Vat(i, a);
         Vec8 VD[6];
         for (int r = 0; r < nu; ++r) {
           VD[r].setZero();
-          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv[r2 + r * nu];
+          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv(r2, r);
         }
         for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
           const int i2 = hs[x2];
-          const Vec8* V2 = h.V.data() + i2 * d.nv + a;
+          const Vec8* V2 = h.Vat(i2, a);
           Mat6& L = h.Lambda[i * nh + i2];  // i < i2: through[j] lists handles in order
           for (int r = 0; r < nu; ++r) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
         }
@@ -338,7 +340,7 @@ void HybridDynamics::backSubstitute(double t, int s)
   // along each handle's path
   for (int i = 0; i < h.nh(); ++i) {
     const Vec8 f = h.f[i];
-    const Vec8* V = h.V.data() + i * d.nv;
+    const Vec8* V = h.Vat(i, 0);
     for (int j : h.path[i])
       for (int r = 0, a = d.vAdr[j]; r < d.vNum[j]; ++r) d.u[a + r] += V[a + r].dot(f);
   }
@@ -425,8 +427,35 @@ void HybridDynamics::phaseEnds(double& sumNs)
   mark_ = now;
 }
 
+std::string HybridDynamics::check() const
+{
+  // the workspace against the model, the cut set and the plan
+  const std::size_t ns = cuts_.subchains().size(), nc = cuts_.cuts().size();
+  if (plan_.need.size() != ns || plan_.isOwned.size() != ns || plan_.relativePoses.size() != ns ||
+      data_.size() != ns || handles_.size() != ns || speedOf_.size() != ns || remoteDistal_.size() != ns)
+    return "one plan entry, workspace and handle set per subchain";
+  if (cutKin_.size() != nc || shares_.size() != nc || lambda_.size() != static_cast<std::size_t>(cuts_.rowCount()) ||
+      drive_.size() != static_cast<std::size_t>(model_.nv()))
+    return "one geometry and share per cut, rowCount() loads, nv driving forces";
+  for (int s : plan_.owned) {
+    const std::string d = data_[s].check(model_);
+    if (!d.empty()) return "subchain " + std::to_string(s) + ": " + d;
+    const Handles& h = handles_[s];
+    const std::size_t nh = static_cast<std::size_t>(h.nh());
+    if (h.V.size() != nh * static_cast<std::size_t>(data_[s].nv) || h.Lambda.size() != nh * nh ||
+        h.A0.size() != nh || h.f.size() != nh || h.walk.size() != nh || h.path.size() != nh ||
+        h.through.size() != static_cast<std::size_t>(data_[s].nbody))
+      return "subchain " + std::to_string(s) + ": handle arrays of nh, nh x nv and nh x nh entries";
+    for (const Handles::Touch& tc : h.touch)
+      if (tc.handle < 0 || tc.handle >= h.nh() || tc.cut < 0 || tc.cut >= static_cast<int>(nc))
+        return "subchain " + std::to_string(s) + ": each touching cut on one of its handles";
+  }
+  return {};
+}
+
 void HybridDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
+  CATENA_ASSERT(check().empty(), check());
   if (timePhases_) mark_ = std::chrono::steady_clock::now();
   if (plan_.distributed) {
     distributedKinematics(q, v);

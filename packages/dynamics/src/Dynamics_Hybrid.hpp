@@ -27,6 +27,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -207,6 +208,9 @@ public:
 private:
   struct Handles;
   void layOutHandles(int s);
+  /// What is inconsistent in the workspace, or empty (the check at the top
+  /// of each evaluation with CATENA_CHECKS, Spatial_Assert.hpp).
+  std::string check() const;
   void formCutKinematics();
   void applyCutJointLoads();
   void sweep(double t, int s);

@@ -49,7 +49,11 @@ struct HybridDynamics::Handles {
     Vec8 A0;
   };
   std::vector<Walk> walk;
+  int nv = 0;  ///< the subchain's speeds
   int nh() const { return static_cast<int>(body.size()); }
+  /// V^h_k of handle i from local speed a on
+  Vec8* Vat(int i, int a) { return V.data() + i * nv + a; }
+  const Vec8* Vat(int i, int a) const { return V.data() + i * nv + a; }
 };
 
 
@@ -68,7 +72,7 @@ void HybridDynamics::handleStep(double t, int s, int j)
   Handles& h = handles_[s];
   const int nh = h.nh();
   const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j], jp = d.parent[j];
-  const double* Dinv = d.Dinv.data() + d.dAdr[j];
+  const SubchainData::ConstBlock Dinv = d.jointDinv(j);
   for (int i : h.through[j]) {
     Handles::Walk& w = h.walk[i];
     Mat86& Y = w.Y;  // (W^h_k)^T, rows 6-7 zero
@@ -84,7 +88,7 @@ void HybridDynamics::handleStep(double t, int s, int j)
         A0.head<6>() = d.At[j];
       }
     }
-    Vec8* V = h.V.data() + i * d.nv + a;
+    Vec8* V = h.Vat(i, a);
     // V = Y P with the columns summed in pairs: the pass is one long chain
     // of dependent updates of Y, so its latency is what counts
     if constexpr (kInertia)
@@ -100,7 +104,7 @@ void HybridDynamics::handleStep(double t, int s, int j)
         for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
     } else if (nu == 1) {
       // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
-      const Vec8 VD = Dinv[0] * V[0];
+      const Vec8 VD = Dinv(0, 0) * V[0];
       if constexpr (kForce) A0 += VD * d.u[a];
       if constexpr (kInertia) {
         L.noalias() += VD * V[0].head<6>().transpose();
@@ -111,7 +115,7 @@ void HybridDynamics::handleStep(double t, int s, int j)
       Vec8 VD[6];
       for (int r = 0; r < nu; ++r) {
         VD[r].setZero();
-        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv[r2 + r * nu] * V[r2];
+        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Dinv(r2, r) * V[r2];
         if constexpr (kForce) A0 += VD[r] * d.u[a + r];
         if constexpr (kInertia) L.noalias() += VD[r] * V[r].head<6>().transpose();
       }

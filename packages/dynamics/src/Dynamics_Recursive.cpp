@@ -1,6 +1,7 @@
 #include "Dynamics_Recursive.hpp"
 
 #include "Dynamics_Triangularize.hpp"
+#include "Spatial_Assert.hpp"
 #include "Spatial_SinCos.hpp"
 
 #include <algorithm>
@@ -332,6 +333,8 @@ const BodyKinematics& RecursiveDynamics::kinematicsAt(const double* q, const dou
 
 void RecursiveDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
+  if constexpr (CATENA_CHECKS_ON)
+    for (const SubchainData& d : data_) CATENA_ASSERT(d.check(model_).empty(), d.check(model_));
   for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
   evaluateAppliedLoads(model_, t, q, v, kin_, loads_, nullptr, external_);
   for (std::size_t s = 0; s < data_.size(); ++s) {

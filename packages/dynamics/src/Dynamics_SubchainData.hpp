@@ -5,6 +5,7 @@
 /// indexed by the body's position j in Subchain::bodies (parents first) or,
 /// for per-speed arrays, by the local speed address vAdr[j] .. + vNum[j].
 /// Everything is in world components about each body's mass center.
+#include <string>
 #include <vector>
 
 #include "Model_Model.hpp"
@@ -49,6 +50,26 @@ struct SubchainData {
   /// the first coordinate of each joint, its sine and cosine (what a
   /// revolute joint turns by), formed for all joints at once     (nbody)
   std::vector<double> angle, sinq, cosq;
+
+  /// Joint j's slices: its columns of P and U (6 x nu), its M_kk^-1 (nu x
+  /// nu, column-major) and its rows of u and eta.
+  using Columns = Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>;
+  using ConstColumns = Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>>;
+  using Block = Eigen::Map<Eigen::MatrixXd>;
+  using ConstBlock = Eigen::Map<const Eigen::MatrixXd>;
+  using Slice = Eigen::Map<Eigen::VectorXd>;
+  using ConstSlice = Eigen::Map<const Eigen::VectorXd>;
+  Columns jointP(int j) { return Columns(P[vAdr[j]].data(), 6, vNum[j]); }
+  ConstColumns jointP(int j) const { return ConstColumns(P[vAdr[j]].data(), 6, vNum[j]); }
+  ConstColumns jointU(int j) const { return ConstColumns(U[vAdr[j]].data(), 6, vNum[j]); }
+  ConstBlock jointDinv(int j) const { return ConstBlock(Dinv.data() + dAdr[j], vNum[j], vNum[j]); }
+  Slice jointu(int j) { return Slice(u.data() + vAdr[j], vNum[j]); }
+  ConstSlice jointEta(int j) const { return ConstSlice(eta.data() + vAdr[j], vNum[j]); }
+  /// What is inconsistent between this workspace and the model and subchain
+  /// it was sized from (every array's length, the slices' addresses, parents
+  /// before children), or empty: the check at the top of each evaluation in
+  /// builds with CATENA_CHECKS (Spatial_Assert.hpp).
+  std::string check(const Model& m) const;
 
   // the cut joint above a floating base (eqs. 31-33)
   int nuCut = 0;  ///< its degrees of freedom

@@ -232,3 +232,37 @@ TEST(RecursiveDynamics, SplitSweepsEqualTheWholeSweep)
     }
   }
 }
+
+// The workspace check that CATENA_CHECKS builds run at each evaluation:
+// silent on every subchain of a cut tree, and naming what is wrong when an
+// array is missized, a slice misplaced or a joint's speed count stale.
+TEST(SubchainData, CheckNamesAnInconsistentWorkspace)
+{
+  test::RandomTreeOptions o;
+  o.nbody = 20;
+  o.seed = 4;
+  const Model m = test::randomTree(o);
+  const model::CutSet cuts = model::CutSet::balanced(m, 4);
+  for (const model::Subchain& sc : cuts.subchains()) {
+    const SubchainData d(m, sc);
+    EXPECT_EQ(d.check(m), "");
+    SubchainData shortP = d;
+    shortP.P.pop_back();
+    EXPECT_NE(shortP.check(m).find("per-speed arrays"), std::string::npos);
+    SubchainData moved = d;
+    if (moved.nbody > 1) {
+      ++moved.vAdr[1];
+      EXPECT_NE(moved.check(m).find("contiguous speed"), std::string::npos);
+    }
+    SubchainData stale = d;
+    stale.vNum[stale.nbody - 1] += 1;
+    EXPECT_NE(stale.check(m).find("speed count"), std::string::npos);
+    // the slices map the arrays themselves
+    SubchainData e = d;
+    const int j = e.nbody - 1;
+    e.jointu(j).setConstant(2.5);
+    EXPECT_EQ(e.u[e.vAdr[j]], 2.5);
+    EXPECT_EQ(e.jointP(j).cols(), e.vNum[j]);
+    EXPECT_EQ(e.jointDinv(j).rows(), e.vNum[j]);
+  }
+}
