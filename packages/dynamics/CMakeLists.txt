@@ -11,6 +11,8 @@ add_library(catena_dynamics
   src/Dynamics_LoopJoint.cpp
   src/Dynamics_LoopProjection.cpp
   src/Dynamics_HybridPlan.cpp
+  src/Dynamics_HybridSteps.cpp
+  src/Dynamics_HybridReference.cpp
   src/Dynamics_Hybrid.cpp
   src/Dynamics_HybridBaseFrame.cpp
   src/Dynamics_HybridDistributed.cpp

@@ -82,47 +82,9 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       contiguous_[s] = contiguous_[s] && speedOf_[s][i] == speedOf_[s][i - 1] + 1;
   }
   handles_.resize(ns);
-  for (int s = 0; s < ns; ++s) layOutHandles(s);
+  for (int s = 0; s < ns; ++s) handles_[s] = layOutHandles(m, cuts_, s, data_[s]);
 }
 
-void HybridDynamics::layOutHandles(int s)
-{
-  // the handles of subchain s: its base for its own cut (tree or loop child),
-  // the parent of each distal cut, the bodies of its loop joints; for each
-  // body, the handles whose path to the base passes it
-  const model::Subchain& sc = cuts_.subchains()[s];
-  const SubchainData& d = data_[s];
-  Handles& h = handles_[s];
-  std::vector<int> local(model_.nbody(), -1);
-  for (int j = 0; j < d.nbody; ++j) local[d.body[j]] = j;
-  auto handleOf = [&](int j) {
-    for (int i = 0; i < h.nh(); ++i)
-      if (h.body[i] == j) return i;
-    h.body.push_back(j);
-    return h.nh() - 1;
-  };
-  if (sc.baseCut >= 0) h.touch.push_back({sc.baseCut, handleOf(0), true, Mat6::Zero()});
-  for (int c : sc.distalCuts) h.touch.push_back({c, handleOf(local[cuts_.cuts()[c].parentBody]), false, Mat6::Zero()});
-  for (int c : sc.loopCuts) {
-    const model::CutJoint& cut = cuts_.cuts()[c];
-    if (cuts_.subchainOf(cut.child) == s) h.touch.push_back({c, handleOf(local[cut.child]), true, Mat6::Zero()});
-    if (cut.parentBody >= 0 && cuts_.subchainOf(cut.parentBody) == s)
-      h.touch.push_back({c, handleOf(local[cut.parentBody]), false, Mat6::Zero()});
-  }
-  h.through.assign(d.nbody, {});
-  for (int i = 0; i < h.nh(); ++i)
-    for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
-  h.path.assign(h.nh(), {});
-  for (int i = 0; i < h.nh(); ++i)
-    for (int j = h.body[i]; j >= 0; j = d.parent[j])
-      if (d.vNum[j] > 0) h.path[i].push_back(j);
-  h.nv = d.nv;
-  h.V.assign(h.nh() * d.nv, Vec8::Zero());
-  h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
-  h.A0.assign(h.nh(), Vec6::Zero());
-  h.f.assign(h.nh(), Vec8::Zero());
-  h.walk.resize(h.nh());
-}
 
 HybridDynamics::~HybridDynamics() = default;
 
@@ -174,202 +136,66 @@ void HybridDynamics::formCutKinematics()
 {
   for (int c : plan_.formedCuts) {
     const model::CutJoint& cut = cuts_.cuts()[c];
-    if (cut.isLoop()) {
-      cutKin_[c] = evaluateLoopJoint(model_, cut.loop, kin_);
-      continue;
-    }
-    const SubchainData& d = data_[cut.distal];
-    CutKinematics& ck = cutKin_[c];
-    ck.nu = d.nuCut;
-    ck.rows = cut.rows;
-    ck.P = d.Pcut;
-    ck.kappa = d.kappa;
-    // chi: orthonormal rows spanning the complement of P in world, mass-center terms (eq. 32)
-    ck.chi.setZero();
-    ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(Mat6x(d.Pcut.leftCols(ck.nu)));
-    const Vec3 cp = cut.parentBody >= 0 ? kin_.com[cut.parentBody] : Vec3::Zero();
-    ck.S = Shift(kin_.com[cut.joint] - cp);
+    cutKin_[c] = cut.isLoop() ? evaluateLoopJoint(model_, cut.loop, kin_) : treeCutKinematics(cut, data_[cut.distal], kin_);
   }
 }
 
 void HybridDynamics::applyCutJointLoads()
 {
-  // a cut joint's own spring, damper and forces act as an equal and opposite
-  // pair of loads along its free directions: F = P (P^T P)^-1 tau on the child
+  const bool pushed = external_ && !external_->joint.empty();  // the caller's joint forces, maybe zero
   for (int c : plan_.formedCuts) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
-    const bool pushed = external_ && !external_->joint.empty();  // the caller's joint forces, maybe zero
     if (cut.isLoop() || ck.nu == 0 || !(pushed || model_.jointLoads()[cut.joint].active())) continue;
-    const Mat6x P = ck.P.leftCols(ck.nu);
-    const Eigen::Map<const Eigen::VectorXd> tau(loads_.tau.data() + model_.vAdr(cut.joint), ck.nu);
-    const Vec6 F = P * (P.transpose() * P).ldlt().solve(tau);
-    loads_.R[cut.joint] += F;
-    if (cut.parentBody >= 0) loads_.R[cut.parentBody] -= ck.S.shiftForce(F);
+    addCutJointLoad(model_, cut, ck, loads_);
   }
 }
 
-void HybridDynamics::formHandleCouplings(int s)
-{
-  // the coupling blocks of handles whose base paths meet, from the V that
-  // handleStep() kept
-  const SubchainData& d = data_[s];
-  Handles& h = handles_[s];
-  const int nh = h.nh();
-  for (int i = 0; i < nh; ++i)
-    for (int i2 = 0; i2 < nh; ++i2)
-      if (i != i2) h.Lambda[i * nh + i2].setZero();
-  if (nh > 1) {
-    for (int j = 0; j < d.nbody; ++j) {
-      const auto& hs = h.through[j];
-      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
-      if (hs.size() < 2 || nu == 0 || model_.isPrescribed(k)) continue;
-      const SubchainData::ConstBlock Dinv = d.jointDinv(j);
-      for (std::size_t x = 0; x < hs.size(); ++x) {
-        const int i = hs[x];
-        const Vec8* Vi = h.Vat(i, a);
-        Vec8 VD[6];
-        for (int r = 0; r < nu; ++r) {
-          VD[r].setZero();
-          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv(r2, r);
-        }
-        for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
-          const int i2 = hs[x2];
-          const Vec8* V2 = h.Vat(i2, a);
-          Mat6& L = h.Lambda[i * nh + i2];  // i < i2: through[j] lists handles in order
-          for (int r = 0; r < nu; ++r) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
-        }
-      }
-    }
-    for (int i = 0; i < nh; ++i)
-      for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
-  }
-}
 
 CATENA_FLATTEN void HybridDynamics::sweep(double t, int s)
 {
-  // the triangularization with the handles' passes riding along, unless the
-  // only handle is the base, whose pass is its own body (a floating base
-  // with no distal cuts): then after it, leaving the sweep's loop bare. A
-  // subchain in its base's frame ran the inertia half before its base's
-  // state came (startInBaseFrame()); its loads turn into that frame, and
-  // its handles' blocks out of it.
-  const Handles& h = handles_[s];
+  // a subchain in its base's frame ran the inertia half before its base's
+  // state came (startInBaseFrame()); its loads turn into that frame, and its
+  // handles' blocks out of it
   SubchainData& d = data_[s];
-  const bool baseOnly = h.nh() == 1 && h.body[0] == 0;
-  if (plan_.relativePoses[s]) {
-    const Mat3 RbT = kin_.R[d.body[0]].transpose();
-    for (int k : cuts_.subchains()[s].bodies) loads_.R[k] = spatial::turnHalves(RbT, loads_.R[k]);
-    if (baseOnly) {
-      triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d, [](int) {});
-      handleStep<kForceHalf>(t, s, 0);
-    } else {
-      triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d,
-                                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kForceHalf>(t, s, j); });
-    }
-    formHandleCouplings(s);
-    rotateHandleBlocksToWorld(s);
+  Handles& h = handles_[s];
+  if (!plan_.relativePoses[s]) {
+    sweepWithHandles(model_, t, loads_, d, h);
     return;
   }
-  if (baseOnly) {
-    triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), d);
-    handleStep<kBothHalves>(t, s, 0);
+  const Mat3 RbT = kin_.R[d.body[0]].transpose();
+  for (int k : cuts_.subchains()[s].bodies) loads_.R[k] = spatial::turnHalves(RbT, loads_.R[k]);
+  if (h.nh() == 1 && h.body[0] == 0) {
+    triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d, [](int) {});
+    handleStep<kForceHalf>(model_, t, d, h, 0);
   } else {
-    triangularizeTipToBase(model_, t, loads_.R.data(), loads_.tau.data(), d,
-                           [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kBothHalves>(t, s, j); });
+    triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d, [&](int j)
+                                       CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kForceHalf>(model_, t, d, h, j); });
   }
-  formHandleCouplings(s);
+  formHandleCouplings(model_, d, h);
+  rotateHandleBlocksToWorld(s);
 }
 
-void HybridDynamics::contribute(int s)
-{
-  Handles& h = handles_[s];
-  // G: load on the handle per unit lambda_c: chi^T on the child, -S chi^T on the parent
-  for (Handles::Touch& tc : h.touch) {
-    const CutKinematics& ck = cutKin_[tc.cut];
-    tc.G.setZero();
-    for (int r = 0; r < ck.rows; ++r) {
-      const Vec6 col = ck.chi.row(r).transpose();
-      tc.G.col(r) = tc.child ? col : Vec6(-ck.S.shiftForce(col));
-    }
-  }
-  const int nh = h.nh();
-  for (const Handles::Touch& a : h.touch) {
-    const int ra = cutKin_[a.cut].rows;
-    for (const Handles::Touch& b : h.touch) {
-      const int rb = cutKin_[b.cut].rows;
-      CutSystemValues::Block blk;
-      blk.rowCut = a.cut;
-      blk.colCut = b.cut;
-      blk.value.setZero();
-      blk.value.topLeftCorner(ra, rb) =
-          a.G.leftCols(ra).transpose() * h.Lambda[a.handle * nh + b.handle] * b.G.leftCols(rb);
-      values_.gamma.push_back(blk);
-    }
-    // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33);
-    // a loop joint asks for C'' = -2 alpha C' - beta^2 C instead of C'' = 0
-    CutSystemValues::Rhs rhs;
-    rhs.cut = a.cut;
-    rhs.value.setZero();
-    rhs.value.head(ra) = -a.G.leftCols(ra).transpose() * h.A0[a.handle];
-    if (a.child) {
-      const CutKinematics& ck = cutKin_[a.cut];
-      rhs.value.head(ra) += ck.chi.topRows(ra) * ck.kappa;
-      if (cuts_.cuts()[a.cut].isLoop())
-        rhs.value.head(ra) -= 2.0 * baumgarte_.alpha * ck.velocityError.head(ra) +
-                              baumgarte_.beta * baumgarte_.beta * ck.positionError.head(ra);
-    }
-    values_.psi.push_back(rhs);
-  }
-}
 
-void HybridDynamics::backSubstitute(double t, int s)
-{
-  SubchainData& d = data_[s];
-  Handles& h = handles_[s];
-  for (Vec8& f : h.f) f.setZero();
-  for (const Handles::Touch& tc : h.touch) {
-    const int rows = cutKin_[tc.cut].rows, adr = cuts_.cuts()[tc.cut].rowAdr;
-    h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda_.data() + adr, rows);
-  }
-  if (plan_.relativePoses[s]) {
-    const Mat3 RbT = kin_.R[d.body[0]].transpose();
-    for (Vec8& f : h.f) f.head<6>() = spatial::turnHalves(RbT, f.head<6>());
-  }
-  // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
-  // along each handle's path
-  for (int i = 0; i < h.nh(); ++i) {
-    const Vec8 f = h.f[i];
-    const Vec8* V = h.Vat(i, 0);
-    for (int j : h.path[i])
-      for (int r = 0, a = d.vAdr[j]; r < d.vNum[j]; ++r) d.u[a + r] += V[a + r].dot(f);
-  }
-  solveBaseToTip(model_, t, d);
-}
 
 void HybridDynamics::formCutJointShares()
 {
-  // a cut joint's qdd from A_child - kappa = S^T A_parent + P qdd: the least
-  // squares solution is linear in the two sides, so the process of the
-  // distal subchain sends the child's part and that of the proximal one the
-  // parent's (each has the cut's geometry), and the receivers add them
+  // each side's share of a cut joint's qdd where this process sweeps that side
   for (std::size_t c = 0; c < cuts_.cuts().size(); ++c) {
     const model::CutJoint& cut = cuts_.cuts()[c];
     const CutKinematics& ck = cutKin_[c];
     if (cut.isLoop() || ck.nu == 0) continue;  // a loop joint has no coordinates of its own
     const bool child = plan_.isOwned[cut.distal], parent = cut.proximal >= 0 && plan_.isOwned[cut.proximal];
     if (!child && !parent) continue;
-    const Mat6x P = ck.P.leftCols(ck.nu);
-    const auto ls = (P.transpose() * P).ldlt();
-    if (child)
-      shares_[c].child.head(ck.nu) = ls.solve(P.transpose() * (toWorld(cut.distal, data_[cut.distal].etaBar[0]) - ck.kappa));
+    Vec6 childA, parentA;
+    if (child) childA = toWorld(cut.distal, data_[cut.distal].etaBar[0]);
     if (parent) {
       const SubchainData& dp = data_[cut.proximal];
       int jp = 0;
       while (dp.body[jp] != cut.parentBody) ++jp;
-      shares_[c].parent.head(ck.nu) =
-          ls.solve(P.transpose() * -ck.S.shiftMotion(toWorld(cut.proximal, dp.At[jp] + dp.etaBar[jp])));
+      parentA = toWorld(cut.proximal, dp.At[jp] + dp.etaBar[jp]);
     }
+    cutJointShares(ck, child ? &childA : nullptr, parent ? &parentA : nullptr, shares_[c].child, shares_[c].parent);
   }
 }
 
@@ -446,7 +272,7 @@ std::string HybridDynamics::check() const
         h.A0.size() != nh || h.f.size() != nh || h.walk.size() != nh || h.path.size() != nh ||
         h.through.size() != static_cast<std::size_t>(data_[s].nbody))
       return "subchain " + std::to_string(s) + ": handle arrays of nh, nh x nv and nh x nh entries";
-    for (const Handles::Touch& tc : h.touch)
+    for (const SubchainHandles::Touch& tc : h.touch)
       if (tc.handle < 0 || tc.handle >= h.nh() || tc.cut < 0 || tc.cut >= static_cast<int>(nc))
         return "subchain " + std::to_string(s) + ": each touching cut on one of its handles";
   }
@@ -483,7 +309,7 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   values_.psi.clear();
   for (int s : plan_.owned) {
     sweep(t, s);
-    contribute(s);
+    addSubchainBlocks(cuts_, cutKin_, baumgarte_, handles_[s], values_);
   }
   phaseEnds(phaseTimes_.sweepNs);
   if (!cuts_.cuts().empty()) {
@@ -495,7 +321,9 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
     solvedOnce_ = true;
   }
   phaseEnds(phaseTimes_.solveNs);
-  for (int s : plan_.owned) backSubstitute(t, s);
+  for (int s : plan_.owned)
+    backSubstituteWithHandles(model_, t, cuts_, cutKin_, lambda_,
+                              plan_.relativePoses[s] ? &kin_.R[data_[s].body[0]] : nullptr, data_[s], handles_[s]);
   phaseEnds(phaseTimes_.backSubstitutionNs);
   formCutJointShares();
   if (plan_.distributed)

@@ -42,6 +42,7 @@
 namespace catena::dynamics {
 
 using model::CutSet;
+struct SubchainHandles;
 
 /// Wall time spent in the phases of HybridDynamics::accelerations(), summed
 /// over the calls made while phase timing is on. The benchmarks emulate
@@ -206,8 +207,7 @@ public:
   const HybridPlan& plan() const { return plan_; }
 
 private:
-  struct Handles;
-  void layOutHandles(int s);
+  using Handles = SubchainHandles;
   /// What is inconsistent in the workspace, or empty (the check at the top
   /// of each evaluation with CATENA_CHECKS, Spatial_Assert.hpp).
   std::string check() const;
@@ -221,9 +221,6 @@ private:
   void motionInBaseFrame(int s, const double* q, const double* v);
   void rotateHandleBlocksToWorld(int s);
   Vec6 toWorld(int s, const Vec6& x) const;
-  template <unsigned kHalves>
-  void handleStep(double t, int s, int j);
-  void formHandleCouplings(int s);
   void receiveBaseStates(const double* q, const double* v);
   /// One subchain's base state by message, in its base's frame: its world
   /// motion, its distal cuts' parents' states sent on, the distal bases.
@@ -244,8 +241,6 @@ private:
   void replicatedKinematics(const double* q, const double* v);
   void gatherResults(double* qdd);
   void phaseEnds(double& sumNs);
-  void contribute(int s);
-  void backSubstitute(double t, int s);
   void formCutJointShares();
   /// One owned subchain's section of a packet, appended to packet_ (pack) or
   /// read from `cursor` into qdd, the driving forces and F_c (unpack): both

@@ -26,13 +26,13 @@ CATENA_FLATTEN void HybridDynamics::startInBaseFrame(int s, const double* q, con
   I.topLeftCorner<3, 3>() = model_.inertiaInJointFrame(base);
   I.bottomRightCorner<3, 3>() = model_.body(base).mass * Mat3::Identity();
   computeGeometryGivenPoses(model_, q, v, d, rel_, 1);
-  const Handles& h = handles_[s];
+  Handles& h = handles_[s];
   if (h.nh() == 1 && h.body[0] == 0) {
     triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d, [](int) {});
-    handleStep<kInertiaHalf>(0.0, s, 0);
+    handleStep<kInertiaHalf>(model_, 0.0, d, h, 0);
   } else {
     triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d,
-                                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kInertiaHalf>(0.0, s, j); });
+                                         [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kInertiaHalf>(model_, 0.0, d, h, j); });
   }
 }
 

@@ -1,9 +1,13 @@
 #pragma once
 /// \file Dynamics_HybridHandles.hpp
-/// What HybridDynamics forms at each subchain's handles, and the per-body
-/// step of their pass, which rides inside the triangularization
-/// (Dynamics_Hybrid.hpp has the equations). Private to Dynamics_Hybrid.cpp
-/// and Dynamics_HybridBaseFrame.cpp, which both run that pass.
+/// What the hybrid method forms at each subchain's handles, and its
+/// per-subchain steps as free functions over (model, subchain data,
+/// handles), each one job named by direction (Dynamics_Hybrid.hpp has the
+/// equations): the handles laid out; their pass tip to base, which rides
+/// inside the triangularization one body at a time (handleStep()); the
+/// subchain's Gamma/Psi blocks; the cut loads carried back into qdd base to
+/// tip. HybridDynamics and the serial reference hybridAccelerations()
+/// (Dynamics_HybridReference.hpp) run them. Private to the dynamics package.
 ///
 /// The paper's names (section II.C) for what is formed here; a handle is any
 /// body a cut load acts on, where the paper has only the terminal body and
@@ -16,8 +20,11 @@
 ///   A-bar at a handle (eq. 31) A0 (without cut loads) + sum_h' Lambda_{hh'} f_h'
 #include <vector>
 
-#include "Dynamics_Hybrid.hpp"
+#include "Dynamics_CutSystem.hpp"
+#include "Dynamics_LoopJoint.hpp"
+#include "Dynamics_SubchainData.hpp"
 #include "Dynamics_Triangularize.hpp"
+#include "Model_CutSet.hpp"
 
 namespace catena::dynamics {
 
@@ -27,8 +34,10 @@ using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
 using Vec8 = Eigen::Matrix<double, 8, 1>;
 using Mat86 = Eigen::Matrix<double, 8, 6>;
 
+using model::CutSet;
+
 /// What one subchain forms at its handles.
-struct HybridDynamics::Handles {
+struct SubchainHandles {
   std::vector<int> body;  ///< local body index of each handle                           (nh)
   struct Touch {
     int cut = -1;
@@ -43,7 +52,7 @@ struct HybridDynamics::Handles {
   std::vector<Mat6> Lambda;  ///< handle compliance blocks, [h * nh + h']
   std::vector<Vec6> A0;      ///< handle accelerations without cut loads                (nh)
   std::vector<Vec8> f;       ///< handle loads of the solved F_c, padded                   (nh)
-  /// per handle, its pass to the base so far (HybridDynamics::handleStep())
+  /// per handle, its pass to the base so far (handleStep())
   struct Walk {
     Mat86 Y, L;  ///< (W^h_k)^T and the diagonal Lambda block, columns padded
     Vec8 A0;
@@ -57,8 +66,58 @@ struct HybridDynamics::Handles {
 };
 
 
+/// Where the loads of the cuts touching subchain s act: its base for its
+/// own cut (tree or loop child), the parent of each distal cut, the bodies
+/// of its loop joints; for each body, the handles whose path passes it.
+SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const SubchainData& d);
+
+/// One body of each handle's pass to the base (eqs. 27-30 at the handles).
 template <unsigned kHalves>
-void HybridDynamics::handleStep(double t, int s, int j)
+void handleStep(const Model& m, double t, const SubchainData& d, SubchainHandles& h, int j);
+
+/// The coupling blocks Lambda_{hh'} of handles whose base paths meet, from
+/// the V that handleStep() kept.
+void formHandleCouplings(const Model& m, const SubchainData& d, SubchainHandles& h);
+
+/// Tip to base in world: the triangularization (eqs. 14-22) with the
+/// handles' pass riding along, then their couplings. The kinematics
+/// (d, kin) and applied loads are formed.
+void sweepWithHandles(const Model& m, double t, const AppliedLoads& loads, SubchainData& d, SubchainHandles& h);
+
+/// The subchain's blocks of Gamma and Psi (eq. 33): G, the load on a handle
+/// per unit load measure number (chi^T on the child, -S chi^T on the
+/// parent), then G^T Lambda G and chi kappa - G^T A0 (a loop joint's rows
+/// with Baumgarte's terms), appended to `values`.
+void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cutKin, const BaumgarteGains& gains,
+                       SubchainHandles& h, CutSystemValues& values);
+
+/// Base to tip: the loads of the solved F_c (`lambda`) on the handles, in
+/// the subchain's frame (`baseR`: its base's world rotation where it is
+/// swept in its base's frame, else null), carried into each joint's equation
+/// (zeta, eqs. 27-30) and qdd solved (eqs. 23-26) into d.eta.
+void backSubstituteWithHandles(const Model& m, double t, const CutSet& cuts, const std::vector<CutKinematics>& cutKin,
+                               const std::vector<double>& lambda, const Mat3* baseR, SubchainData& d,
+                               SubchainHandles& h);
+
+/// Tree cut c's geometry from its distal subchain's data (P and kappa of the
+/// cut joint) and the world kinematics of its bodies: chi spanning the
+/// complement of P (eq. 32) and the shift from the parent's mass center.
+CutKinematics treeCutKinematics(const model::CutJoint& cut, const SubchainData& distal, const BodyKinematics& kin);
+
+/// A cut joint's own spring, damper and forces as an equal and opposite pair
+/// of loads along its free directions: F = P (P^T P)^-1 tau on the child.
+void addCutJointLoad(const Model& m, const model::CutJoint& cut, const CutKinematics& ck, AppliedLoads& loads);
+
+/// A tree cut joint's qdd from A_child - kappa = S^T A_parent + P qdd (eq.
+/// 31), least squares, as the two sides' shares (the solution is linear in
+/// the two sides, so the process of each side forms its own and the
+/// receivers add them): the child's from its world acceleration, the
+/// parent's from its own; a side given as null is left alone.
+void cutJointShares(const CutKinematics& ck, const Vec6* childAcceleration, const Vec6* parentAcceleration,
+                    Eigen::Matrix<double, 6, 1>& child, Eigen::Matrix<double, 6, 1>& parent);
+
+template <unsigned kHalves>
+void handleStep(const Model& m, double t, const SubchainData& d, SubchainHandles& h, int j)
 {
   // one body of each handle's pass to the base: V^h_k, and with it the
   // diagonal compliance block and A0; W^h is carried as its transpose Y, so that
@@ -68,13 +127,11 @@ void HybridDynamics::handleStep(double t, int s, int j)
   // V and Lambda belong to the triangularization's inertia half, A0 to its
   // force half (Dynamics_Triangularize.hpp).
   constexpr bool kInertia = kHalves & kInertiaHalf, kForce = kHalves & kForceHalf;
-  const SubchainData& d = data_[s];
-  Handles& h = handles_[s];
   const int nh = h.nh();
   const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j], jp = d.parent[j];
   const SubchainData::ConstBlock Dinv = d.jointDinv(j);
   for (int i : h.through[j]) {
-    Handles::Walk& w = h.walk[i];
+    SubchainHandles::Walk& w = h.walk[i];
     Mat86& Y = w.Y;  // (W^h_k)^T, rows 6-7 zero
     Mat86& L = w.L;
     Vec8& A0 = w.A0;
@@ -99,9 +156,9 @@ void HybridDynamics::handleStep(double t, int s, int j)
       }
     if (nu == 0) {
       // a weld: nothing to eliminate, only the shift below
-    } else if (model_.isPrescribed(k)) {
+    } else if (m.isPrescribed(k)) {
       if constexpr (kForce)
-        for (int r = 0; r < nu; ++r) A0 += V[r] * model_.prescribed()[k].coordinate[r].acceleration(t);
+        for (int r = 0; r < nu; ++r) A0 += V[r] * m.prescribed()[k].coordinate[r].acceleration(t);
     } else if (nu == 1) {
       // Lambda += V M_kk^-1 V^T, A0 += V M_kk^-1 u (eqs. 27-30 at the handle)
       const Vec8 VD = Dinv(0, 0) * V[0];

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "Dynamics_Hybrid.hpp"
+#include "Dynamics_HybridReference.hpp"
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Spatial_Rotation.hpp"
@@ -92,6 +93,50 @@ TEST(HybridDynamics, MatchesUncutRecursionOnRandomTreesAndCuts)
       }
     }
   }
+}
+
+// The fast path (HybridDynamics: the plan, the handle pass riding in the
+// triangularization, the packets) against the serial reference that runs
+// the paper's steps one after the other (Dynamics_HybridReference.hpp), on
+// random trees with loads and random cuts and on mechanisms with loops
+// (Baumgarte's terms on): the same qdd and cut loads to rounding; and the
+// reference against the uncut recursion where there are no loops.
+TEST(HybridDynamics, EqualsTheSerialReference)
+{
+  DenseCutSolver solver;
+  int compared = 0;
+  for (int nbody : {3, 12, 30}) {
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      test::RandomTreeOptions o;
+      o.nbody = nbody;
+      o.seed = 300 + seed * 11 + nbody;
+      std::vector<double> q, v;
+      const bool loops = seed % 2 == 0;
+      const Model m = loops ? test::randomClosedLoops(o, {JointType::Revolute, JointType::Spherical}, seed, q)
+                            : test::randomTree(o);
+      test::randomState(m, seed, q, v);  // (off the loops' manifold: Baumgarte's terms are not zero)
+      RecursiveDynamics rec(m);
+      const auto uncut = qddOf(rec, m, q, v);
+      for (double fraction : {0.0, 0.3, 1.0}) {
+        const CutSet cuts = fraction == 1.0 ? CutSet::all(m) : CutSet::joints(m, randomCuts(m, seed + 3, fraction));
+        const BaumgarteGains gains{5.0, 7.0};
+        HybridDynamics hyb(m, cuts, solver);
+        hyb.setBaumgarte(gains);
+        const auto fast = qddOf(hyb, m, q, v);
+        std::vector<double> reference(m.nv()), loads;
+        hybridAccelerations(m, cuts, solver, 0.2, q.data(), v.data(), reference.data(), &loads, gains);
+        EXPECT_LT(test::relativeDifference(fast, reference), 1e-13)
+            << "nbody " << nbody << " seed " << seed << " cuts " << cuts.cuts().size();
+        ASSERT_EQ(loads.size(), hyb.cutLoads().size());
+        EXPECT_LT(test::relativeDifference(hyb.cutLoads(), loads), 1e-12);
+        if (!loops) {
+          EXPECT_LT(test::relativeDifference(reference, uncut), 1e-10);
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 36);
 }
 
 TEST(HybridDynamics, BalancedCutsOfAChainAndATree)

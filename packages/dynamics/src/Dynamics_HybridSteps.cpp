@@ -1,0 +1,195 @@
+#include <Eigen/Cholesky>
+
+#include "Dynamics_HybridHandles.hpp"
+#include "Dynamics_Recursive.hpp"
+#include "Spatial_Rotation.hpp"
+
+namespace catena::dynamics {
+
+using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+
+SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const SubchainData& d)
+{
+  const model::Subchain& sc = cuts.subchains()[s];
+  SubchainHandles h;
+  std::vector<int> local(m.nbody(), -1);
+  for (int j = 0; j < d.nbody; ++j) local[d.body[j]] = j;
+  auto handleOf = [&](int j) {
+    for (int i = 0; i < h.nh(); ++i)
+      if (h.body[i] == j) return i;
+    h.body.push_back(j);
+    return h.nh() - 1;
+  };
+  if (sc.baseCut >= 0) h.touch.push_back({sc.baseCut, handleOf(0), true, Mat6::Zero()});
+  for (int c : sc.distalCuts) h.touch.push_back({c, handleOf(local[cuts.cuts()[c].parentBody]), false, Mat6::Zero()});
+  for (int c : sc.loopCuts) {
+    const model::CutJoint& cut = cuts.cuts()[c];
+    if (cuts.subchainOf(cut.child) == s) h.touch.push_back({c, handleOf(local[cut.child]), true, Mat6::Zero()});
+    if (cut.parentBody >= 0 && cuts.subchainOf(cut.parentBody) == s)
+      h.touch.push_back({c, handleOf(local[cut.parentBody]), false, Mat6::Zero()});
+  }
+  h.through.assign(d.nbody, {});
+  for (int i = 0; i < h.nh(); ++i)
+    for (int j = h.body[i]; j >= 0; j = d.parent[j]) h.through[j].push_back(i);
+  h.path.assign(h.nh(), {});
+  for (int i = 0; i < h.nh(); ++i)
+    for (int j = h.body[i]; j >= 0; j = d.parent[j])
+      if (d.vNum[j] > 0) h.path[i].push_back(j);
+  h.nv = d.nv;
+  h.V.assign(h.nh() * d.nv, Vec8::Zero());
+  h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
+  h.A0.assign(h.nh(), Vec6::Zero());
+  h.f.assign(h.nh(), Vec8::Zero());
+  h.walk.resize(h.nh());
+  return h;
+}
+
+void formHandleCouplings(const Model& m, const SubchainData& d, SubchainHandles& h)
+{
+  const int nh = h.nh();
+  for (int i = 0; i < nh; ++i)
+    for (int i2 = 0; i2 < nh; ++i2)
+      if (i != i2) h.Lambda[i * nh + i2].setZero();
+  if (nh > 1) {
+    for (int j = 0; j < d.nbody; ++j) {
+      const auto& hs = h.through[j];
+      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
+      if (hs.size() < 2 || nu == 0 || m.isPrescribed(k)) continue;
+      const SubchainData::ConstBlock Dinv = d.jointDinv(j);
+      for (std::size_t x = 0; x < hs.size(); ++x) {
+        const int i = hs[x];
+        const Vec8* Vi = h.Vat(i, a);
+        Vec8 VD[6];
+        for (int r = 0; r < nu; ++r) {
+          VD[r].setZero();
+          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv(r2, r);
+        }
+        for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
+          const int i2 = hs[x2];
+          const Vec8* V2 = h.Vat(i2, a);
+          Mat6& L = h.Lambda[i * nh + i2];  // i < i2: through[j] lists handles in order
+          for (int r = 0; r < nu; ++r) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
+        }
+      }
+    }
+    for (int i = 0; i < nh; ++i)
+      for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
+  }
+}
+
+CATENA_FLATTEN void sweepWithHandles(const Model& m, double t, const AppliedLoads& loads, SubchainData& d,
+                                     SubchainHandles& h)
+{
+  // the handles' passes ride along the triangularization, unless the only
+  // handle is the base, whose pass is its own body (a floating base with no
+  // distal cuts): then after it, leaving the sweep's loop bare
+  if (h.nh() == 1 && h.body[0] == 0) {
+    triangularizeTipToBase(m, t, loads.R.data(), loads.tau.data(), d);
+    handleStep<kBothHalves>(m, t, d, h, 0);
+  } else {
+    triangularizeTipToBase(m, t, loads.R.data(), loads.tau.data(), d,
+                           [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kBothHalves>(m, t, d, h, j); });
+  }
+  formHandleCouplings(m, d, h);
+}
+
+void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cutKin, const BaumgarteGains& gains,
+                       SubchainHandles& h, CutSystemValues& values)
+{
+  // G: load on the handle per unit lambda_c: chi^T on the child, -S chi^T on the parent
+  for (SubchainHandles::Touch& tc : h.touch) {
+    const CutKinematics& ck = cutKin[tc.cut];
+    tc.G.setZero();
+    for (int r = 0; r < ck.rows; ++r) {
+      const Vec6 col = ck.chi.row(r).transpose();
+      tc.G.col(r) = tc.child ? col : Vec6(-ck.S.shiftForce(col));
+    }
+  }
+  const int nh = h.nh();
+  for (const SubchainHandles::Touch& a : h.touch) {
+    const int ra = cutKin[a.cut].rows;
+    for (const SubchainHandles::Touch& b : h.touch) {
+      const int rb = cutKin[b.cut].rows;
+      CutSystemValues::Block blk;
+      blk.rowCut = a.cut;
+      blk.colCut = b.cut;
+      blk.value.setZero();
+      blk.value.topLeftCorner(ra, rb) =
+          a.G.leftCols(ra).transpose() * h.Lambda[a.handle * nh + b.handle] * b.G.leftCols(rb);
+      values.gamma.push_back(blk);
+    }
+    // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33);
+    // a loop joint asks for C'' = -2 alpha C' - beta^2 C instead of C'' = 0
+    CutSystemValues::Rhs rhs;
+    rhs.cut = a.cut;
+    rhs.value.setZero();
+    rhs.value.head(ra) = -a.G.leftCols(ra).transpose() * h.A0[a.handle];
+    if (a.child) {
+      const CutKinematics& ck = cutKin[a.cut];
+      rhs.value.head(ra) += ck.chi.topRows(ra) * ck.kappa;
+      if (cuts.cuts()[a.cut].isLoop())
+        rhs.value.head(ra) -= 2.0 * gains.alpha * ck.velocityError.head(ra) +
+                              gains.beta * gains.beta * ck.positionError.head(ra);
+    }
+    values.psi.push_back(rhs);
+  }
+}
+
+void backSubstituteWithHandles(const Model& m, double t, const CutSet& cuts, const std::vector<CutKinematics>& cutKin,
+                               const std::vector<double>& lambda, const Mat3* baseR, SubchainData& d,
+                               SubchainHandles& h)
+{
+  for (Vec8& f : h.f) f.setZero();
+  for (const SubchainHandles::Touch& tc : h.touch) {
+    const int rows = cutKin[tc.cut].rows, adr = cuts.cuts()[tc.cut].rowAdr;
+    h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda.data() + adr, rows);
+  }
+  if (baseR) {
+    const Mat3 RbT = baseR->transpose();
+    for (Vec8& f : h.f) f.head<6>() = spatial::turnHalves(RbT, f.head<6>());
+  }
+  // zeta: the cut loads carried into each joint's equation (eqs. 27-30),
+  // along each handle's path
+  for (int i = 0; i < h.nh(); ++i) {
+    const Vec8 f = h.f[i];
+    const Vec8* V = h.Vat(i, 0);
+    for (int j : h.path[i])
+      for (int r = 0, a = d.vAdr[j]; r < d.vNum[j]; ++r) d.u[a + r] += V[a + r].dot(f);
+  }
+  solveBaseToTip(m, t, d);
+}
+
+CutKinematics treeCutKinematics(const model::CutJoint& cut, const SubchainData& distal, const BodyKinematics& kin)
+{
+  CutKinematics ck;
+  ck.nu = distal.nuCut;
+  ck.rows = cut.rows;
+  ck.P = distal.Pcut;
+  ck.kappa = distal.kappa;
+  // chi: orthonormal rows spanning the complement of P in world, mass-center terms (eq. 32)
+  ck.chi.setZero();
+  ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(Mat6x(distal.Pcut.leftCols(ck.nu)));
+  const Vec3 cp = cut.parentBody >= 0 ? kin.com[cut.parentBody] : Vec3::Zero();
+  ck.S = Shift(kin.com[cut.joint] - cp);
+  return ck;
+}
+
+void addCutJointLoad(const Model& m, const model::CutJoint& cut, const CutKinematics& ck, AppliedLoads& loads)
+{
+  const Mat6x P = ck.P.leftCols(ck.nu);
+  const Eigen::Map<const Eigen::VectorXd> tau(loads.tau.data() + m.vAdr(cut.joint), ck.nu);
+  const Vec6 F = P * (P.transpose() * P).ldlt().solve(tau);
+  loads.R[cut.joint] += F;
+  if (cut.parentBody >= 0) loads.R[cut.parentBody] -= ck.S.shiftForce(F);
+}
+
+void cutJointShares(const CutKinematics& ck, const Vec6* childAcceleration, const Vec6* parentAcceleration,
+                    Eigen::Matrix<double, 6, 1>& child, Eigen::Matrix<double, 6, 1>& parent)
+{
+  const Mat6x P = ck.P.leftCols(ck.nu);
+  const auto ls = (P.transpose() * P).ldlt();
+  if (childAcceleration) child.head(ck.nu) = ls.solve(P.transpose() * (*childAcceleration - ck.kappa));
+  if (parentAcceleration) parent.head(ck.nu) = ls.solve(P.transpose() * -ck.S.shiftMotion(*parentAcceleration));
+}
+
+}  // namespace catena::dynamics
