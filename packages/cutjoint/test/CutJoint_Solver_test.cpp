@@ -13,6 +13,7 @@
 
 #include "CutJoint_Parallel.hpp"
 #include "CutJoint_Solver.hpp"
+#include "Dynamics_HybridReference.hpp"
 #include "Dynamics_Integrator.hpp"
 #include "Dynamics_StatePartition.hpp"
 #include "Dynamics_MassMatrix.hpp"
@@ -345,6 +346,10 @@ TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
     rec.accelerations(0.4, q.data(), v.data(), ref.data());
     for (const CutSet& cuts : {CutSet::balanced(m, std::max(P, 3)), CutSet::all(m)})
       for (bool relative : {false, true}) {
+        // the serial reference of the paper's steps (Dynamics_HybridReference.hpp)
+        dynamics::DenseCutSolver dense;
+        std::vector<double> paper(m.nv());
+        dynamics::hybridAccelerations(m, cuts, dense, 0.4, q.data(), v.data(), paper.data());
         DirectDistributed run(m, cuts, distribute(cuts), relative);
         dynamics::HybridDynamics& hyb = run.hyb;
         const std::string what = "variant " + std::to_string(variant) + ", " + std::to_string(cuts.cuts().size()) +
@@ -363,7 +368,10 @@ TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
           // 1e-8: the unloaded tree (variant 0) agrees to 1.9e-9 built by
           // clang 14 (the sanitizer build), below 1e-9 by GCC 12, on every
           // cut set alike: rounding of this model's q̈, not of the cut solve
-          EXPECT_LT(test::relativeDifference(sumOfShares(qdd, ownedSpeed), ref), 1e-8) << what << ", call " << call;
+          const std::vector<double> whole = sumOfShares(qdd, ownedSpeed);
+          EXPECT_LT(test::relativeDifference(whole, ref), 1e-8) << what << ", call " << call;
+          // the distributed path (plan, messages, base frames, prefix) and the reference: rounding apart
+          EXPECT_LT(test::relativeDifference(whole, paper), 1e-10) << what << ", call " << call;
           if (!specified.empty()) {
             EXPECT_LT(test::relativeDifference(sumOfShares(hyb.drivingForces(), ownedSpeed), rec.drivingForces()), 1e-9)
                 << what;
@@ -474,6 +482,11 @@ TEST(TrilinosCutSolver, DistributedStateClosesLoopsAcrossRanks)
     hyb.accelerations(0.1, mine.q.data(), mine.v.data(), qdd.data());
     const std::string what = std::to_string(cuts.cuts().size()) + " cuts";
     EXPECT_LT(test::relativeDifference(sumOfShares(qdd, ownedSpeed), ref), 1e-9) << what;
+    // and the serial reference of the paper's steps, loads too
+    std::vector<double> paper(m.nv()), paperLoads;
+    dynamics::hybridAccelerations(m, cuts, dense, 0.1, q.data(), v.data(), paper.data(), &paperLoads, gains);
+    EXPECT_LT(test::relativeDifference(sumOfShares(qdd, ownedSpeed), paper), 1e-9) << what;
+    EXPECT_LT(test::relativeDifference(serial.cutLoads(), paperLoads), 1e-12) << what;
     for (int l = 0; l < static_cast<int>(m.loopJoints().size()); ++l) {
       const model::CutJoint& cut = cuts.cuts()[cuts.loopCutAt(l)];
       std::vector<double> mine(cut.rows, 0.0), all(cut.rows);
