@@ -117,44 +117,15 @@ public:
                           kProximalPoseCost = HybridPlan::kProximalPoseCost;
 
   /// \param owned subchains this process sweeps (none given: all of them; an
-  ///   empty list: none, as on a rank with more ranks than subchains). A
-  ///   process forms the kinematics only of the subchains it needs: its own,
-  ///   the bases of the subchains distal to them, the subchains of loop
-  ///   joints and point-to-point elements touching them, and, without a
-  ///   link, the subchains proximal to its own (their bases' motion comes from
-  ///   there). Unless the state is distributed (below), qdd and the driving
-  ///   forces come back complete on every process through `exchange`: each
-  ///   sends what it computed (see transferSection()), half the bytes of a sum.
-  /// \param link given (on every process, each subchain owned by exactly one),
-  ///   a process that sweeps a floating-base subchain whose proximal
-  ///   neighbour it does not own forms the state of the base's parent from
-  ///   that parent's path (Dynamics_PathState.hpp), or, where
-  ///   kRelativePoseCost says that is cheaper, sweeps the subchain in its
-  ///   base's frame, the inertia half before the parent's state arrives
-  ///   (Dynamics_RelativePoses.hpp). Each process sends that state to the
-  ///   processes of its subchains' distal neighbours as soon as it has it:
-  ///   after a world subchain's kinematics, or at once on receiving its own
-  ///   base's state (one small message per hop with O(1) work, bench/README.md,
-  ///   "Two ranks vs one"); the cut's geometry is formed from it on both
-  ///   sides. Subchains with loop joints, point-to-point elements or body
-  ///   loads, or with a distal neighbour on the same process, stay in world
-  ///   (they need world kinematics early); with loop joints in the system,
-  ///   the proximal subchains' poses are formed as without a link.
-  ///
-  /// With `link.distributedState` asked for, the state is distributed:
-  /// accelerations() reads of q and v only the
-  /// coordinates and speeds of ownedBodies() and writes only their entries of
-  /// qdd and the driving forces; F_c holds the rows this process's subchains
-  /// touch, and kinematics() only their bodies. Only cut-joint quantities
-  /// cross processes then: the parent's state, the cut joint's q and v, the
-  /// Gamma F_c = Psi solve and the parent's share of the cut joint's qdd;
-  /// and, for a loop joint or point-to-point element between two
-  /// processes' subchains, its bodies' states.
-  /// A process that sweeps a subchain with distal cuts on other processes
-  /// forms their parents' states first, from its base's (Dynamics_PathState.hpp),
-  /// and sends them before its own sweep; one whose proximal neighbour is
-  /// elsewhere waits for its base's parent, or sweeps in its base's frame
-  /// meanwhile where kRelativePoseCost says that is cheaper.
+  ///   empty list: none, as on a rank with more ranks than subchains).
+  /// \param exchange gathers every process's results (MPI_Allgatherv), so
+  ///   that qdd and the driving forces come back complete on every process.
+  /// \param link point-to-point messages between the processes (each
+  ///   subchain owned by exactly one): base states as soon as they are
+  ///   known, and with `link.distributedState` a distributed state, each
+  ///   process reading and writing only ownedBodies()' entries of q, v, qdd.
+  /// What each process forms and sends is its HybridPlan (plan()); the
+  /// decisions and the measurements behind them are in docs/hybrid.md.
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
                  std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {},
                  BaseLink link = {});
