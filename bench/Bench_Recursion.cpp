@@ -46,20 +46,20 @@ int passes(const std::string& out, int maxBodies)
     dynamics::SubchainData d(m, m.subchains()[0]);
     dynamics::BodyKinematics kin(m.nbody());
     dynamics::AppliedLoads loads(m.nbody(), m.nv());
-    dynamics::computeKinematicsBaseToTip(m, q, v, d, kin);
+    dynamics::computeKinematics(m, q, v, d, kin, dynamics::kAllKinematics);
     dynamics::evaluateAppliedLoads(m, 0.0, q, v, kin, loads);
     auto row = [&](const char* name, auto&& f) {
       const bench::Timing t = bench::timeCall(f);
       std::printf("%7d %-22s %10.1f %10.1f\n", n, name, t.medianNs / n, t.minNs / n);
       std::fprintf(csv, "%d,%s,%.2f,%.2f\n", n, name, t.medianNs / n, t.minNs / n);
     };
-    row("kinematics", [&] { dynamics::computeKinematicsBaseToTip(m, q, v, d, kin); });
-    row("poses and twists", [&] { dynamics::computePosesAndTwistsBaseToTip(m, q, v, d, kin); });
+    row("kinematics", [&] { dynamics::computeKinematics(m, q, v, d, kin, dynamics::kAllKinematics); });
+    row("poses and twists", [&] { dynamics::computeKinematics(m, q, v, d, kin, dynamics::kFormPoses | dynamics::kTwists); });
     row("applied loads", [&] { dynamics::evaluateAppliedLoads(m, 0.0, q, v, kin, loads); });
     // the triangularization accumulates into I-hat and F-hat: each timed
     // call starts from the kinematics' values, so both are timed together
     row("kinematics+triangular", [&] {
-      dynamics::computeKinematicsBaseToTip(m, q, v, d, kin);
+      dynamics::computeKinematics(m, q, v, d, kin, dynamics::kAllKinematics);
       dynamics::triangularizeTipToBase(m, 0.0, loads, kin, d);
     });
     row("back-substitution", [&] { dynamics::solveBaseToTip(m, 0.0, d); });
@@ -70,11 +70,11 @@ int passes(const std::string& out, int maxBodies)
     dynamics::SubchainData f(m, cut.subchains()[1]);
     dynamics::BodyKinematics rel(m.nbody());
     row("relative poses", [&] { dynamics::computeRelativePoses(m, q, v, f, rel); });
-    row("kinematics given poses", [&] { dynamics::computeKinematicsGivenPoses(m, q, v, d, kin); });
+    row("kinematics given poses", [&] { dynamics::computeKinematics(m, q, v, d, kin, dynamics::kTwists | dynamics::kGeometry | dynamics::kMotion); });
     // the halves of it a subchain in its base's frame runs before and after
     // the base's state arrives (Dynamics_RelativePoses.hpp)
-    row("geometry given poses", [&] { dynamics::computeGeometryGivenPoses(m, q, v, d, kin); });
-    row("motion given poses", [&] { dynamics::computeMotionGivenPoses(m, q, v, d, kin); });
+    row("geometry given poses", [&] { dynamics::computeKinematics(m, q, v, d, kin, dynamics::kGeometry); });
+    row("motion given poses", [&] { dynamics::computeKinematics(m, q, v, d, kin, dynamics::kTwists | dynamics::kMotion); });
     // the tip's world state alone, in eight lanes (Dynamics_PathState.hpp):
     // what a distal process forms of the proximal subchain
     dynamics::BodyPathState tip(m, m.nbody() - 1);

@@ -110,7 +110,7 @@ const BodyKinematics& HybridDynamics::kinematics() const
       if (plan_.relativePoses[s])
         baseFrameToWorld(data_[s], rel_, kin_.R[data_[s].body[0]], kin_.com[data_[s].body[0]], kin_);
       else if (!(plan_.need[s] & HybridPlan::kNeedAll) && !(plan_.need[s] & HybridPlan::kNeedPoses))
-        computePosesAndTwistsBaseToTip(model_, lastQ_.data(), lastV_.data(), data_[s], kin_);
+        computeKinematics(model_, lastQ_.data(), lastV_.data(), data_[s], kin_, kFormPoses | kTwists);
     kinComplete_ = true;
   }
   return kin_;
@@ -353,13 +353,13 @@ void HybridDynamics::replicatedKinematics(const double* q, const double* v)
     const char n = plan_.need[s];
     if (plan_.relativePoses[s]) continue;
     if (n & HybridPlan::kNeedAll) {
-      computeKinematicsBaseToTip(model_, q, v, data_[s], kin_);
+      computeKinematics(model_, q, v, data_[s], kin_, kAllKinematics);
       if (link_ && plan_.isOwned[s]) sendParents(static_cast<int>(s));
       continue;
     }
-    if (n & HybridPlan::kNeedPoses) computePosesAndTwistsBaseToTip(model_, q, v, data_[s], kin_);
+    if (n & HybridPlan::kNeedPoses) computeKinematics(model_, q, v, data_[s], kin_, kFormPoses | kTwists);
     if ((n & HybridPlan::kNeedBase) && !proximalRelative(static_cast<int>(s)))
-      computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
+      computeKinematics(model_, q, v, data_[s], kin_, kAllKinematics, 1);
   }
   // the subchains whose base's state comes by message: their poses relative
   // to the base meanwhile

@@ -25,7 +25,7 @@ CATENA_FLATTEN void HybridDynamics::startInBaseFrame(int s, const double* q, con
   I.setZero();
   I.topLeftCorner<3, 3>() = model_.inertiaInJointFrame(base);
   I.bottomRightCorner<3, 3>() = model_.body(base).mass * Mat3::Identity();
-  computeGeometryGivenPoses(model_, q, v, d, rel_, 1);
+  computeKinematics(model_, q, v, d, rel_, kGeometry, -1, 1);
   Handles& h = handles_[s];
   if (h.nh() == 1 && h.body[0] == 0) {
     triangularizeTipToBase<kInertiaHalf>(model_, 0.0, nullptr, loads_.tau.data(), d, [](int) {});
@@ -47,7 +47,7 @@ void HybridDynamics::motionInBaseFrame(int s, const double* q, const double* v)
   d.At[0].setZero();  // a floating base's accelerations are its own speeds' (eq. 31)
   d.Fhat[0].head<3>() = -wb.cross(model_.inertiaInJointFrame(base) * wb);
   d.Fhat[0].tail<3>().setZero();
-  computeMotionGivenPoses(model_, q, v, d, rel_, 1);
+  computeKinematics(model_, q, v, d, rel_, kTwists | kMotion, -1, 1);
 }
 
 void HybridDynamics::rotateHandleBlocksToWorld(int s)
@@ -92,7 +92,7 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
     // proximal process's sweep: the base again from the state that process
     // formed, so that both form the cut's geometry from the same bits (a
     // complement chi of P is not continuous in P: eq. 32)
-    computeKinematicsBaseToTip(model_, q, v, data_[s], kin_, 1);
+    computeKinematics(model_, q, v, data_[s], kin_, kAllKinematics, 1);
   }
 }
 
@@ -103,7 +103,7 @@ void HybridDynamics::receiveBaseStateInBaseFrame(int s, const double* q, const d
   SubchainData& d = data_[s];
   kin_.setState(cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody, state);
   // the base in world, with its cut joint's geometry
-  computeMotionBaseToTip(model_, q, v, d, kin_, 1);
+  computeKinematics(model_, q, v, d, kin_, kFormPoses | kTwists | kMotion, 1);
   const int base = d.body[0];
   const Mat3 Rb = kin_.R[base];
   const Vec3 comb = kin_.com[base];

@@ -56,7 +56,7 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
         kin_.getState(r.path.body(), r.state);
         link_.send(cuts_.cuts()[r.cut].distal, r.state);
       }
-    computeKinematicsBaseToTip(model_, q, v, data_[s], kin_);
+    computeKinematics(model_, q, v, data_[s], kin_, kAllKinematics);
   }
   // the distal bases from the parents' states sent, which round differently
   // from the sweep's: both processes form the cut's geometry from the same
@@ -138,7 +138,7 @@ void HybridDynamics::formDistalBase(int c, const double* q, const double* v)
     q = ghostQ_.data();
     v = ghostV_.data();
   }
-  computeKinematicsBaseToTip(model_, q, v, data_[cut.distal], kin_, 1);
+  computeKinematics(model_, q, v, data_[cut.distal], kin_, kAllKinematics, 1);
 }
 
 void HybridDynamics::distributedResults(double* qdd)

@@ -16,7 +16,7 @@ void hybridAccelerations(const Model& m, const model::CutSet& cuts, CutSystemSol
   for (const model::Subchain& sc : cuts.subchains()) data.emplace_back(m, sc);
   // base to tip, proximal subchains first: poses, twists, P, A_t (eqs. 4-9); applied loads (eq. 10)
   BodyKinematics kin(m.nbody());
-  for (SubchainData& d : data) computeKinematicsBaseToTip(m, q, v, d, kin);
+  for (SubchainData& d : data) computeKinematics(m, q, v, d, kin, kAllKinematics);
   AppliedLoads loads(m.nbody(), m.nv());
   evaluateAppliedLoads(m, t, q, v, kin, loads);
   // the cut joints' geometry (eqs. 31-32) and their own springs and dampers

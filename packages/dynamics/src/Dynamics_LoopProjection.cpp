@@ -27,7 +27,7 @@ LoopProjector::LoopProjector(const Model& m) : model_(m), kin_(m.nbody())
 
 void LoopProjector::kinematics(const double* q, const double* v)
 {
-  for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
+  for (SubchainData& d : data_) computeKinematics(model_, q, v, d, kin_, kAllKinematics);
 }
 
 Eigen::VectorXd LoopProjector::stacked(bool positions) const

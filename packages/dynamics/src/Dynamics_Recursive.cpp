@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace catena::dynamics {
 
@@ -19,15 +21,6 @@ using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
 namespace {
 
-/// The parts of the kinematics sweep, a mask: kFormPoses forms the poses
-/// from q (without it they are read from kin: given, or relative to a base),
-/// kTwists the twists, kGeometry P, S and the start of I-hat, kMotion A_t,
-/// the start of F-hat and a floating base's cut-joint geometry (Pcut, kappa).
-/// The inertia half of the triangularization needs only the poses and the
-/// geometry, which is what lets a floating-base subchain start on it before
-/// its base's motion is known (Dynamics_RelativePoses.hpp).
-enum SweepPart : unsigned { kFormPoses = 1, kTwists = 2, kGeometry = 4, kMotion = 8 };
-constexpr unsigned kWholeSweep = kFormPoses | kTwists | kGeometry | kMotion;
 
 /// The state of body k's parent that its step reads: pose and motion
 /// (ground: at rest at the origin), and A_t (left out for a parent outside
@@ -217,40 +210,21 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
 
 }  // namespace
 
-void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
-                                SubchainData& d, BodyKinematics& kin, int bodies, int first)
+void computeKinematics(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
+                       unsigned parts, int bodies, int first)
 {
-  kinematicsSweep<kWholeSweep>(m, q, v, d, kin, bodies, first);
-}
-
-void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
-                                 BodyKinematics& kin, int first)
-{
-  kinematicsSweep<kTwists | kGeometry | kMotion>(m, q, v, d, kin, -1, first);
-}
-
-void computeGeometryGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
-                               BodyKinematics& kin, int first)
-{
-  kinematicsSweep<kGeometry>(m, q, v, d, kin, -1, first);
-}
-
-void computeMotionGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
-                             BodyKinematics& kin, int first)
-{
-  kinematicsSweep<kTwists | kMotion>(m, q, v, d, kin, -1, first);
-}
-
-void computeMotionBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
-                            BodyKinematics& kin, int bodies)
-{
-  kinematicsSweep<kFormPoses | kTwists | kMotion>(m, q, v, d, kin, bodies);
-}
-
-void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
-                                    BodyKinematics& kin, int bodies, int first)
-{
-  kinematicsSweep<kFormPoses | kTwists>(m, q, v, d, kin, bodies, first);
+  switch (parts) {
+    case kAllKinematics: return kinematicsSweep<kAllKinematics>(m, q, v, d, kin, bodies, first);
+    case kTwists | kGeometry | kMotion: return kinematicsSweep<kTwists | kGeometry | kMotion>(m, q, v, d, kin, bodies, first);
+    case kGeometry: return kinematicsSweep<kGeometry>(m, q, v, d, kin, bodies, first);
+    case kTwists | kMotion: return kinematicsSweep<kTwists | kMotion>(m, q, v, d, kin, bodies, first);
+    case kFormPoses | kTwists | kMotion: return kinematicsSweep<kFormPoses | kTwists | kMotion>(m, q, v, d, kin, bodies, first);
+    case kFormPoses | kTwists: return kinematicsSweep<kFormPoses | kTwists>(m, q, v, d, kin, bodies, first);
+    default:
+      throw std::invalid_argument("computeKinematics: parts " + std::to_string(parts) +
+                                  " is not one of the sweeps (all; given poses: twists, geometry and motion, "
+                                  "geometry, twists and motion; poses with twists, with or without motion)");
+  }
 }
 
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
@@ -327,7 +301,7 @@ RecursiveDynamics::RecursiveDynamics(const Model& m)
 
 const BodyKinematics& RecursiveDynamics::kinematicsAt(const double* q, const double* v)
 {
-  for (SubchainData& d : data_) computePosesAndTwistsBaseToTip(model_, q, v, d, kin_);
+  for (SubchainData& d : data_) computeKinematics(model_, q, v, d, kin_, kFormPoses | kTwists);
   return kin_;
 }
 
@@ -335,7 +309,7 @@ void RecursiveDynamics::accelerations(double t, const double* q, const double* v
 {
   if constexpr (CATENA_CHECKS_ON)
     for (const SubchainData& d : data_) CATENA_ASSERT(d.check(model_).empty(), d.check(model_));
-  for (SubchainData& d : data_) computeKinematicsBaseToTip(model_, q, v, d, kin_);
+  for (SubchainData& d : data_) computeKinematics(model_, q, v, d, kin_, kAllKinematics);
   evaluateAppliedLoads(model_, t, q, v, kin_, loads_, nullptr, external_);
   for (std::size_t s = 0; s < data_.size(); ++s) {
     SubchainData& d = data_[s];

@@ -4,7 +4,7 @@
 /// 3-26) over one subchain, and the evaluator that runs it over a model.
 ///
 /// Three sweeps per evaluation:
-///   computeKinematicsBaseToTip  poses, S (eq. 6), P (eq. 9), velocities, A_t (eq. 4),
+///   computeKinematics           poses, S (eq. 6), P (eq. 9), velocities, A_t (eq. 4),
 ///                               each body's own I-hat and inertia force (eqs. 10, 18-19)
 ///   triangularizeTipToBase      F (eq. 10), I-hat, F-hat, T (eqs. 14-22)
 ///   solveBaseToTip              eta, eta-bar (eqs. 23-26): qdd
@@ -24,47 +24,30 @@ namespace catena::dynamics {
 /// \param bodies how many of the subchain's bodies, from its base (-1: all);
 ///   1 gives a floating base's cut joint geometry (Pcut, kappa) alone.
 /// \param first the first body swept (the earlier ones are read from d and kin).
-void computeKinematicsBaseToTip(const Model& m, const double* q, const double* v,
-                                SubchainData& d, BodyKinematics& kin, int bodies = -1, int first = 0);
-
-/// computeKinematicsBaseToTip() from body `first` on for bodies whose world
-/// poses (R, o, com) kin already holds: the rest of it, without sines,
-/// cosines and rotation products. Splits the sweep where the poses are
-/// wanted early (a process sends a cut's parent state before the rest) or
-/// come from elsewhere (relative poses turned into world, Dynamics_RelativePoses.hpp).
-void computeKinematicsGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
-                                 BodyKinematics& kin, int first = 0);
-
-/// The parts of computeKinematicsGivenPoses() that need no velocities: P,
-/// S and the start of I-hat, from body `first` on, the poses read from kin.
-/// With computeMotionGivenPoses() after it (in either order), the same as
-/// computeKinematicsGivenPoses(). What the inertia half of the
-/// triangularization needs (Dynamics_Triangularize.hpp).
-void computeGeometryGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
-                               BodyKinematics& kin, int first = 0);
-
-/// The other parts: twists, A_t and the start of F-hat, from body `first`
-/// on, the poses read from kin.
-void computeMotionGivenPoses(const Model& m, const double* q, const double* v, SubchainData& d,
-                             BodyKinematics& kin, int first = 0);
-
-/// computeKinematicsBaseToTip() without P, S and I-hat: poses, twists, A_t,
-/// the start of F-hat, and a floating base's cut-joint geometry (Pcut,
-/// kappa). With bodies = 1, a floating base's world motion and cut joint
-/// when its I-hat is being formed in another frame.
-void computeMotionBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
-                            BodyKinematics& kin, int bodies);
-
-/// Only the world poses and twists of the subchain's first `bodies` bodies
-/// (-1: all), about half the cost of computeKinematicsBaseToTip: what a
-/// process needs of a proximal subchain it does not sweep, for the motion of
-/// its own subchains' bases.
-void computePosesAndTwistsBaseToTip(const Model& m, const double* q, const double* v, SubchainData& d,
-                                    BodyKinematics& kin, int bodies = -1, int first = 0);
+///
+/// The sweep's parts, a mask: kFormPoses forms the poses from q (without it
+/// they are read from kin: given, or relative to a base, Dynamics_RelativePoses.hpp),
+/// kTwists the twists, kGeometry P, S and the start of I-hat, kMotion A_t,
+/// the start of F-hat and a floating base's cut-joint geometry (Pcut,
+/// kappa). The inertia half of the triangularization needs only the poses
+/// and the geometry, which lets a floating-base subchain start on it before
+/// its base's motion is known. The sweeps (others throw std::invalid_argument):
+///   kAllKinematics                     everything (the default)
+///   kTwists | kGeometry | kMotion      the rest, from poses kin already holds
+///   kGeometry, kTwists | kMotion       those two halves of it, in either order
+///   kFormPoses | kTwists | kMotion     without P, S and I-hat (bodies = 1: a
+///                                      floating base's world motion and cut joint)
+///   kFormPoses | kTwists               world poses and twists only, about half
+///                                      the cost: a proximal subchain's, for the
+///                                      motion of a process's own bases
+enum KinematicsPart : unsigned { kFormPoses = 1, kTwists = 2, kGeometry = 4, kMotion = 8 };
+constexpr unsigned kAllKinematics = kFormPoses | kTwists | kGeometry | kMotion;
+void computeKinematics(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
+                       unsigned parts = kAllKinematics, int bodies = -1, int first = 0);
 
 /// Adds the applied loads to F (eq. 10), then forms the composite inertia and
 /// force of every body and the triangularization of eq. (22), tip to base.
-/// \pre computeKinematicsBaseToTip() for this state, and no
+/// \pre computeKinematics() for this state, and no
 ///   triangularizeTipToBase() since (it accumulates into I-hat and F-hat).
 void triangularizeTipToBase(const Model& m, double t, const AppliedLoads& loads,
                             const BodyKinematics& kin, SubchainData& d);

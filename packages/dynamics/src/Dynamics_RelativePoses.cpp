@@ -12,7 +12,7 @@ void computeRelativePoses(const Model& m, const double* q, const double* v, Subc
   rel.com[k0].setZero();
   rel.o[k0] = -m.comInJointFrame(k0);
   rel.V[k0].setZero();
-  computePosesAndTwistsBaseToTip(m, q, v, d, rel, -1, 1);
+  computeKinematics(m, q, v, d, rel, kFormPoses | kTwists, -1, 1);
 }
 
 void relativeToWorld(int k, const BodyKinematics& rel, const Mat3& Rb, const Vec3& comb, const Vec3& wb,

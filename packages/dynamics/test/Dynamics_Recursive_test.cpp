@@ -186,9 +186,9 @@ TEST(RecursiveDynamics, SplitSweepsEqualTheWholeSweep)
       rec.accelerations(0.0, q.data(), v.data(), qdd.data());
       kinWhole = rec.kinematics();
       kinSplit = rec.kinematics();
-      computeKinematicsBaseToTip(m, q.data(), v.data(), whole, kinWhole);
-      computePosesAndTwistsBaseToTip(m, q.data(), v.data(), split, kinSplit);
-      computeKinematicsGivenPoses(m, q.data(), v.data(), split, kinSplit);
+      computeKinematics(m, q.data(), v.data(), whole, kinWhole, kAllKinematics);
+      computeKinematics(m, q.data(), v.data(), split, kinSplit, kFormPoses | kTwists);
+      computeKinematics(m, q.data(), v.data(), split, kinSplit, kTwists | kGeometry | kMotion);
       for (int j = 0; j < whole.nbody; ++j) {
         const int k = whole.body[j];
         EXPECT_LT((kinSplit.R[k] - kinWhole.R[k]).norm(), 1e-14);
@@ -209,9 +209,9 @@ TEST(RecursiveDynamics, SplitSweepsEqualTheWholeSweep)
       // the same numbers as one pass each
       SubchainData parts(m, sc);
       BodyKinematics kinParts = rec.kinematics();
-      computePosesAndTwistsBaseToTip(m, q.data(), v.data(), parts, kinParts);
-      computeGeometryGivenPoses(m, q.data(), v.data(), parts, kinParts);
-      computeMotionGivenPoses(m, q.data(), v.data(), parts, kinParts);
+      computeKinematics(m, q.data(), v.data(), parts, kinParts, kFormPoses | kTwists);
+      computeKinematics(m, q.data(), v.data(), parts, kinParts, kGeometry);
+      computeKinematics(m, q.data(), v.data(), parts, kinParts, kTwists | kMotion);
       AppliedLoads loads(m.nbody(), m.nv());
       evaluateAppliedLoads(m, 0.0, q.data(), v.data(), kinWhole, loads);
       triangularizeTipToBase(m, 0.0, loads.R.data(), loads.tau.data(), whole);
