@@ -1,0 +1,179 @@
+#pragma once
+/// \file CutJoint_SolverImpl.hpp
+/// TrilinosCutSolver's state (private to the cutjoint package): the Tpetra
+/// system and the Belos/Ifpack2/Amesos2 solvers (CutJoint_Solver.cpp), and
+/// the sparse path on the kept rows of Gamma: redundancy detection, turned
+/// rows, the sparse LDL^T and the singular-position solve
+/// (CutJoint_SolverSparse.cpp).
+
+#include "CutJoint_Solver.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <Amesos2.hpp>
+#include <BelosPseudoBlockCGSolMgr.hpp>
+#include <BelosSolverFactory.hpp>
+#include <BelosTpetraAdapter.hpp>
+#include <Ifpack2_Factory.hpp>
+#include <Ifpack2_Parameters.hpp>
+#include <Ifpack2_Relaxation.hpp>
+#include <Teuchos_DefaultSerialComm.hpp>
+#include <Teuchos_ParameterList.hpp>
+#include <Tpetra_Core.hpp>
+#include <mpi.h>
+#include <Tpetra_CrsMatrix.hpp>
+#include <Tpetra_Export.hpp>
+#include <Tpetra_Import.hpp>
+#include <Tpetra_Vector.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+
+#include "CutJoint_RankReduction.hpp"
+#include "CutJoint_Redundancy.hpp"
+#include "CutJoint_SolverTypes.hpp"
+#include "CutJoint_WarmStart.hpp"
+#include "Model_Text.hpp"
+
+namespace catena::cutjoint {
+
+using namespace detail;
+
+struct TrilinosCutSolver::Impl {
+  std::vector<int> owner;
+  Teuchos::ParameterList linear, precond;
+  std::string solverType, precType, directName, note;
+  HoldExtrapolator hold;
+  SolveStats stats;
+  bool initialized = false;
+
+  Teuchos::RCP<const Teuchos::Comm<int>> comm;
+  Teuchos::RCP<const map_type> ownedMap, overlapMap;
+  Teuchos::RCP<Tpetra::Export<>> exporter;
+  Teuchos::RCP<Tpetra::Import<>> importer;
+  Teuchos::RCP<crs_type> gammaOverlap, gamma;
+  Teuchos::RCP<mv_type> psiOverlap, psi, x, xOverlap;
+  Teuchos::RCP<prec_type> prec;
+  Teuchos::RCP<problem_type> problem;
+  Teuchos::RCP<belos_type> belos;
+  Teuchos::RCP<amesos_type> direct;
+  std::vector<double> guess;
+
+  // "Sparse LDLT": every rank sums the blocks into one fixed pattern and
+  // factors the whole (block-banded) Gamma itself, exact on any rank count
+  struct BlockSlot {
+    int rowCut, colCut, offset;
+  };
+  std::vector<BlockSlot> slots;
+  std::map<std::pair<int, int>, int> slotOf;
+  std::vector<double> flat;  ///< block values then Psi
+  Eigen::SparseMatrix<double> sparse;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool ldltAnalyzed = false;
+  bool singular = false;  ///< the last iterative solve found Gamma singular
+
+  // the rows of Gamma that repeat others (CutJoint_Redundancy.hpp): found at
+  // the first solve and again only when the dropped rows' residual says a
+  // rank changed; they are decoupled from the solve (zero rows and columns,
+  // a diagonal of `decoupledDiagonal`, zero Psi, so zero loads) and the
+  // maps, graphs and preconditioner partition stay as built
+  RowSelection selection;
+  std::vector<int> droppedIndex;  ///< (rows) position in selection.dropped, -1 if kept
+  double decoupledDiagonal = 1.0; ///< the kept rows' mean diagonal at the detection
+  long long detections = 0;
+  std::vector<model::CutJoint> cutsSeen;
+  /// Assembles Gamma on every rank and finds its redundant rows; true when
+  /// the selection changed. With `onlyMore`, a selection that keeps fewer
+  /// rows than the current one is not taken.
+  bool detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool onlyMore);
+  bool lastSingular = false;  ///< the last solve was solveSingular()'s
+  /// Zeroes the dropped rows and columns of `sparse` (their diagonal: decoupledDiagonal) and of psiGlobal.
+  void decouple();
+  // cuts whose dropped rows repeat their own kept rows (a planar loop's):
+  // their rows are turned, at every solve, onto the eigenvectors of their
+  // diagonal block Gamma_cc, the largest on the kept rows' places, so that
+  // the kept rows are the best conditioned basis of the cut's constraints
+  // there (the rows kept at the detection can turn nearly parallel near a
+  // singular position, though the cut's constraints are as well posed as
+  // before: its rows are then a poor basis, not a dependent one)
+  std::vector<char> turned;            ///< (cuts) 1: the cut's rows are turned
+  std::vector<Eigen::MatrixXd> basis;  ///< (cuts) Q_c: rows x rows, orthogonal; column i is row rowAdr+i's
+  /// Sets `turned` after a detection, from the unturned `sparse`.
+  void chooseTurned(const model::CutSet& cuts);
+  /// x in the turned rows to x in the cut joints' own: x_c = Q_c x'_c.
+  void unturn(const model::CutSet& cuts, Eigen::VectorXd& x) const;
+  /// The sparse path's solve: Gamma assembled, decoupled and turned, the
+  /// kept rows factored, the suspects' Schur complement where they are
+  /// singular (lastSingular); x in the turned basis, cond filled.
+  Eigen::VectorXd solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                              dynamics::GammaConditioning& cond);
+  /// The Belos system's start (the hold's prediction on the owned rows) and
+  /// its end: residual, statistics, the rows every rank needs, the hold.
+  void startFromHold(double t, bool discontinuity);
+  void finishSolve(double t, std::vector<double>& lambda);
+  /// Psi_D - Gamma_D x over every rank against the mean size of the terms of the
+  /// rows of the cuts with dropped rows: true when above kDroppedResidualTolerance.
+  bool droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                        const std::vector<double>& x) const;
+  /// The decoupled Gamma is singular or nearly (a singular position of the
+  /// mechanism): the suspects S, rows nearly in the span of the rows before
+  /// them (sin^2 < kSuspectTolerance), are solved through their Schur
+  /// complement Sc = Gamma_SS - Gamma_SK Gamma_KK^-1 Gamma_KS (|S| x |S|,
+  /// dense; sparse LDL^T of Gamma_KK for the rest); Sc's eigenvalues under
+  /// kSingularCutoff of Gamma's largest diagonal are the null directions:
+  /// Psi's part along them is dropped and the result is taken off the null
+  /// vectors they give, the minimum-norm solution to that cutoff.
+  Eigen::VectorXd solveSingular(dynamics::GammaConditioning& cond);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> localLdlt;
+  bool localAnalyzed = false;
+  bool sparseDirect() const { return solverType == "Direct" && (directName == "Sparse LDLT" || directName == "Summed LDLT"); }
+  /// "Sparse LDLT" on several ranks whose cuts between ranks join neighbours
+  /// only, without loops: the elimination over the ranks instead of the sum
+  std::unique_ptr<RankReduction> reduction;
+  /// |Psi - Gamma x| and |Psi| of the Trilinos system (collective).
+  std::pair<double, double> residualNorms() const
+  {
+    mv_type r(ownedMap, 1);
+    gamma->apply(*x, r);
+    r.update(1.0, *psi, -1.0);
+    Teuchos::Array<SC> rn(1), bn(1);
+    r.norm2(rn());
+    psi->norm2(bn());
+    return {rn[0], bn[0]};
+  }
+  /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
+  /// With `turn`, the turned cuts' rows (below) are turned (none before the first detection).
+  void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool turn = true);
+  Eigen::VectorXd psiGlobal;
+  /// Factors the assembled Gamma; false where its pivots say it is (nearly) singular.
+  bool factorSparse(double& pivotRatio);
+  /// Minimum-norm solve of the assembled Gamma (dense: Gamma must not be huge).
+  Eigen::VectorXd solveMinimumNorm(const model::CutSet& cuts, dynamics::GammaConditioning& cond) const;
+
+  Impl(std::vector<int> own, const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc,
+       const Teuchos::RCP<const Teuchos::Comm<int>>& c)
+      : owner(std::move(own)), linear(ls), precond(pc),
+        solverType(valueOr<std::string>(ls, "Solver Type", "Pseudo Block CG")),
+        precType(valueOr<std::string>(pc, "Type", "RELAXATION")),
+        directName(valueOr<std::string>(ls, "Direct Solver", "Sparse LDLT")),
+        hold(valueOr<int>(ls, "Hold Order", 1))
+  {
+    for (const char* k : kOwnKeys) linear.remove(k, false);
+    precond.remove("Type", false);
+    if (c.is_null()) throw std::invalid_argument("TrilinosCutSolver: the communicator is null");
+    comm = c;
+  }
+
+  void initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
+  /// After the first fill: preconditioners and solvers need a fill-complete Gamma.
+  void setupSolvers(const model::CutSet& cuts);
+  void fill(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
+};
+
+}  // namespace catena::cutjoint

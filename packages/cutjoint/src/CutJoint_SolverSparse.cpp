@@ -1,0 +1,304 @@
+/// \file CutJoint_SolverSparse.cpp
+/// TrilinosCutSolver's sparse path on Gamma's kept rows: Gamma assembled
+/// whole, the redundant rows detected and decoupled, the turned rows of
+/// planar loops, the sparse LDL^T, the minimum-norm and singular-position
+/// solves (CutJoint_Redundancy.hpp has the tolerances).
+#include "CutJoint_SolverImpl.hpp"
+
+namespace catena::cutjoint {
+
+void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                             bool turn)
+{
+  std::fill(flat.begin(), flat.end(), 0.0);
+  for (const auto& b : values.gamma) {
+    const BlockSlot& sl = slots[slotOf.at({b.rowCut, b.colCut})];
+    const int rr = cuts.cuts()[b.rowCut].rows, rc = cuts.cuts()[b.colCut].rows;
+    for (int i = 0; i < rr; ++i)
+      for (int j = 0; j < rc; ++j) flat[sl.offset + i * rc + j] += b.value(i, j);
+  }
+  double* psiFlat = flat.data() + flat.size() - cuts.rowCount();
+  for (const auto& p : values.psi)
+    for (int i = 0; i < cuts.cuts()[p.cut].rows; ++i) psiFlat[cuts.cuts()[p.cut].rowAdr + i] += p.value[i];
+  if (comm->getSize() > 1) {
+    const std::vector<double> mine = flat;
+    Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, static_cast<int>(flat.size()), mine.data(), flat.data());
+  }
+  if (turn && turned.size() == cuts.cuts().size()) {
+    // Q_c from the eigenvectors of Gamma_cc: the largest on the kept rows'
+    // places (in increasing order), the others on the dropped rows' places;
+    // then Gamma_ab -> Q_a^T Gamma_ab Q_b and Psi_c -> Q_c^T Psi_c
+    for (std::size_t c = 0; c < turned.size(); ++c) {
+      if (!turned[c]) continue;
+      const model::CutJoint& cut = cuts.cuts()[c];
+      const BlockSlot& sl = slots[slotOf.at({static_cast<int>(c), static_cast<int>(c)})];
+      const Eigen::MatrixXd g = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          flat.data() + sl.offset, cut.rows, cut.rows);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g);
+      Eigen::MatrixXd& Q = basis[c];
+      Q.resize(cut.rows, cut.rows);
+      int small = 0, large = cut.rows - 1;
+      std::vector<int> keptPlaces, droppedPlaces;
+      for (int i = 0; i < cut.rows; ++i) (droppedIndex[cut.rowAdr + i] < 0 ? keptPlaces : droppedPlaces).push_back(i);
+      for (int k = static_cast<int>(keptPlaces.size()) - 1; k >= 0; --k) Q.col(keptPlaces[k]) = eig.eigenvectors().col(large--);
+      for (int place : droppedPlaces) Q.col(place) = eig.eigenvectors().col(small++);
+    }
+    for (const BlockSlot& sl : slots) {
+      const bool ta = turned[sl.rowCut], tb = turned[sl.colCut];
+      if (!ta && !tb) continue;
+      const int rr = cuts.cuts()[sl.rowCut].rows, rc = cuts.cuts()[sl.colCut].rows;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> B(flat.data() + sl.offset, rr, rc);
+      Eigen::MatrixXd turnedB = B;
+      if (ta) turnedB = basis[sl.rowCut].transpose() * turnedB;
+      if (tb) turnedB = turnedB * basis[sl.colCut];
+      B = turnedB;
+    }
+    for (std::size_t c = 0; c < turned.size(); ++c) {
+      if (!turned[c]) continue;
+      const model::CutJoint& cut = cuts.cuts()[c];
+      Eigen::Map<Eigen::VectorXd> p(psiFlat + cut.rowAdr, cut.rows);
+      p = (basis[c].transpose() * p).eval();
+    }
+  }
+  std::vector<Eigen::Triplet<double>> entries;
+  for (const BlockSlot& sl : slots) {
+    const model::CutJoint& rc = cuts.cuts()[sl.rowCut];
+    const model::CutJoint& cc = cuts.cuts()[sl.colCut];
+    for (int i = 0; i < rc.rows; ++i)
+      for (int j = 0; j < cc.rows; ++j)
+        entries.emplace_back(rc.rowAdr + i, cc.rowAdr + j, flat[sl.offset + i * cc.rows + j]);
+  }
+  sparse.resize(cuts.rowCount(), cuts.rowCount());
+  sparse.setFromTriplets(entries.begin(), entries.end());
+  psiGlobal = Eigen::Map<const Eigen::VectorXd>(psiFlat, cuts.rowCount());
+}
+
+bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
+{
+  if (!ldltAnalyzed) ldlt.analyzePattern(sparse);
+  ldltAnalyzed = true;
+  ldlt.factorize(sparse);
+  // a failed factorization stops at its first zero pivot and leaves the rest
+  // of D unwritten: read the pivots only after a success
+  if (ldlt.info() != Eigen::Success) {
+    pivotRatio = 0.0;
+    return false;
+  }
+  // below kIllConditionedPivotRatio (or with a pivot not positive) the
+  // rank-revealing solve decides
+  const Eigen::VectorXd raw = ldlt.vectorD(), d = raw.cwiseAbs();
+  pivotRatio = d.size() > 0 && d.maxCoeff() > 0.0 ? d.minCoeff() / d.maxCoeff() : 1.0;
+  return (raw.size() == 0 || raw.minCoeff() > 0.0) && pivotRatio >= dynamics::kIllConditionedPivotRatio;
+}
+
+Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& cuts,
+                                                          dynamics::GammaConditioning& cond) const
+{
+  constexpr int kLargestDense = 4000;
+  if (cuts.rowCount() > kLargestDense)
+    throw std::runtime_error("Linear Solver: Gamma (" + std::to_string(cuts.rowCount()) +
+                             " rows) is singular or badly conditioned and too large for the dense minimum-norm "
+                             "solve; check the loop-closing joints for redundant constraints");
+  return dynamics::solveMinimumNorm(cuts, Eigen::MatrixXd(sparse), psiGlobal, cond);
+}
+
+bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                     bool onlyMore)
+{
+  assembleGlobal(cuts, values, false);
+  RowSelection found = findRedundantRows(sparse);
+  ++detections;
+  // looking again (a dropped row's residual): fewer independent rows are a
+  // singular position, which solveSingular() handles; as many or more are
+  // taken (chi's rows turn with the joint, so the rows that repeat others
+  // can change while their number does not)
+  if (onlyMore && found.kept() < selection.kept()) return false;
+  const bool changed = found != selection;
+  selection = std::move(found);
+  droppedIndex.assign(cuts.rowCount(), -1);
+  for (std::size_t k = 0; k < selection.dropped.size(); ++k) droppedIndex[selection.dropped[k]] = static_cast<int>(k);
+  double sum = 0.0;
+  for (int i = 0; i < selection.rows(); ++i)
+    if (selection.keep[i]) sum += sparse.coeff(i, i);
+  decoupledDiagonal = selection.kept() > 0 && sum > 0.0 ? sum / selection.kept() : 1.0;
+  chooseTurned(cuts);
+  return changed;
+}
+
+void TrilinosCutSolver::Impl::decouple()
+{
+  if (selection.dropped.empty()) return;
+  for (int j = 0; j < sparse.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, j); it; ++it)
+      if (!selection.keep[it.row()] || !selection.keep[it.col()])
+        it.valueRef() = it.row() == it.col() ? decoupledDiagonal : 0.0;
+  for (int r : selection.dropped) psiGlobal[r] = 0.0;
+}
+
+bool TrilinosCutSolver::Impl::droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                               const std::vector<double>& x) const
+{
+  if (selection.dropped.empty()) return false;
+  const int nd = static_cast<int>(selection.dropped.size());
+  // the cuts with dropped rows, whose rows give the scale
+  std::vector<char> watched(cuts.cuts().size(), 0);
+  int watchedRows = 0;
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts.cuts()[c];
+    for (int i = 0; i < cut.rows; ++i)
+      if (droppedIndex[cut.rowAdr + i] >= 0) watched[c] = 1;
+    if (watched[c]) watchedRows += cut.rows;
+  }
+  // residuals of the dropped rows, then the sum of |terms| of the watched rows
+  std::vector<double> acc(nd + 1, 0.0), sum(nd + 1, 0.0);
+  for (const auto& b : values.gamma) {
+    if (!watched[b.rowCut]) continue;
+    const model::CutJoint& rc = cuts.cuts()[b.rowCut];
+    const model::CutJoint& cc = cuts.cuts()[b.colCut];
+    for (int i = 0; i < rc.rows; ++i) {
+      const int k = droppedIndex[rc.rowAdr + i];
+      for (int j = 0; j < cc.rows; ++j) {
+        const double term = b.value(i, j) * x[cc.rowAdr + j];
+        acc[nd] += std::abs(term);
+        if (k >= 0) acc[k] -= term;
+      }
+    }
+  }
+  for (const auto& p : values.psi) {
+    if (!watched[p.cut]) continue;
+    const model::CutJoint& rc = cuts.cuts()[p.cut];
+    for (int i = 0; i < rc.rows; ++i) {
+      acc[nd] += std::abs(p.value[i]);
+      const int k = droppedIndex[rc.rowAdr + i];
+      if (k >= 0) acc[k] += p.value[i];
+    }
+  }
+  if (comm->getSize() > 1) Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, nd + 1, acc.data(), sum.data());
+  else sum = acc;
+  double worst = 0.0;
+  for (int k = 0; k < nd; ++k) worst = std::max(worst, std::abs(sum[k]));
+  const double mean = sum[nd] / std::max(watchedRows, 1);
+  return worst > kDroppedResidualTolerance * mean && worst > 0.0;
+}
+
+void TrilinosCutSolver::Impl::chooseTurned(const model::CutSet& cuts)
+{
+  // a cut is turned where its diagonal block's rank (eigenvalues above
+  // kRedundancyTolerance of its largest) is the number of its kept rows:
+  // its dropped rows depend on its own kept rows only
+  turned.assign(cuts.cuts().size(), 0);
+  basis.assign(cuts.cuts().size(), Eigen::MatrixXd());
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts.cuts()[c];
+    int kept = 0;
+    for (int i = 0; i < cut.rows; ++i) kept += droppedIndex[cut.rowAdr + i] < 0;
+    if (kept == cut.rows || kept == 0) continue;
+    const Eigen::MatrixXd g = Eigen::MatrixXd(sparse.block(cut.rowAdr, cut.rowAdr, cut.rows, cut.rows));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g, Eigen::EigenvaluesOnly);
+    const double top = eig.eigenvalues()[cut.rows - 1];
+    int rank = 0;
+    for (int i = 0; i < cut.rows; ++i) rank += eig.eigenvalues()[i] > kRedundancyTolerance * top;
+    turned[c] = top > 0.0 && rank == kept;
+  }
+}
+
+void TrilinosCutSolver::Impl::unturn(const model::CutSet& cuts, Eigen::VectorXd& x) const
+{
+  for (std::size_t c = 0; c < turned.size(); ++c) {
+    if (!turned[c]) continue;
+    const model::CutJoint& cut = cuts.cuts()[c];
+    x.segment(cut.rowAdr, cut.rows) = basis[c] * x.segment(cut.rowAdr, cut.rows);
+  }
+}
+
+Eigen::VectorXd TrilinosCutSolver::Impl::solveSingular(dynamics::GammaConditioning& cond)
+{
+  const int m = static_cast<int>(sparse.rows());
+  // the suspects S: rows nearly in the span of the rows before them (rows
+  // dropped for good are decoupled already, a pivot of their own, and are
+  // no suspects); K: the others, whose Gamma_KK is well conditioned
+  const RowSelection local = findRedundantRows(sparse, kSuspectTolerance);
+  const std::vector<int>& S = local.dropped;
+  const int ns = static_cast<int>(S.size());
+  Eigen::SparseMatrix<double> g = sparse;
+  for (int j = 0; j < g.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(g, j); it; ++it)
+      if (!local.keep[it.row()] || !local.keep[it.col()])
+        it.valueRef() = it.row() == it.col() ? decoupledDiagonal : 0.0;
+  if (!localAnalyzed) localLdlt.analyzePattern(g);
+  localAnalyzed = true;
+  localLdlt.factorize(g);
+  if (localLdlt.info() != Eigen::Success)
+    throw std::runtime_error("Linear Solver: Gamma's independent rows could not be factored at a singular position");
+  // Y = Gamma_KK^-1 Gamma_KS, and the suspects' Schur complement
+  // Sc = Gamma_SS - Gamma_SK Y (ns x ns, dense: ns is the number of rows
+  // the singular position makes dependent, small)
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, ns);
+  Eigen::MatrixXd GSK = Eigen::MatrixXd::Zero(ns, m);  // Gamma_SK (K columns only)
+  Eigen::MatrixXd Sc(ns, ns);
+  for (int k = 0; k < ns; ++k) {
+    Eigen::VectorXd col = Eigen::VectorXd::Zero(m);
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, S[k]); it; ++it)
+      if (local.keep[it.row()]) col[it.row()] = it.value();
+    GSK.row(k) = col.transpose();
+    Y.col(k) = localLdlt.solve(col);
+  }
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b) Sc(a, b) = sparse.coeff(S[a], S[b]) - GSK.row(a).dot(Y.col(b));
+  Sc = 0.5 * (Sc + Sc.transpose()).eval();
+  // Gamma x = Psi by blocks: Sc x_S = Psi_S - Y^T Psi_K, x_K = Gamma_KK^-1 Psi_K - Y x_S;
+  // Sc's eigenvalues below the dense solve's cutoff (kSingularPivotRatio
+  // times Gamma's largest diagonal) are the singular position's null
+  // directions: Psi's part along them is dropped (no loads can meet it)
+  double top = 0.0;
+  for (int i = 0; i < m; ++i) top = std::max(top, sparse.coeff(i, i));
+  const double cutoff = kSingularCutoff * top;
+  Eigen::VectorXd psiK = psiGlobal;
+  for (int i : S) psiK[i] = 0.0;
+  const Eigen::VectorXd z = localLdlt.solve(psiK);
+  Eigen::VectorXd rS(ns);
+  for (int k = 0; k < ns; ++k) rS[k] = psiGlobal[S[k]] - GSK.row(k).dot(z);
+  Eigen::VectorXd xS = Eigen::VectorXd::Zero(ns);
+  std::vector<int> nullDirs;
+  Eigen::MatrixXd W;
+  if (ns > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sc);
+    W = eig.eigenvectors();
+    for (int j = 0; j < ns; ++j) {
+      if (eig.eigenvalues()[j] > cutoff) xS += W.col(j) * (W.col(j).dot(rS) / eig.eigenvalues()[j]);
+      else nullDirs.push_back(j);
+    }
+  }
+  Eigen::VectorXd x = z - Y * xS;
+  for (int k = 0; k < ns; ++k) x[S[k]] = xS[k];
+  // the null vectors n_j = [-Y w_j; w_j] (Gamma n_j = Sc's small eigenvalue
+  // times w_j): the minimum-norm solution has no part along them
+  if (!nullDirs.empty()) {
+    Eigen::MatrixXd N(m, nullDirs.size());
+    for (std::size_t j = 0; j < nullDirs.size(); ++j) {
+      const Eigen::VectorXd w = W.col(nullDirs[j]);
+      N.col(j) = -Y * w;
+      for (int k = 0; k < ns; ++k) N(S[k], j) = w[k];
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> gram(N.transpose() * N);
+    x -= N * gram.solve(N.transpose() * x);
+  }
+  cond.rows = selection.kept() > 0 ? selection.kept() : m;
+  cond.rank = cond.rows - static_cast<int>(nullDirs.size());
+  cond.dependentCuts.clear();
+  return x;
+}
+
+Eigen::VectorXd TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                                     dynamics::GammaConditioning& cond)
+{
+  assembleGlobal(cuts, values);
+  decouple();
+  cond.rows = cond.rank = selection.kept();
+  const bool regular = factorSparse(cond.pivotRatio);
+  Eigen::VectorXd x = regular ? Eigen::VectorXd(ldlt.solve(psiGlobal)) : solveSingular(cond);
+  lastSingular = !regular;
+  return x;
+}
+
+}  // namespace catena::cutjoint
