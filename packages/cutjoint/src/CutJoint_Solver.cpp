@@ -7,9 +7,6 @@
 
 namespace catena::cutjoint {
 
-
-
-
 TrilinosCutSolver::TrilinosCutSolver(const model::CutSet& cuts, std::vector<int> cutOwner,
                                      const Teuchos::ParameterList& linearSolver,
                                      const Teuchos::ParameterList& preconditioner,

@@ -4,8 +4,6 @@
 #include <chrono>
 #include <numeric>
 
-#include <Eigen/Cholesky>
-
 #include "Dynamics_HybridHandles.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_RelativePoses.hpp"

@@ -6,8 +6,6 @@
 
 namespace catena::dynamics {
 
-using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
-
 SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const SubchainData& d)
 {
   const model::Subchain& sc = cuts.subchains()[s];

@@ -17,10 +17,6 @@ using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
 using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
-}  // namespace
-
-namespace {
-
 
 /// The state of body k's parent that its step reads: pose and motion
 /// (ground: at rest at the origin), and A_t (left out for a parent outside
