@@ -116,7 +116,9 @@ void measure(const Options& o, const cutjoint::ParallelSession& session)
     const CutSet cs = cutSetFor(method, d.model, np);
     const cutjoint::Distribution dist = cutjoint::distribute(cs, np, session.rank());
     bench::TimedCutSolver solver(cs, dist.ownerOfCut, bench::solverLists("Pseudo Block CG"));
-    dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger());
+    cutjoint::ExchangeOptions gatherOnly;  // the replicated exchange the emulation models
+    gatherOnly.pointToPoint = false;
+    dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchange(cs, dist, gatherOnly));
     bench::TrajectoryRun run(d, hyb);
     run.advanceSteps(1);
     solver.clearRecord();

@@ -102,13 +102,12 @@ void ranks(int n, double handleCost, double poseCost, bool relative, bool distri
   bench::SolverLists s = bench::solverLists("Direct");
   s.linear.set("Direct Solver", direct);
   cutjoint::TrilinosCutSolver solver(cs, dist.ownerOfCut, s.linear, s.prec, session.comm());
-  dynamics::HybridDynamics::BaseLink link = session.baseLink(cs, dist, distributed);
-  link.alwaysRelativePoses = relative;
-  if (!prefix) {
-    link.sendPrefix = nullptr;
-    link.receivePrefix = nullptr;
-  }
-  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchanger(), link);
+  cutjoint::ExchangeOptions exchange;
+  exchange.parallelPrefix = prefix;
+  dynamics::HybridOptions options;
+  options.distributedState = distributed;
+  options.alwaysRelativePoses = relative;
+  dynamics::HybridDynamics hyb(d.model, cs, solver, dist.owned, session.exchange(cs, dist, exchange), options);
   // every rank runs the same number of calls: the evaluation is collective
   const bench::Timing t = bench::timeCall([&] { hyb.accelerations(0, d.q0.data(), d.v0.data(), qdd.data()); }, 21, 0.0);
   // one RK4 step, each rank integrating its share of the state

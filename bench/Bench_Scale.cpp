@@ -13,7 +13,7 @@
 //    phase timer holds the rank's own work alone, no waiting), a solver that
 //    does nothing; and the time of the parents' path states it forms for
 //    its distal cuts (Dynamics_PathState.hpp). --prefix 1 (the default)
-//    offers the link's parallel prefix (HybridBaseLink::sendPrefix), 0 the
+//    offers the exchange's parallel prefix (HybridExchange::sendPrefix), 0 the
 //    hop-by-hop states of before;
 //  - per cut (CUTS FILE, default bench/results/scale-cuts.csv): the ranks of
 //    its two sides, the nearest cut between ranks below it, its rows;
@@ -59,40 +59,51 @@ struct Options {
               solveOut = "bench/results/scale-solve.csv";
 };
 
-/// A link whose every message is answered at once with the right state
+/// An exchange whose every message is answered at once with the right state
 /// (from one process's kinematics of the whole system): the ranks' work
 /// without their waits.
-dynamics::HybridDynamics::BaseLink instantLink(const model::Model& m, const CutSet& cs,
-                                               const dynamics::BodyKinematics& world, const std::vector<double>& q,
-                                               const std::vector<double>& v, const std::vector<int>& owner,
-                                               bool prefix)
-{
-  using Link = dynamics::HybridDynamics::BaseLink;
-  Link link;
-  link.ownerOfSubchain = owner;
-  link.distributedState = true;
-  link.send = [](int, const double*) {};
-  link.receive = [&cs, &world](int s, double* state) {
-    world.getState(cs.cuts()[cs.subchains()[s].baseCut].parentBody, state);
-  };
-  link.sendCutState = [](int, const double*) {};
-  link.receiveCutState = [&m, &cs, &q, &v](int c, double* state) {
-    const int k = cs.cuts()[c].joint;
-    std::copy(q.begin() + m.qAdr(k), q.begin() + m.qAdr(k) + m.qNum(k), state);
-    std::copy(v.begin() + m.vAdr(k), v.begin() + m.vAdr(k) + m.vNum(k), state + m.qNum(k));
-  };
-  link.sendShare = [](int, const double*) {};
-  link.receiveShare = [](int, double* share) { std::fill(share, share + Link::kShareSize, 0.0); };
-  link.sendBodyState = [](int, int, const double*) {};
-  link.receiveBodyState = [&world](int body, double* state) { world.getState(body, state); };
-  if (prefix) {
-    link.sendPrefix = [](int, int, const double*) {};
-    link.receivePrefix = [&cs, &world](int, int, int from, double* state) {
-      world.getState(cs.cuts()[from].parentBody, state);
-    };
+class InstantExchange final : public dynamics::HybridExchange {
+public:
+  InstantExchange(const model::Model& m, const CutSet& cs, const dynamics::BodyKinematics& world,
+                  const std::vector<double>& q, const std::vector<double>& v, const std::vector<int>& owner,
+                  bool prefix)
+      : m_(m), cs_(cs), world_(world), q_(q), v_(v), owner_(owner), prefix_(prefix)
+  {
   }
-  return link;
-}
+  const std::vector<int>& ownerOfSubchain() const override { return owner_; }
+  bool pointToPoint() const override { return true; }
+  bool parallelPrefix() const override { return prefix_; }
+  void gather(const std::vector<double>& mine, std::vector<double>& all) override { all = mine; }
+  void sendParentState(int, const double*) override {}
+  void receiveParentState(int s, double* state) override
+  {
+    world_.getState(cs_.cuts()[cs_.subchains()[s].baseCut].parentBody, state);
+  }
+  void sendCutState(int, const double*) override {}
+  void receiveCutState(int c, double* state) override
+  {
+    const int k = cs_.cuts()[c].joint;
+    std::copy(q_.begin() + m_.qAdr(k), q_.begin() + m_.qAdr(k) + m_.qNum(k), state);
+    std::copy(v_.begin() + m_.vAdr(k), v_.begin() + m_.vAdr(k) + m_.vNum(k), state + m_.qNum(k));
+  }
+  void sendShare(int, const double*) override {}
+  void receiveShare(int, double* share) override { std::fill(share, share + kShareSize, 0.0); }
+  void sendBodyState(int, int, const double*) override {}
+  void receiveBodyState(int body, double* state) override { world_.getState(body, state); }
+  void sendPrefix(int, int, const double*) override {}
+  void receivePrefix(int, int, int from, double* state) override
+  {
+    world_.getState(cs_.cuts()[from].parentBody, state);
+  }
+
+private:
+  const model::Model& m_;
+  const CutSet& cs_;
+  const dynamics::BodyKinematics& world_;
+  const std::vector<double>&q_, &v_;
+  std::vector<int> owner_;
+  bool prefix_;
+};
 
 /// The median over `calls` single calls of each phase (and of the whole
 /// call): on a loaded machine a preempted call then moves no number, where
@@ -290,8 +301,11 @@ void phases(const Options& o)
       PhaseMedians p;
       int relative = 0;
       if (np > 1) {
-        const dynamics::HybridDynamics::BaseLink link = instantLink(m, cs, world, d.q0, d.v0, owner, o.prefix);
-        dynamics::HybridDynamics part(m, cs, none, dist.owned, {}, link);
+        dynamics::HybridOptions distributed;
+        distributed.distributedState = true;
+        dynamics::HybridDynamics part(
+            m, cs, none, dist.owned, std::make_shared<InstantExchange>(m, cs, world, d.q0, d.v0, owner, o.prefix),
+            distributed);
         p = phaseMedians(part, [&] { part.accelerations(0.0, d.q0.data(), d.v0.data(), qdd.data()); });
         relative = part.relativePoseSubchains();
         // the parents' path states of its cuts to other ranks

@@ -14,6 +14,7 @@
 #include <catena/CutJoint_Gather.hpp>
 #include <catena/CutJoint_Parallel.hpp>
 #include <catena/CutJoint_Solver.hpp>
+#include <catena/Dynamics_Hybrid.hpp>
 #include <catena/Dynamics_Integrator.hpp>
 #include <catena/Dynamics_Recursive.hpp>
 #include <catena/Dynamics_StatePartition.hpp>
@@ -53,8 +54,9 @@ int main(int argc, char** argv)
   preconditionerList.set("Type", std::string("RELAXATION"));
   preconditionerList.set("relaxation: type", std::string("Jacobi"));
   cutjoint::TrilinosCutSolver solver(cuts, dist.ownerOfCut, solverList, preconditionerList, session.comm());
-  dynamics::HybridDynamics hybrid(m, cuts, solver, dist.owned, session.exchanger(),
-                                  session.baseLink(cuts, dist, /*distributeState=*/true));
+  dynamics::HybridOptions distributed;
+  distributed.distributedState = true;
+  dynamics::HybridDynamics hybrid(m, cuts, solver, dist.owned, session.exchange(cuts, dist), distributed);
 
   // this rank's share of the state, integrated with the error norm taken over all ranks
   const dynamics::StatePartition share =

@@ -3,7 +3,8 @@ add_library(catena_test_support STATIC support/Support_RandomModel.cpp support/S
 target_include_directories(catena_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(catena_test_support PUBLIC catena_dynamics)
 # GoogleTest's main under MPI (Tpetra::ScopeGuard), for the tests that run on several ranks
-add_library(catena_test_mpi_main OBJECT support/Support_MpiGtestMain.cpp)
+# and the quiet waits of Support_QuietMpi.cpp (its header says why)
+add_library(catena_test_mpi_main OBJECT support/Support_MpiGtestMain.cpp support/Support_QuietMpi.cpp)
 target_link_libraries(catena_test_mpi_main PUBLIC catena_teuchos GTest::gtest)
 
 add_executable(regression_decks_test Regression_Decks_test.cpp)

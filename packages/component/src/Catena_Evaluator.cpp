@@ -51,8 +51,10 @@ Evaluator makeHybridEvaluator(const model::Model& m, const decks::CutOptions& cu
   }
   e.cutSolver = solver.get();
   e.solver = std::make_unique<TimedCutSolver>(std::move(solver));
-  auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.exchanger(),
-                                                      session.baseLink(*e.cuts, dist, distributeState));
+  dynamics::HybridOptions options;
+  options.distributedState = distributeState;
+  auto h = std::make_unique<dynamics::HybridDynamics>(m, *e.cuts, *e.solver, dist.owned, session.exchange(*e.cuts, dist),
+                                                      options);
   h->setBaumgarte(constraints.baumgarte);
   e.hybrid = h.get();
   e.distributed = h->distributedState();

@@ -4,13 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <cstdlib>
+#include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <thread>
-
-#include <optional>
 
 #include <Teuchos_CommHelpers.hpp>
 #include <Teuchos_DefaultMpiComm.hpp>
@@ -163,67 +162,50 @@ void ParallelSession::quietBarrier() const
   }
 }
 
-dynamics::HybridDynamics::ProcessExchange ParallelSession::exchanger() const
+std::shared_ptr<dynamics::HybridExchange> ParallelSession::exchange(const model::CutSet& cuts, const Distribution& dist,
+                                                                   const ExchangeOptions& options) const
 {
-  if (size() == 1) return {};
-  return allGatherExchange(*this);
-}
-
-dynamics::HybridDynamics::BaseLink ParallelSession::baseLink(const model::CutSet& cuts, const Distribution& dist,
-                                                            bool distributeState) const
-{
-  if (size() == 1) return {};
-  dynamics::HybridDynamics::BaseLink link = cutjoint::baseLink(*this, cuts, dist.ownerOfSubchain);
-  link.distributedState = distributeState;
-  return link;
-}
-
-dynamics::HybridDynamics::ProcessExchange allGatherExchange(const ParallelSession& session)
-{
-  const MPI_Comm comm = session.impl().raw;
-  struct Layout {
-    std::vector<int> counts, displs;
-    int total = 0;
-  };
-  auto layout = std::make_shared<Layout>();
-  return [layout, comm](const std::vector<double>& mine, std::vector<double>& all) {
-    Layout& l = *layout;
-    int size = 0, rank = 0;
-    MPI_Comm_size(comm, &size);
-    MPI_Comm_rank(comm, &rank);
-    const int n = static_cast<int>(mine.size());
-    if (l.counts.empty()) {
-      l.counts.resize(size);
-      l.displs.assign(size, 0);
-      MPI_Allgather(&n, 1, MPI_INT, l.counts.data(), 1, MPI_INT, comm);
-      for (int r = 1; r < size; ++r) l.displs[r] = l.displs[r - 1] + l.counts[r - 1];
-      l.total = l.displs[size - 1] + l.counts[size - 1];
-    }
-    if (n != l.counts[rank]) throw std::logic_error("allGatherExchange: a packet changed its size");
-    all.resize(l.total);
-    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), l.counts.data(), l.displs.data(), MPI_DOUBLE,
-                   comm);
-  };
+  if (size() == 1) return nullptr;
+  return mpiExchange(*this, cuts, dist.ownerOfSubchain, options);
 }
 
 namespace {
 
-/// Messages of n doubles on a communicator of their own, one buffer per
-/// tag: a buffer is reused only once its last send has completed.
+/// Completes `r`: MPI_Test in a loop for kSpinMicroseconds (a message of a
+/// balanced evaluation arrives within a few), then between naps, so that a
+/// rank that waits long leaves its core to the ranks with work (MPI_Wait
+/// polls, even with Open MPI's yield-when-idle, which only yields).
+void waitQuietly(MPI_Request& r)
+{
+  int done = 0;
+  MPI_Test(&r, &done, MPI_STATUS_IGNORE);
+  if (done) return;
+  const auto spinEnd = std::chrono::steady_clock::now() + std::chrono::microseconds(kSpinMicroseconds);
+  for (int polls = 1;; ++polls) {
+    MPI_Test(&r, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    if (polls % 32 == 0 && std::chrono::steady_clock::now() > spinEnd) break;
+  }
+  for (;;) {
+    std::this_thread::sleep_for(std::chrono::microseconds(10));
+    MPI_Test(&r, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+  }
+}
+
+/// Messages of n doubles on a communicator of their own; a send's buffer
+/// per tag, made on its first send and reused once its last send has
+/// completed.
 class Channel {
 public:
-  Channel(MPI_Comm parent, int n, int tags)
-      : n_(n), out_(static_cast<std::size_t>(n) * tags), pending_(tags, MPI_REQUEST_NULL)
-  {
-    MPI_Comm_dup(parent, &comm_);
-  }
+  Channel(MPI_Comm parent, int n) : n_(n) { MPI_Comm_dup(parent, &comm_); }
   ~Channel()
   {
     int finalized = 0;
     MPI_Finalized(&finalized);
     if (finalized) return;
-    for (MPI_Request& r : pending_)
-      if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
+    for (auto& [tag, slot] : slots_)
+      if (slot.request != MPI_REQUEST_NULL) waitQuietly(slot.request);
     MPI_Comm_free(&comm_);
   }
   Channel(const Channel&) = delete;
@@ -231,47 +213,17 @@ public:
 
   void send(int to, int tag, const double* x)
   {
-    MPI_Request& r = pending_.at(tag);
-    if (r != MPI_REQUEST_NULL) MPI_Wait(&r, MPI_STATUS_IGNORE);
-    double* buffer = out_.data() + static_cast<std::size_t>(n_) * tag;
-    std::copy(x, x + n_, buffer);
-    MPI_Isend(buffer, n_, MPI_DOUBLE, to, tag, comm_, &r);
-  }
-  void receive(int from, int tag, double* x) { MPI_Recv(x, n_, MPI_DOUBLE, from, tag, comm_, MPI_STATUS_IGNORE); }
-
-private:
-  int n_;
-  MPI_Comm comm_ = MPI_COMM_NULL;
-  std::vector<double> out_;
-  std::vector<MPI_Request> pending_;
-};
-
-/// Messages of n doubles on a communicator of their own for sparse tags
-/// (the parallel prefix's: round * cuts + cut): a buffer per tag used, made
-/// on its first send and reused once its last send has completed.
-class SparseChannel {
-public:
-  SparseChannel(MPI_Comm parent, int n) : n_(n) { MPI_Comm_dup(parent, &comm_); }
-  ~SparseChannel()
-  {
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (finalized) return;
-    for (auto& [tag, slot] : slots_)
-      if (slot.request != MPI_REQUEST_NULL) MPI_Wait(&slot.request, MPI_STATUS_IGNORE);
-    MPI_Comm_free(&comm_);
-  }
-  SparseChannel(const SparseChannel&) = delete;
-  SparseChannel& operator=(const SparseChannel&) = delete;
-
-  void send(int to, int tag, const double* x)
-  {
     Slot& slot = slots_[tag];
-    if (slot.request != MPI_REQUEST_NULL) MPI_Wait(&slot.request, MPI_STATUS_IGNORE);
+    if (slot.request != MPI_REQUEST_NULL) waitQuietly(slot.request);
     slot.buffer.assign(x, x + n_);
     MPI_Isend(slot.buffer.data(), n_, MPI_DOUBLE, to, tag, comm_, &slot.request);
   }
-  void receive(int from, int tag, double* x) { MPI_Recv(x, n_, MPI_DOUBLE, from, tag, comm_, MPI_STATUS_IGNORE); }
+  void receive(int from, int tag, double* x)
+  {
+    MPI_Request r;
+    MPI_Irecv(x, n_, MPI_DOUBLE, from, tag, comm_, &r);
+    waitQuietly(r);
+  }
 
 private:
   struct Slot {
@@ -283,68 +235,112 @@ private:
   std::map<int, Slot> slots_;
 };
 
+/// The exchange of mpiExchange(): who sends to whom, and under which tag.
+class MpiExchange final : public dynamics::HybridExchange {
+public:
+  MpiExchange(MPI_Comm comm, const model::CutSet& cuts, const std::vector<int>& ownerOfSubchain,
+              const ExchangeOptions& options)
+      : comm_(comm), options_(options), owner_(ownerOfSubchain), states_(comm, kStateSize),
+        cutStates_(comm, kCutStateSize), bodyStates_(comm, kStateSize), prefix_(comm, kStateSize),
+        cuts_(static_cast<int>(cuts.cuts().size()))
+  {
+    MPI_Comm_size(comm, &size_);
+    MPI_Comm_rank(comm, &rank_);
+    const int ns = static_cast<int>(cuts.subchains().size());
+    if (static_cast<int>(owner_.size()) != ns)
+      throw std::invalid_argument("mpiExchange: ownerOfSubchain needs one rank per subchain");
+    for (int r : owner_)
+      if (r < 0 || r >= size_) throw std::invalid_argument("mpiExchange: a subchain's rank is not one of the session's");
+    source_.assign(ns, -1);
+    for (int s = 0; s < ns; ++s) {
+      const int base = cuts.subchains()[s].baseCut;
+      if (base >= 0 && cuts.cuts()[base].proximal >= 0) source_[s] = owner_[cuts.cuts()[base].proximal];
+    }
+    for (const model::CutJoint& c : cuts.cuts()) {
+      proximal_.push_back(c.proximal >= 0 ? owner_[c.proximal] : -1);
+      distal_.push_back(owner_[c.distal]);
+    }
+    for (const model::Subchain& s : cuts.subchains())
+      for (int b : s.bodies) {
+        if (b >= static_cast<int>(ownerOfBody_.size())) ownerOfBody_.resize(b + 1, -1);
+        ownerOfBody_[b] = owner_[cuts.subchainOf(b)];
+      }
+  }
+
+  const std::vector<int>& ownerOfSubchain() const override { return owner_; }
+  bool pointToPoint() const override { return options_.pointToPoint; }
+  bool parallelPrefix() const override { return options_.pointToPoint && options_.parallelPrefix; }
+
+  void gather(const std::vector<double>& mine, std::vector<double>& all) override
+  {
+    const int n = static_cast<int>(mine.size());
+    if (counts_.empty()) {
+      counts_.resize(size_);
+      displs_.assign(size_, 0);
+      MPI_Allgather(&n, 1, MPI_INT, counts_.data(), 1, MPI_INT, comm_);
+      for (int r = 1; r < size_; ++r) displs_[r] = displs_[r - 1] + counts_[r - 1];
+      total_ = displs_[size_ - 1] + counts_[size_ - 1];
+    }
+    if (n != counts_[rank_]) throw std::logic_error("mpiExchange: a packet changed its size");
+    all.resize(total_);
+    MPI_Request r;
+    MPI_Iallgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts_.data(), displs_.data(), MPI_DOUBLE, comm_, &r);
+    waitQuietly(r);
+  }
+
+  void sendParentState(int s, const double* state) override { states_.send(owner_.at(s), s, state); }
+  void receiveParentState(int s, double* state) override { states_.receive(source_.at(s), s, state); }
+  void sendCutState(int c, const double* state) override { cutStates_.send(proximal_.at(c), 2 * c, state); }
+  void receiveCutState(int c, double* state) override { cutStates_.receive(distal_.at(c), 2 * c, state); }
+  // a share is shorter than a cut state: it goes padded, on the same channel
+  void sendShare(int c, const double* share) override
+  {
+    double padded[kCutStateSize] = {};
+    std::copy(share, share + kShareSize, padded);
+    cutStates_.send(distal_.at(c), 2 * c + 1, padded);
+  }
+  void receiveShare(int c, double* share) override
+  {
+    double padded[kCutStateSize];
+    cutStates_.receive(proximal_.at(c), 2 * c + 1, padded);
+    std::copy(padded, padded + kShareSize, share);
+  }
+  void sendBodyState(int to, int body, const double* state) override { bodyStates_.send(owner_.at(to), body, state); }
+  void receiveBodyState(int body, double* state) override
+  {
+    bodyStates_.receive(ownerOfBody_.at(body), body, state);
+  }
+  // round r's partial state for cut c goes to the rank of c's proximal
+  // subchain, tagged r * cuts + c
+  void sendPrefix(int round, int c, const double* state) override
+  {
+    prefix_.send(proximal_.at(c), round * cuts_ + c, state);
+  }
+  void receivePrefix(int round, int c, int from, double* state) override
+  {
+    prefix_.receive(proximal_.at(from), round * cuts_ + c, state);
+  }
+
+private:
+  MPI_Comm comm_;
+  ExchangeOptions options_;
+  int size_ = 1, rank_ = 0;
+  std::vector<int> owner_, source_;   ///< per subchain: its rank, and that of its proximal subchain
+  std::vector<int> proximal_, distal_;  ///< per cut: the ranks of its subchains (-1: ground)
+  std::vector<int> ownerOfBody_;
+  Channel states_, cutStates_, bodyStates_, prefix_;
+  int cuts_;
+  std::vector<int> counts_, displs_;  ///< gather()'s packet sizes, from its first call
+  int total_ = 0;
+};
+
 }  // namespace
 
-dynamics::HybridDynamics::BaseLink baseLink(const ParallelSession& session, const model::CutSet& cuts,
-                                            const std::vector<int>& ownerOfSubchain)
+std::shared_ptr<dynamics::HybridExchange> mpiExchange(const ParallelSession& session, const model::CutSet& cuts,
+                                                      const std::vector<int>& ownerOfSubchain,
+                                                      const ExchangeOptions& options)
 {
-  const MPI_Comm comm = session.impl().raw;
-  using Link = dynamics::HybridDynamics::BaseLink;
-  const int ns = static_cast<int>(cuts.subchains().size()), nc = static_cast<int>(cuts.cuts().size());
-  int nbody = 0;
-  for (const model::Subchain& s : cuts.subchains()) nbody += static_cast<int>(s.bodies.size());
-  struct Channels {
-    Channel states, cutStates, bodyStates;
-    SparseChannel prefix;
-    std::vector<int> owner, source;     ///< per subchain: its rank, and that of its proximal subchain
-    std::vector<int> proximal, distal;  ///< per cut: the ranks of its subchains (-1: ground)
-    std::vector<int> ownerOfBody;
-    Channels(MPI_Comm comm, int ns, int nc, int nb)
-        : states(comm, Link::kStateSize, ns), cutStates(comm, Link::kCutStateSize, 2 * nc),
-          bodyStates(comm, Link::kStateSize, nb), prefix(comm, Link::kStateSize)
-    {
-    }
-  };
-  auto ch = std::make_shared<Channels>(comm, ns, std::max(nc, 1), std::max(nbody, 1));
-  for (int b = 0; b < nbody; ++b) ch->ownerOfBody.push_back(ownerOfSubchain.at(cuts.subchainOf(b)));
-  ch->owner = ownerOfSubchain;
-  ch->source.assign(ns, -1);
-  for (int s = 0; s < ns; ++s) {
-    const int base = cuts.subchains()[s].baseCut;
-    if (base >= 0 && cuts.cuts()[base].proximal >= 0) ch->source[s] = ownerOfSubchain.at(cuts.cuts()[base].proximal);
-  }
-  for (const model::CutJoint& c : cuts.cuts()) {
-    ch->proximal.push_back(c.proximal >= 0 ? ownerOfSubchain.at(c.proximal) : -1);
-    ch->distal.push_back(ownerOfSubchain.at(c.distal));
-  }
-  Link link;
-  link.ownerOfSubchain = ownerOfSubchain;
-  link.send = [ch](int to, const double* state) { ch->states.send(ch->owner.at(to), to, state); };
-  link.receive = [ch](int s, double* state) { ch->states.receive(ch->source.at(s), s, state); };
-  // a share is shorter than a cut state: it goes in a cut state's buffer
-  link.sendCutState = [ch](int c, const double* state) { ch->cutStates.send(ch->proximal.at(c), 2 * c, state); };
-  link.receiveCutState = [ch](int c, double* state) { ch->cutStates.receive(ch->distal.at(c), 2 * c, state); };
-  link.sendShare = [ch](int c, const double* share) {
-    double padded[Link::kCutStateSize] = {};
-    std::copy(share, share + Link::kShareSize, padded);
-    ch->cutStates.send(ch->distal.at(c), 2 * c + 1, padded);
-  };
-  link.receiveShare = [ch](int c, double* share) {
-    double padded[Link::kCutStateSize];
-    ch->cutStates.receive(ch->proximal.at(c), 2 * c + 1, padded);
-    std::copy(padded, padded + Link::kShareSize, share);
-  };
-  // the parallel prefix: round r's partial state for cut c goes to the rank
-  // of c's proximal subchain, tagged r * cuts + c
-  link.sendPrefix = [ch, nc](int round, int c, const double* state) {
-    ch->prefix.send(ch->proximal.at(c), round * nc + c, state);
-  };
-  link.receivePrefix = [ch, nc](int round, int c, int from, double* state) {
-    ch->prefix.receive(ch->proximal.at(from), round * nc + c, state);
-  };
-  link.sendBodyState = [ch](int to, int body, const double* state) { ch->bodyStates.send(ch->owner.at(to), body, state); };
-  link.receiveBodyState = [ch](int body, double* state) { ch->bodyStates.receive(ch->ownerOfBody.at(body), body, state); };
-  return link;
+  return std::make_shared<MpiExchange>(session.impl().raw, cuts, ownerOfSubchain, options);
 }
 
 Distribution distribute(const model::CutSet& cuts, int ranks, int rank)

@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "Dynamics_Hybrid.hpp"
+#include "Dynamics_HybridExchange.hpp"
+#include "Model_CutSet.hpp"
 
 namespace Teuchos {
 template <class T>
@@ -18,6 +19,12 @@ class Comm;
 namespace catena::cutjoint {
 
 struct Distribution;
+
+/// What mpiExchange() carries besides the gathered results.
+struct ExchangeOptions {
+  bool pointToPoint = true;    ///< the point-to-point messages (false: a replicated evaluation forms every base itself)
+  bool parallelPrefix = true;  ///< the parallel prefix of the parents' states (HybridExchange::sendPrefix)
+};
 
 /// The communicator a Catena simulation runs on, and the collectives it
 /// needs. Every MPI call in Catena goes through one of these.
@@ -63,13 +70,10 @@ public:
   /// MPI_Abort on every rank of the session (never returns).
   [[noreturn]] void abort(int code) const;
 
-  /// HybridDynamics' exchange of packets over all ranks (none on one rank).
-  dynamics::HybridDynamics::ProcessExchange exchanger() const;
-  /// HybridDynamics' link between the ranks of a cut's two subchains (none
-  /// on one rank), asking for a distributed state where `distributeState`;
-  /// collective.
-  dynamics::HybridDynamics::BaseLink baseLink(const model::CutSet& cuts, const Distribution& dist,
-                                              bool distributeState = false) const;
+  /// HybridDynamics' exchange over the session's ranks (mpiExchange()), or
+  /// none on one rank; collective.
+  std::shared_ptr<dynamics::HybridExchange> exchange(const model::CutSet& cuts, const Distribution& dist,
+                                                     const ExchangeOptions& options = {}) const;
 
   struct Impl;  ///< the communicator and its raw MPI handle (CutJoint_Parallel.cpp)
   const Impl& impl() const { return *impl_; }
@@ -78,24 +82,25 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-/// An MPI_Allgatherv over the session's ranks of one packet per rank. The
-/// packet sizes are gathered on the first call and kept: each rank's packet
-/// must keep its size from call to call. It keeps the session's MPI
-/// communicator, which must stay valid while it is used.
-dynamics::HybridDynamics::ProcessExchange allGatherExchange(const ParallelSession& session);
-
-/// HybridDynamics' link over the session's ranks (collective: every rank
-/// calls it; it keeps the session's MPI communicator, which must stay
-/// valid while it is used): each message goes by MPI_Isend on a
-/// communicator of its own, a parent's state from the rank of the cut's
-/// proximal subchain to that of its distal one tagged with the distal
-/// subchain, a cut joint's state and the parent's share of its qdd tagged
-/// with the cut (2c and 2c + 1), a loop joint's or point-to-point element's
-/// body's state tagged with the body, and the parallel prefix's partial
-/// states (HybridBaseLink::sendPrefix) tagged round * cuts + cut.
+/// HybridDynamics' exchange over the session's ranks, implemented with MPI
+/// on the session's communicator (collective: every rank calls it; it keeps
+/// that communicator, which must stay valid while it is used).
+/// - gather(): MPI_Iallgatherv of one packet per rank, the sizes gathered
+///   on the first call and kept (a packet must keep its size);
+/// - the point-to-point messages: MPI_Isend on communicators of their own
+///   (duplicated here), a parent's state tagged with the distal subchain,
+///   a cut joint's state and the parent's share of its qdd with the cut
+///   (2c and 2c + 1), a body's state with the body, the prefix's partial
+///   states with round * cuts + cut.
+/// Every wait (a receive, a send buffer's reuse, the gather) polls MPI for
+/// kSpinMicroseconds and then sleeps between polls, so that a rank waiting
+/// long (more ranks than cores, a busy machine) leaves its core to the
+/// ranks with work instead of spinning.
 /// \param ownerOfSubchain the rank of every subchain.
-dynamics::HybridDynamics::BaseLink baseLink(const ParallelSession& session, const model::CutSet& cuts,
-                                            const std::vector<int>& ownerOfSubchain);
+std::shared_ptr<dynamics::HybridExchange> mpiExchange(const ParallelSession& session, const model::CutSet& cuts,
+                                                      const std::vector<int>& ownerOfSubchain,
+                                                      const ExchangeOptions& options = {});
+constexpr int kSpinMicroseconds = 300;
 
 /// Which rank sweeps which subchain: contiguous runs of subchains with
 /// balanced body counts; a cut's rows belong to its distal subchain's rank.

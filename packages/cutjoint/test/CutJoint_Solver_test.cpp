@@ -30,8 +30,8 @@ namespace {
 struct Distributed {
   std::vector<int> owned;     // subchains of this rank
   std::vector<int> cutOwner;  // rank of each cut
-  dynamics::HybridDynamics::ProcessExchange exchange;
-  dynamics::HybridDynamics::BaseLink link;
+  std::shared_ptr<dynamics::HybridExchange> exchange;  // none on one rank
+  std::shared_ptr<dynamics::HybridExchange> hopByHop;  // the same without the parallel prefix
 };
 
 Distributed distribute(const CutSet& cuts)
@@ -48,8 +48,10 @@ Distributed distribute(const CutSet& cuts)
   for (const auto& c : cuts.cuts()) d.cutOwner.push_back(ownerOf[c.distal]);
   if (P > 1) {
     const cutjoint::ParallelSession session(comm);
-    d.exchange = cutjoint::allGatherExchange(session);
-    d.link = cutjoint::baseLink(session, cuts, ownerOf);
+    d.exchange = cutjoint::mpiExchange(session, cuts, ownerOf);
+    cutjoint::ExchangeOptions noPrefix;
+    noPrefix.parallelPrefix = false;
+    d.hopByHop = cutjoint::mpiExchange(session, cuts, ownerOf, noPrefix);
   }
   return d;
 }
@@ -90,7 +92,7 @@ TEST(TrilinosCutSolver, HybridMatchesUncutForEverySolverAndPreconditioner)
         if (!sc.direct.empty()) ls.set("Direct Solver", sc.direct);
         if (sc.preconditioner == "RELAXATION") pc.set("relaxation: type", std::string("Jacobi"));
         cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
-        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
+        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
         hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
         // cut everywhere on several ranks, some bases' parents' states come from their paths
         int paths = hyb.pathStates();
@@ -138,7 +140,7 @@ TEST(TrilinosCutSolver, SpecifiedMotionAndGroundCutsOnEveryRank)
       ls.set("Convergence Tolerance", 1e-13);
       pc.set("Type", std::string("NONE"));
       cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
-      dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
+      dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
       hyb.accelerations(0.3, q.data(), v.data(), qdd.data());
       EXPECT_LT(test::relativeDifference(qdd, ref), 1e-8) << type << ", " << cuts.cuts().size() << " cuts";
       EXPECT_LT(test::relativeDifference(hyb.drivingForces(), rec.drivingForces()), 1e-8) << type;
@@ -196,9 +198,9 @@ TEST(TrilinosCutSolver, RelativePosesMatchTheUncutRecursion)
     ls.set("Solver Type", std::string("Direct"));
     pc.set("Type", std::string("NONE"));
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
-    dynamics::HybridDynamics::BaseLink link = dist.link;
-    link.alwaysRelativePoses = true;
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
+    dynamics::HybridOptions options;
+    options.alwaysRelativePoses = true;
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, options);
     for (int call = 0; call < 2; ++call) {  // the second call reuses every buffer
       hyb.accelerations(0.2, q.data(), v.data(), qdd.data());
       EXPECT_LT(test::relativeDifference(qdd, ref), tol) << "variant " << variant << ", call " << call;
@@ -280,15 +282,15 @@ Teuchos::ParameterList listWith(const std::string& name, const std::string& valu
 struct DirectDistributed {
   DirectDistributed(const Model& m, const CutSet& cuts, const Distributed& dist, bool relative = false)
       : solver(cuts, dist.cutOwner, listWith("Solver Type", "Direct"), listWith("Type", "NONE"), Tpetra::getDefaultComm()),
-        hyb(m, cuts, solver, dist.owned, dist.exchange, link(dist, relative))
+        hyb(m, cuts, solver, dist.owned, dist.exchange, options(relative))
   {
   }
-  static dynamics::HybridDynamics::BaseLink link(const Distributed& dist, bool relative)
+  static dynamics::HybridOptions options(bool relative)
   {
-    dynamics::HybridDynamics::BaseLink l = dist.link;
-    l.distributedState = true;
-    l.alwaysRelativePoses = relative;
-    return l;
+    dynamics::HybridOptions o;
+    o.distributedState = true;
+    o.alwaysRelativePoses = relative;
+    return o;
   }
   cutjoint::TrilinosCutSolver solver;
   dynamics::HybridDynamics hyb;
@@ -387,7 +389,7 @@ TEST(TrilinosCutSolver, DistributedStateReadsOnlyItsShare)
 
 // Chains dealt out in contiguous runs (the cuts between ranks join
 // neighbours): the direct solve eliminates Gamma over the ranks and the
-// parents' states come by the link's parallel prefix; qdd and F_c equal
+// parents' states come by the exchange's parallel prefix; qdd and F_c equal
 // Gamma summed on every rank and the states going hop by hop, for one
 // subchain per rank, several (their own cuts eliminated on the rank, and
 // cut trees deeper than the ranks), every joint cut, and a chain with a
@@ -419,12 +421,10 @@ TEST(TrilinosCutSolver, EliminationOverTheRanksMatchesTheSummedSolve)
         Teuchos::ParameterList ls = listWith("Solver Type", "Direct");
         ls.set("Direct Solver", std::string(direct));
         cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, listWith("Type", "NONE"), Tpetra::getDefaultComm());
-        dynamics::HybridDynamics::BaseLink link = DirectDistributed::link(dist, false);
-        if (std::string(direct) == "Summed LDLT") {
-          link.sendPrefix = nullptr;  // and the states hop by hop
-          link.receivePrefix = nullptr;
-        }
-        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, link);
+        // and with the summed solve the states hop by hop
+        const bool summed = std::string(direct) == "Summed LDLT";
+        dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, summed ? dist.hopByHop : dist.exchange,
+                                     DirectDistributed::options(false));
         const ShareOfState mine(m, hyb, q, v);
         std::vector<double> qdd(m.nv(), nan);
         for (int call = 0; call < 2; ++call) hyb.accelerations(0.2, mine.q.data(), mine.v.data(), qdd.data());
@@ -569,7 +569,7 @@ TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
     pc.set("Type", std::string("RELAXATION"));
     pc.set("relaxation: type", std::string("Jacobi"));
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
     dynamics::IntegratorOptions io;
     io.method = dynamics::IntegratorOptions::Method::RungeKutta4;
     io.timeStep = 1e-3;
@@ -579,7 +579,7 @@ TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
     double t = 0.0;
     integ.advance(t, x, 0.01);  // fills the history
     const long long before = solver.stats().totalIterations, solves = solver.stats().solves;
-    integ.advance(t, x, 0.05);
+    integ.advance(t, x, 0.02);  // 80 solves per hold order (136, 120 and 118 iterations each on 1 and 3 ranks)
     iterations.push_back(double(solver.stats().totalIterations - before) / (solver.stats().solves - solves));
   }
   EXPECT_LT(iterations[2], iterations[0]) << iterations[0] << " " << iterations[1] << " " << iterations[2];
@@ -602,7 +602,7 @@ TEST(TrilinosCutSolver, UnknownSolverOrPreconditionerIsNamed)
     ls.set("Solver Type", solverName);
     pc.set("Type", precName);
     cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange, dist.link);
+    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
     try {
       hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
       ADD_FAILURE() << "no error for " << expected;

@@ -23,22 +23,30 @@ std::vector<int> ownedOrAll(const CutSet& cuts, std::optional<std::vector<int>> 
   return all;
 }
 
-HybridPlanOptions optionsOf(const HybridBaseLink& link)
+HybridPlanOptions planOptions(const HybridExchange* exchange, const HybridOptions& options)
 {
   HybridPlanOptions o;
-  o.link = static_cast<bool>(link);
-  o.distributedState = o.link && link.distributedState;
-  o.prefix = o.link && link.sendPrefix && link.receivePrefix;
-  o.alwaysRelativePoses = link.alwaysRelativePoses;
+  o.pointToPoint = exchange && exchange->pointToPoint();
+  o.distributedState = o.pointToPoint && options.distributedState;
+  o.prefix = o.pointToPoint && exchange->parallelPrefix();
+  o.alwaysRelativePoses = options.alwaysRelativePoses;
   return o;
+}
+
+const std::vector<int>& ownersOf(const HybridExchange* exchange)
+{
+  static const std::vector<int> none;
+  return exchange ? exchange->ownerOfSubchain() : none;
 }
 
 }  // namespace
 
 HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                               std::optional<std::vector<int>> owned, ProcessExchange exchange, BaseLink link)
-    : model_(m), cuts_(cuts), solver_(solver), exchange_(std::move(exchange)), link_(std::move(link)),
-      plan_(planHybrid(m, cuts_, ownedOrAll(cuts_, std::move(owned)), link_.ownerOfSubchain, optionsOf(link_))),
+                               std::optional<std::vector<int>> owned, std::shared_ptr<HybridExchange> exchange,
+                               HybridOptions options)
+    : model_(m), cuts_(cuts), solver_(solver), exchange_(std::move(exchange)),
+      plan_(planHybrid(m, cuts_, ownedOrAll(cuts_, std::move(owned)), ownersOf(exchange_.get()),
+                       planOptions(exchange_.get(), options))),
       kin_(m.nbody()), loads_(m.nbody(), m.nv()), rel_(m.nbody()), cutKin_(cuts.cuts().size()),
       lambda_(cuts.rowCount(), 0.0), drive_(m.nv(), 0.0)
 {
@@ -352,7 +360,7 @@ void HybridDynamics::replicatedKinematics(const double* q, const double* v)
     if (plan_.relativePoses[s]) continue;
     if (n & HybridPlan::kNeedAll) {
       computeKinematics(model_, q, v, data_[s], kin_, kAllKinematics);
-      if (link_ && plan_.isOwned[s]) sendParents(static_cast<int>(s));
+      if (plan_.pointToPoint && plan_.isOwned[s]) sendParents(static_cast<int>(s));
       continue;
     }
     if (n & HybridPlan::kNeedPoses) computeKinematics(model_, q, v, data_[s], kin_, kFormPoses | kTwists);
@@ -385,7 +393,7 @@ void HybridDynamics::gatherResults(double* qdd)
   for (int s : plan_.owned) transferSection(s, true, unused, qdd);
   const std::vector<double>* all = &packet_;
   if (exchange_) {
-    exchange_(packet_, packets_);
+    exchange_->gather(packet_, packets_);
     all = &packets_;
   }
   std::fill(qdd, qdd + model_.nv(), 0.0);

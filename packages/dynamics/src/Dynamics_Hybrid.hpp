@@ -24,7 +24,6 @@
 /// subchain's base): both of their bodies are handles, and their Psi rows
 /// carry Baumgarte's stabilization terms.
 #include <chrono>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +32,7 @@
 
 #include "Dynamics_CutSystem.hpp"
 #include "Dynamics_Evaluator.hpp"
+#include "Dynamics_HybridExchange.hpp"
 #include "Dynamics_HybridPlan.hpp"
 #include "Dynamics_LoopJoint.hpp"
 #include "Dynamics_PathState.hpp"
@@ -57,60 +57,9 @@ struct HybridPhaseTimes {
   long long calls = 0;
 };
 
-/// The point-to-point messages between the processes that sweep a cut's two
-/// subchains (HybridDynamics' constructor). The world pose and twist of the
-/// cut joint's parent body, as kStateSize doubles (R column by column, o,
-/// com, V), go from the process of the proximal subchain to that of the
-/// distal one. With the state distributed (each process integrating only
-/// its own subchains' coordinates), the cut joint's coordinates and speeds
-/// go the other way (kCutStateSize doubles: q, then v), and the parent's
-/// share of its accelerations (kShareSize) back to the distal process; the
-/// bodies of a loop joint or a point-to-point element on two processes
-/// swap their states.
-struct HybridBaseLink {
-  static constexpr int kStateSize = BodyKinematics::kStateSize, kCutStateSize = 13, kShareSize = 6;
-  std::function<void(int to, const double* state)> send;  ///< to the process that sweeps subchain `to`
-  std::function<void(int s, double* state)> receive;      ///< subchain s's, from its proximal one's process (blocking)
-  std::function<void(int cut, const double* state)> sendCutState;  ///< to the process of the cut's proximal subchain
-  std::function<void(int cut, double* state)> receiveCutState;      ///< from that of its distal one (blocking)
-  std::function<void(int cut, const double* share)> sendShare;      ///< to the process of the cut's distal subchain
-  std::function<void(int cut, double* share)> receiveShare;         ///< from that of its proximal one (blocking)
-  /// a loop joint's or point-to-point element's body's world state (kStateSize)
-  std::function<void(int toSubchain, int body, const double* state)> sendBodyState;  ///< to the process of `toSubchain`
-  std::function<void(int body, double* state)> receiveBodyState;  ///< from the process of its subchain (blocking)
-  /// With a distributed state, the parents' states of the cuts between two
-  /// processes by a parallel prefix over the cut tree instead of hop by hop
-  /// (one message per hop, each after the hop before): each process forms
-  /// the state of each such cut's parent relative to the nearest such cut
-  /// below it (or the ground) from its own coordinates at once, and in round
-  /// r = 0, 1, ... composes it with the partial state of the cut 2^r such
-  /// cuts further down (composeBodyStates(), pointer jumping: ceil(log2 D)
-  /// rounds for a depth of D such cuts); the result goes to the distal
-  /// process as before (`send`). Round r's partial state for `cut` goes to
-  /// the process of the cut's proximal subchain, from that of `fromCut`'s
-  /// (blocking on receipt). Without them, or with alwaysRelativePoses, the
-  /// states go hop by hop.
-  std::function<void(int round, int cut, const double* state)> sendPrefix;
-  std::function<void(int round, int cut, int fromCut, double* state)> receivePrefix;
-  /// the process of every subchain
-  std::vector<int> ownerOfSubchain;
-  /// ask for a distributed state: q, v and qdd then hold only this process's
-  /// share (HybridDynamics::distributedState() says whether it was granted)
-  bool distributedState = false;
-  /// sweep every subchain that can in its base's frame
-  /// (Dynamics_RelativePoses.hpp), whatever HybridDynamics' costs say (tests, benchmarks)
-  bool alwaysRelativePoses = false;
-  explicit operator bool() const { return send && receive; }
-};
-
 class HybridDynamics : public DynamicsEvaluator {
 public:
-  /// Gathers every process's packet: `mine` in, all packets out, concatenated
-  /// in process order (MPI_Allgatherv); serial runs leave it empty.
-  using ProcessExchange = std::function<void(const std::vector<double>& mine, std::vector<double>& all)>;
-
-  static constexpr int kBaseStateSize = HybridBaseLink::kStateSize;
-  using BaseLink = HybridBaseLink;
+  static constexpr int kBaseStateSize = HybridExchange::kStateSize;
   /// The costs that choose how a subchain whose proximal neighbour another
   /// process sweeps forms its motion (HybridPlan, which decides).
   static constexpr double kRelativePoseCost = HybridPlan::kRelativePoseCost,
@@ -118,17 +67,18 @@ public:
 
   /// \param owned subchains this process sweeps (none given: all of them; an
   ///   empty list: none, as on a rank with more ranks than subchains).
-  /// \param exchange gathers every process's results (MPI_Allgatherv), so
-  ///   that qdd and the driving forces come back complete on every process.
-  /// \param link point-to-point messages between the processes (each
-  ///   subchain owned by exactly one): base states as soon as they are
-  ///   known, and with `link.distributedState` a distributed state, each
+  /// \param exchange what crosses between the processes (none: one process
+  ///   sweeps everything): every process's results gathered, so that qdd and
+  ///   the driving forces come back complete on every process, and where it
+  ///   offers them point-to-point messages, base states as soon as they are
+  ///   known; with `options.distributedState` a distributed state, each
   ///   process reading and writing only ownedBodies()' entries of q, v, qdd.
+  ///   Kept for the object's lifetime.
   /// What each process forms and sends is its HybridPlan (plan()); the
   /// decisions and the measurements behind them are in docs/hybrid.md.
   HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolver& solver,
-                 std::optional<std::vector<int>> owned = std::nullopt, ProcessExchange exchange = {},
-                 BaseLink link = {});
+                 std::optional<std::vector<int>> owned = std::nullopt,
+                 std::shared_ptr<HybridExchange> exchange = nullptr, HybridOptions options = {});
   ~HybridDynamics() override;
 
   void accelerations(double t, const double* q, const double* v, double* qdd) override;
@@ -197,7 +147,7 @@ private:
   /// motion, its distal cuts' parents' states sent on, the distal bases.
   void receiveBaseStateInBaseFrame(int s, const double* q, const double* v);
   void sendBaseState(int to, int parentBody);
-  /// Kinematics and the link's messages with a distributed state
+  /// Kinematics and the exchange's messages with a distributed state
   /// (Dynamics_HybridDistributed.cpp): subchains in order, proximal first.
   void distributedKinematics(const double* q, const double* v);
   /// The kinematics of cut c's distal base, which another process sweeps, for
@@ -207,7 +157,7 @@ private:
   /// qdd and the driving forces of the owned speeds, the cut joints' from
   /// both sides' shares.
   void distributedResults(double* qdd);
-  /// Without: the kinematics this process needs, with the link's messages,
+  /// Without: the kinematics this process needs, with the exchange's point-to-point messages,
   /// and every process's results gathered (MPI_Allgatherv) into all of qdd.
   void replicatedKinematics(const double* q, const double* v);
   void gatherResults(double* qdd);
@@ -221,8 +171,7 @@ private:
   const Model& model_;
   CutSet cuts_;
   CutSystemSolver& solver_;
-  ProcessExchange exchange_;
-  BaseLink link_;
+  std::shared_ptr<HybridExchange> exchange_;
   const HybridPlan plan_;
   mutable BodyKinematics kin_;
   AppliedLoads loads_;
@@ -242,10 +191,10 @@ private:
   struct RemoteDistal {
     int cut;
     BodyPathState path;
-    double state[HybridBaseLink::kStateSize];
+    double state[kBaseStateSize];
   };
   std::vector<std::vector<RemoteDistal>> remoteDistal_;  ///< per subchain
-  /// the parallel prefix's partial states (see HybridBaseLink), kStateSize
+  /// the parallel prefix's partial states (HybridExchange::sendPrefix), kStateSize
   /// per cut (only the cuts held here)
   std::vector<double> partial_, nextPartial_;
   BodyKinematics prefixKin_;  ///< scratch: the prefix paths' start bodies at the identity

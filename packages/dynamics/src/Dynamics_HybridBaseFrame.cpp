@@ -1,6 +1,6 @@
 /// \file Dynamics_HybridBaseFrame.cpp
 /// HybridDynamics for a subchain whose base's parent another process
-/// sweeps: the parent states that travel between processes (BaseLink), and
+/// sweeps: the parent states that travel between processes (HybridExchange), and
 /// the sweep in the base's frame (Dynamics_RelativePoses.hpp).
 #include "Dynamics_Hybrid.hpp"
 #include "Dynamics_HybridHandles.hpp"
@@ -72,7 +72,7 @@ void HybridDynamics::sendBaseState(int to, int parentBody)
 {
   double state[kBaseStateSize];
   kin_.getState(parentBody, state);
-  link_.send(to, state);
+  exchange_->sendParentState(to, state);
 }
 
 void HybridDynamics::receiveBaseStates(const double* q, const double* v)
@@ -85,7 +85,7 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
       continue;
     }
     double state[kBaseStateSize];
-    link_.receive(s, state);
+    exchange_->receiveParentState(s, state);
     const int parentBody = cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody;
     kin_.setState(parentBody, state);
     // swept from the parent's path state, which rounds differently from the
@@ -99,7 +99,7 @@ void HybridDynamics::receiveBaseStates(const double* q, const double* v)
 void HybridDynamics::receiveBaseStateInBaseFrame(int s, const double* q, const double* v)
 {
   double state[kBaseStateSize];
-  link_.receive(s, state);
+  exchange_->receiveParentState(s, state);
   SubchainData& d = data_[s];
   kin_.setState(cuts_.cuts()[cuts_.subchains()[s].baseCut].parentBody, state);
   // the base in world, with its cut joint's geometry

@@ -24,10 +24,10 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
   // their own sweep)
   for (int s : plan_.remoteProximal) {
     const int c = cuts_.subchains()[s].baseCut, k = cuts_.cuts()[c].joint;
-    double state[BaseLink::kCutStateSize];
+    double state[HybridExchange::kCutStateSize];
     std::copy(q + model_.qAdr(k), q + model_.qAdr(k) + model_.qNum(k), state);
     std::copy(v + model_.vAdr(k), v + model_.vAdr(k) + model_.vNum(k), state + model_.qNum(k));
-    link_.sendCutState(c, state);
+    exchange_->sendCutState(c, state);
   }
   for (int s : plan_.owned)
     if (plan_.relativePoses[s]) startInBaseFrame(s, q, v);
@@ -46,7 +46,7 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
     const int base = cuts_.subchains()[s].baseCut;
     if (base >= 0 && cuts_.cuts()[base].proximal >= 0 && !plan_.isOwned[cuts_.cuts()[base].proximal]) {
       double state[kBaseStateSize];
-      link_.receive(s, state);
+      exchange_->receiveParentState(s, state);
       kin_.setState(cuts_.cuts()[base].parentBody, state);
       phaseEnds(phaseTimes_.baseStateNs);
     }
@@ -54,7 +54,7 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
       for (RemoteDistal& r : remoteDistal_[s]) {
         r.path.compute(q, v, kin_);
         kin_.getState(r.path.body(), r.state);
-        link_.send(cuts_.cuts()[r.cut].distal, r.state);
+        exchange_->sendParentState(cuts_.cuts()[r.cut].distal, r.state);
       }
     computeKinematics(model_, q, v, data_[s], kin_, kAllKinematics);
   }
@@ -76,11 +76,11 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
   for (const auto& [body, to] : plan_.bodySends) {
     double state[kBaseStateSize];
     kin_.getState(body, state);
-    link_.sendBodyState(to, body, state);
+    exchange_->sendBodyState(to, body, state);
   }
   for (int body : plan_.bodyReceives) {
     double state[kBaseStateSize];
-    link_.receiveBodyState(body, state);
+    exchange_->receiveBodyState(body, state);
     kin_.setState(body, state);
   }
   kinComplete_ = true;  // kinematics() is of the own bodies alone
@@ -104,12 +104,12 @@ void HybridDynamics::prefixParentStates(const double* q, const double* v)
   // round before on both sides)
   for (std::size_t round = 0; round < plan_.prefixSteps.size(); ++round) {
     const int r = static_cast<int>(round);
-    for (const HybridPlan::PrefixStep& p : plan_.prefixSends[round]) link_.sendPrefix(r, p.cut, partial_.data() + p.from * kBaseStateSize);
+    for (const HybridPlan::PrefixStep& p : plan_.prefixSends[round]) exchange_->sendPrefix(r, p.cut, partial_.data() + p.from * kBaseStateSize);
     for (const HybridPlan::PrefixStep& p : plan_.prefixSteps[round]) {
       double received[kBaseStateSize];
       const double* outer = partial_.data() + p.from * kBaseStateSize;
       if (!plan_.isOwned[cuts_.cuts()[p.from].proximal]) {
-        link_.receivePrefix(r, p.cut, p.from, received);
+        exchange_->receivePrefix(r, p.cut, p.from, received);
         outer = received;
       }
       composeBodyStates(outer, partial_.data() + p.cut * kBaseStateSize, nextPartial_.data() + p.cut * kBaseStateSize);
@@ -121,7 +121,7 @@ void HybridDynamics::prefixParentStates(const double* q, const double* v)
   for (int s : plan_.owned)
     for (RemoteDistal& r : remoteDistal_[s]) {
       std::copy_n(partial_.data() + r.cut * kBaseStateSize, kBaseStateSize, r.state);
-      link_.send(cuts_.cuts()[r.cut].distal, r.state);
+      exchange_->sendParentState(cuts_.cuts()[r.cut].distal, r.state);
     }
   phaseEnds(phaseTimes_.baseStateNs);
 }
@@ -131,8 +131,8 @@ void HybridDynamics::formDistalBase(int c, const double* q, const double* v)
   const model::CutJoint& cut = cuts_.cuts()[c];
   if (plan_.distributed) {
     const int k = cut.joint, nq = model_.qNum(k);
-    double state[BaseLink::kCutStateSize];
-    link_.receiveCutState(c, state);
+    double state[HybridExchange::kCutStateSize];
+    exchange_->receiveCutState(c, state);
     std::copy(state, state + nq, ghostQ_.begin() + model_.qAdr(k));
     std::copy(state + nq, state + nq + model_.vNum(k), ghostV_.begin() + model_.vAdr(k));
     q = ghostQ_.data();
@@ -149,7 +149,7 @@ void HybridDynamics::distributedResults(double* qdd)
   for (int s : plan_.owned)
     for (int c : cuts_.subchains()[s].distalCuts) {
       const model::CutJoint& cut = cuts_.cuts()[c];
-      if (!plan_.isOwned[cut.distal] && model_.vNum(cut.joint) > 0) link_.sendShare(c, shares_[c].parent.data());
+      if (!plan_.isOwned[cut.distal] && model_.vNum(cut.joint) > 0) exchange_->sendShare(c, shares_[c].parent.data());
     }
   for (int s : plan_.owned) {
     const SubchainData& d = data_[s];
@@ -163,11 +163,11 @@ void HybridDynamics::distributedResults(double* qdd)
     const model::CutJoint& cut = cuts_.cuts()[c];
     const int nu = model_.vNum(cut.joint), adr = model_.vAdr(cut.joint);
     if (nu == 0) continue;
-    double parent[BaseLink::kShareSize] = {0, 0, 0, 0, 0, 0};
+    double parent[HybridExchange::kShareSize] = {0, 0, 0, 0, 0, 0};
     if (cut.proximal >= 0 && plan_.isOwned[cut.proximal])
       std::copy(shares_[c].parent.data(), shares_[c].parent.data() + nu, parent);
     else if (cut.proximal >= 0)
-      link_.receiveShare(c, parent);
+      exchange_->receiveShare(c, parent);
     for (int i = 0; i < nu; ++i) qdd[adr + i] = shares_[c].child[i] + parent[i];
   }
 }

@@ -33,7 +33,7 @@ void planBodyStates(const Model& m, const CutSet& cuts, const std::vector<int>& 
   for (const model::PointToPointElement& e : m.pointToPoint()) interact(e.bodyA, e.bodyB);
 }
 
-/// With a link, the owned subchains whose base's parent state comes from
+/// With point-to-point messages, the owned subchains whose base's parent state comes from
 /// another process (every one of them receives it, so that sender and
 /// receiver agree from the ownership alone), and those of them swept in
 /// their base's frame meanwhile where that costs less than the parent's path
@@ -44,7 +44,7 @@ void planRelativePoses(const Model& m, const CutSet& cuts, const HybridPlanOptio
 {
   const int ns = static_cast<int>(cuts.subchains().size());
   p.relativePoses.assign(ns, 0);
-  if (!o.link) return;
+  if (!o.pointToPoint) return;
   for (int s : p.owned) {
     const model::Subchain& sc = cuts.subchains()[s];
     if (sc.baseCut < 0) continue;
@@ -115,7 +115,7 @@ void planNeeds(const Model& m, const CutSet& cuts, bool ownOnly, HybridPlan& p)
   p.needsAll = std::all_of(p.need.begin(), p.need.end(), [](char n) { return (n & HybridPlan::kNeedAll) != 0; });
 }
 
-/// The parallel prefix of the parents' states (HybridBaseLink::sendPrefix):
+/// The parallel prefix of the parents' states (HybridExchange::sendPrefix):
 /// the cuts between two processes' subchains, each with the nearest one
 /// below it; then pointer jumping: in each round every such cut's partial
 /// state takes in that of the cut it points to, and points to where that one
@@ -224,6 +224,7 @@ HybridPlan planHybrid(const Model& m, const CutSet& cuts, const std::vector<int>
   const int ns = static_cast<int>(cuts.subchains().size());
   HybridPlan p;
   p.owned = owned;
+  p.pointToPoint = o.pointToPoint;
   p.isOwned.assign(ns, 0);
   for (int s : owned) {
     if (s < 0 || s >= ns)
@@ -231,19 +232,19 @@ HybridPlan planHybrid(const Model& m, const CutSet& cuts, const std::vector<int>
                                   std::to_string(ns));
     p.isOwned[s] = 1;
   }
-  if (o.link && o.distributedState) {
+  if (o.pointToPoint && o.distributedState) {
     if (static_cast<int>(ownerOfSubchain.size()) != ns)
-      throw std::invalid_argument("HybridDynamics: the link's ownerOfSubchain needs one rank per subchain");
+      throw std::invalid_argument("HybridDynamics: the exchange's ownerOfSubchain needs one process per subchain");
     p.distributed = true;
     planBodyStates(m, cuts, ownerOfSubchain, p);
   }
   p.prefix = p.distributed && o.prefix && !o.alwaysRelativePoses;
   planRelativePoses(m, cuts, o, p);
   // Path states round differently from the sweeps. The cut joints' geometry
-  // is then made consistent from the states the link carries; a loop
+  // is then made consistent from the states the exchange carries; a loop
   // joint's, formed by both of its processes from their world poses, is
   // not: with loops, the proximal poses.
-  const bool pathStates = !p.distributed && o.link && !cuts.hasLoops();
+  const bool pathStates = !p.distributed && o.pointToPoint && !cuts.hasLoops();
   planNeeds(m, cuts, pathStates || p.distributed, p);
   if (pathStates)
     for (int s : p.owned) {

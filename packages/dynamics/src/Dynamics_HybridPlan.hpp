@@ -16,11 +16,11 @@ namespace catena::dynamics {
 using model::CutSet;
 using model::Model;
 
-/// What the caller offers the evaluation (HybridBaseLink's switches).
+/// What the caller offers the evaluation (its HybridExchange and HybridOptions).
 struct HybridPlanOptions {
-  bool link = false;                 ///< point-to-point messages between processes (a HybridBaseLink)
+  bool pointToPoint = false;         ///< point-to-point messages between processes (HybridExchange::pointToPoint())
   bool distributedState = false;     ///< each process integrates its own subchains' share of the state
-  bool prefix = false;               ///< the link offers the parallel prefix of the parents' states
+  bool prefix = false;               ///< the exchange offers the parallel prefix of the parents' states
   bool alwaysRelativePoses = false;  ///< sweep every subchain that can in its base's frame (tests, benchmarks)
 };
 
@@ -42,7 +42,8 @@ struct HybridPlan {
 
   std::vector<int> owned;      ///< the subchains this process sweeps, as given
   std::vector<char> isOwned;   ///< per subchain
-  bool distributed = false;    ///< the state is distributed (granted where asked for with a link)
+  bool pointToPoint = false;   ///< the exchange carries point-to-point messages
+  bool distributed = false;    ///< the state is distributed (granted where asked for with point-to-point messages)
   std::vector<char> need;      ///< per subchain: kNeed* mask
   bool needsAll = true;        ///< every subchain's kinematics formed in every call
   /// per subchain: swept in its base's frame (Dynamics_RelativePoses.hpp),
@@ -64,7 +65,7 @@ struct HybridPlan {
     int cut, parentBody, from;
   };
   std::vector<std::vector<RemoteDistal>> remoteDistal;
-  /// the parallel prefix (HybridBaseLink::sendPrefix): per round, the steps
+  /// the parallel prefix (HybridExchange::sendPrefix): per round, the steps
   /// that compose `cut`'s partial state with `from`'s, held here, and the
   /// partial states sent from here to `cut`'s holder
   struct PrefixStep {
@@ -83,7 +84,7 @@ struct HybridPlan {
 };
 
 /// The plan of the process that sweeps `owned`. `ownerOfSubchain` (one
-/// process per subchain) is read only with a link: it says where each
+/// process per subchain) is read only with point-to-point messages: it says where each
 /// message goes. Throws std::invalid_argument for a subchain out of range
 /// or a distributed state without one owner per subchain.
 HybridPlan planHybrid(const Model& m, const CutSet& cuts, const std::vector<int>& owned,

@@ -3,7 +3,7 @@
 /// A floating-base subchain swept in its base's frame, so that most of the
 /// sweep runs before the base's own motion is known. What a process does for
 /// a subchain whose proximal neighbour another process sweeps: the base's
-/// world pose and twist come from there (HybridDynamics' BaseLink).
+/// world pose and twist come from there (HybridDynamics' HybridExchange).
 ///
 /// The base's frame at this instant (axes of its computational frame,
 /// origin at its mass center) is an inertial frame turned and moved by a

@@ -56,7 +56,7 @@ std::vector<Scenario> scenarios()
 HybridPlanOptions optionsFor(int mode)
 {
   HybridPlanOptions o;  // 0: replicated, no link
-  o.link = mode >= 1;   // 1: link, path states
+  o.pointToPoint = mode >= 1;   // 1: link, path states
   o.distributedState = mode >= 2;  // 2: distributed
   o.prefix = mode == 3;            // 3: distributed with the prefix
   o.alwaysRelativePoses = mode == 4;  // 4: distributed, every subchain that can in its base's frame
@@ -110,7 +110,7 @@ void checkPartition(const Model& m, const CutSet& cuts, const std::vector<int>& 
   for (int p = 0; p < np; ++p) {
     const HybridPlan& plan = plans[p];
     SCOPED_TRACE("process " + std::to_string(p));
-    ASSERT_EQ(plan.distributed, o.link && o.distributedState);
+    ASSERT_EQ(plan.distributed, o.pointToPoint && o.distributedState);
     // what it sweeps, it forms in full, and nothing else
     for (int s = 0; s < ns; ++s) {
       EXPECT_EQ((plan.need[s] & HybridPlan::kNeedAll) != 0, owner[s] == p) << s;
@@ -136,7 +136,7 @@ void checkPartition(const Model& m, const CutSet& cuts, const std::vector<int>& 
       for (int k : cuts.subchains()[s].bodies)
         EXPECT_TRUE(std::binary_search(plan.loadBodies.begin(), plan.loadBodies.end(), k)) << "body " << k;
     // path states only with a link and a replicated state, never with loops
-    if (!o.link || plan.distributed || cuts.hasLoops()) {
+    if (!o.pointToPoint || plan.distributed || cuts.hasLoops()) {
       EXPECT_TRUE(plan.pathStateParents.empty());
     }
     seen.pathStates += static_cast<int>(plan.pathStateParents.size());
@@ -319,7 +319,7 @@ TEST(HybridPlan, BaseFrameWhereItCostsLessThanThePathState)
   std::vector<int> owner(8);
   for (int s = 0; s < 8; ++s) owner[s] = s;
   HybridPlanOptions o;
-  o.link = true;
+  o.pointToPoint = true;
   for (int p = 0; p < 8; ++p) {
     const HybridPlan plan = planHybrid(m, cuts, {p}, owner, o);
     EXPECT_EQ(plan.relativePoses[p] != 0, p >= 6) << p;
@@ -338,6 +338,6 @@ TEST(HybridPlan, RefusesASubchainOutOfRangeAndAnIncompleteOwnership)
   const CutSet cuts = CutSet::balanced(m, 3);
   EXPECT_THROW(planHybrid(m, cuts, {0, 7}, {}, HybridPlanOptions{}), std::invalid_argument);
   HybridPlanOptions o;
-  o.link = o.distributedState = true;
+  o.pointToPoint = o.distributedState = true;
   EXPECT_THROW(planHybrid(m, cuts, {0}, {0, 1}, o), std::invalid_argument);
 }
