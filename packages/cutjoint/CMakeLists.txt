@@ -24,7 +24,10 @@ if(CATENA_BUILD_TESTS)
   foreach(np 2 3 4)
     add_test(NAME cutjoint_test_np${np}
       COMMAND ${CATENA_MPIEXEC} -np ${np} $<TARGET_FILE:cutjoint_test>)
-    set_tests_properties(cutjoint_test_np${np} PROPERTIES LABELS mpi PROCESSORS ${np} TIMEOUT 300)
+    # 2-6 s on a quiet machine; the limit catches a hang, with room for a
+    # machine whose both cores something else keeps busy (np3 took 250 s
+    # beside two busy loops, docs/reliability.md "Under MPI")
+    set_tests_properties(cutjoint_test_np${np} PROPERTIES LABELS mpi PROCESSORS ${np} TIMEOUT 600)
   endforeach()
   catena_sanitize_tests(GTEST cutjoint_test)
 endif()

@@ -287,13 +287,38 @@ std::string HybridDynamics::check() const
 
 void HybridDynamics::accelerations(double t, const double* q, const double* v, double* qdd)
 {
+  // section II.C: the subchains' kinematics and loads, each owned
+  // subchain's sweep with its blocks of Gamma and Psi, Gamma F_c = Psi, the
+  // back-substitution of F_c, and qdd shared out
   CATENA_ASSERT(check().empty(), check());
   if (timePhases_) mark_ = std::chrono::steady_clock::now();
-  if (plan_.distributed) {
+  if (plan_.distributed)
     distributedKinematics(q, v);
-  } else {
+  else
     replicatedKinematics(q, v);
+  formLoads(t, q, v);
+  for (int s : plan_.owned) {
+    sweep(t, s);
+    addSubchainBlocks(cuts_, cutKin_, baumgarte_, handles_[s], values_);
   }
+  phaseEnds(phaseTimes_.sweepNs);
+  solveCutLoads(t);
+  phaseEnds(phaseTimes_.solveNs);
+  for (int s : plan_.owned)
+    backSubstituteWithHandles(model_, t, cuts_, cutKin_, lambda_,
+                              plan_.relativePoses[s] ? &kin_.R[data_[s].body[0]] : nullptr, data_[s], handles_[s]);
+  phaseEnds(phaseTimes_.backSubstitutionNs);
+  formCutJointShares();
+  if (plan_.distributed)
+    distributedResults(qdd);
+  else
+    gatherResults(qdd);
+  phaseEnds(phaseTimes_.gatherNs);
+  if (timePhases_) ++phaseTimes_.calls;
+}
+
+void HybridDynamics::formLoads(double t, const double* q, const double* v)
+{
   evaluateAppliedLoads(model_, t, q, v, kin_, loads_, &plan_.loadBodies, external_);
   // the cut joints of other processes' distal bases: their own springs and
   // dampers act on the parents here too (applyCutJointLoads()), from their
@@ -313,31 +338,17 @@ void HybridDynamics::accelerations(double t, const double* q, const double* v, d
   applyCutJointLoads();
   values_.gamma.clear();
   values_.psi.clear();
-  for (int s : plan_.owned) {
-    sweep(t, s);
-    addSubchainBlocks(cuts_, cutKin_, baumgarte_, handles_[s], values_);
-  }
-  phaseEnds(phaseTimes_.sweepNs);
-  if (!cuts_.cuts().empty()) {
-    // a tabulated joint force with a kink since the last solve breaks the warm start
-    bool jump = false;
-    for (int k : tabulated_) jump = jump || (solvedOnce_ && model_.jointLoads()[k].table.crossesBreakpoint(lastTime_, t));
-    solver_.solve(cuts_, values_, t, jump, lambda_);
-    lastTime_ = t;
-    solvedOnce_ = true;
-  }
-  phaseEnds(phaseTimes_.solveNs);
-  for (int s : plan_.owned)
-    backSubstituteWithHandles(model_, t, cuts_, cutKin_, lambda_,
-                              plan_.relativePoses[s] ? &kin_.R[data_[s].body[0]] : nullptr, data_[s], handles_[s]);
-  phaseEnds(phaseTimes_.backSubstitutionNs);
-  formCutJointShares();
-  if (plan_.distributed)
-    distributedResults(qdd);
-  else
-    gatherResults(qdd);
-  phaseEnds(phaseTimes_.gatherNs);
-  if (timePhases_) ++phaseTimes_.calls;
+}
+
+void HybridDynamics::solveCutLoads(double t)
+{
+  if (cuts_.cuts().empty()) return;
+  // a tabulated joint force with a kink since the last solve breaks the warm start
+  bool jump = false;
+  for (int k : tabulated_) jump = jump || (solvedOnce_ && model_.jointLoads()[k].table.crossesBreakpoint(lastTime_, t));
+  solver_.solve(cuts_, values_, t, jump, lambda_);
+  lastTime_ = t;
+  solvedOnce_ = true;
 }
 
 void HybridDynamics::replicatedKinematics(const double* q, const double* v)

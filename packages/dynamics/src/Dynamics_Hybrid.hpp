@@ -132,8 +132,15 @@ private:
   /// What is inconsistent in the workspace, or empty (the check at the top
   /// of each evaluation with CATENA_CHECKS, Spatial_Assert.hpp).
   std::string check() const;
+  /// The applied loads this process needs (with a distributed state, its
+  /// distal neighbours' cut joints' from their states by message), the cut
+  /// joints' geometry and loads; Gamma and Psi emptied for the sweeps.
+  void formLoads(double t, const double* q, const double* v);
   void formCutKinematics();
   void applyCutJointLoads();
+  /// Gamma F_c = Psi (eq. 35) into lambda_, warm-started unless a tabulated
+  /// joint force kinked since the last solve.
+  void solveCutLoads(double t);
   void sweep(double t, int s);
   /// Of a subchain swept in its base's frame: what needs no velocities,
   /// before its base's state arrives; its motion, after; and its handles'
