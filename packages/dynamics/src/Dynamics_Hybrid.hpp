@@ -2,27 +2,18 @@
 /// \file Dynamics_Hybrid.hpp
 /// The hybrid direct/iterative method (paper section II.B-C): subchains swept
 /// by the O(n) recursion, coupled through the loads of the cut joints, which
-/// solve Gamma F_c = Psi (eqs. 31-35).
+/// solve Gamma F_c = Psi (eqs. 31-35). Per subchain only what Gamma needs is
+/// formed, at its handles (the bodies cut loads act on): their compliance
+/// Lambda, their accelerations without cut loads A0, and the back-substitution
+/// of the loads into qdd (the zeta of eqs. 27-30); Gamma = sum G^T Lambda G
+/// (= C M^-1 C^T) and Psi_c = chi_c kappa_c - sum G_c^T A0 (eq. 33).
+/// Loop-closing joints are cut joints whose child is any body; their Psi
+/// rows carry Baumgarte's stabilization terms.
 ///
-/// Per subchain, after the triangularization (eqs. 14-22), only what Gamma
-/// needs is formed at its handles (the bodies cut loads act on: a floating
-/// base, and the parents of distal cuts): for each handle h and each body k
-/// on the path from h to the subchain's base, V^h_k = P_k^T W^h_k with W^h_k
-/// the composite triangularization operator from h down to k (eq. 17). They
-/// give the handles' compliance Lambda_{hh'} = sum_k V^h_k^T M_kk^-1 V^h'_k,
-/// their accelerations without cut loads A0_h = A_t,h + sum_k V^h_k^T M_kk^-1 u_k,
-/// and the back-substitution of the loads into qdd (u_k += V^h_k f_h, the
-/// zeta of eqs. 27-30) in one base-to-tip sweep.
-///
-/// With G_c the map from cut c's load measure numbers lambda_c (F = chi^T
-/// lambda on the child, its reaction on the parent) to the loads on the
-/// handles, Gamma = sum_subchains G^T Lambda G (= C M^-1 C^T) and
-/// Psi_c = chi_c kappa_c - sum G_c^T A0, kappa_c being the velocity-product
-/// acceleration of the cut joint (eq. 33).
-///
-/// Loop-closing joints are cut joints whose child is any body (not a
-/// subchain's base): both of their bodies are handles, and their Psi rows
-/// carry Baumgarte's stabilization terms.
+/// HybridDynamics carries out, on one process of several, what its
+/// HybridPlan decides, with the messages of a HybridExchange. The steps are
+/// in Dynamics_HybridHandles.hpp, the serial reference in
+/// Dynamics_HybridReference.hpp; docs/hybrid.md maps the code to the paper.
 #include <chrono>
 #include <memory>
 #include <optional>

@@ -1,22 +1,16 @@
 #pragma once
 /// \file Dynamics_HybridHandles.hpp
 /// What the hybrid method forms at each subchain's handles, and its
-/// per-subchain steps as free functions over (model, subchain data,
-/// handles), each one job named by direction (Dynamics_Hybrid.hpp has the
-/// equations): the handles laid out; their pass tip to base, which rides
-/// inside the triangularization one body at a time (handleStep()); the
-/// subchain's Gamma/Psi blocks; the cut loads carried back into qdd base to
-/// tip. HybridDynamics and the serial reference hybridAccelerations()
-/// (Dynamics_HybridReference.hpp) run them. Private to the dynamics package.
+/// per-subchain steps as free functions over (model, subchain data, handles),
+/// one job each, named by direction. Private to the dynamics package.
 ///
-/// The paper's names (section II.C) for what is formed here; a handle is any
-/// body a cut load acts on, where the paper has only the terminal body and
-/// the base:
+/// The paper's names (section II.C); a handle is any body a cut load acts on
+/// (the paper has the terminal body and the base):
 ///   T-hat F_c (eq. 27)         Walk::Y = (W^h_k)^T: handle h's load carried to body k
 ///   B_T^{ik}, B_0^{ik} (29-30) M_kk^-1 V^h_k, V = P^T W, for h the terminal
 ///                              body or the base; their recursive term
 ///                              -I-hat S^T P B^{i(k-1)} is the base-to-tip pass
-///   zeta^{ik} (eqs. 23, 28)    backSubstitute(): u_k += sum_h V^h_k f_h, then that pass
+///   zeta^{ik} (eqs. 23, 28)    backSubstituteWithHandles(): u_k += sum_h V^h_k f_h, then that pass
 ///   A-bar at a handle (eq. 31) A0 (without cut loads) + sum_h' Lambda_{hh'} f_h'
 #include <vector>
 

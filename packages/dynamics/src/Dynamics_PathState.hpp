@@ -4,18 +4,10 @@
 /// joints on its path from the ground, without its ancestors' kinematics:
 /// what a process needs of a proximal subchain it does not sweep (the parent
 /// of its own subchain's cut joint), in a fraction of the time their poses
-/// and twists take.
-///
-/// The pose is a product of rigid transforms and the twist a sum of the
-/// joints' relative twists, both associative: the path is split into eight
-/// runs, each composed from its own start frame in one SIMD lane (eight
-/// independent chains where there was one), and the eight results are then
-/// chained. Within a run, with R, o the current body's frame in the run's
-/// start frame and a_k, b_k joint k's relative angular velocity and Jc
-/// origin velocity in it, the run's end body moves relative to the start
-/// frame with
-///     w = sum a_k,   v(x) = sum b_k + w x x - sum a_k x o_k
-/// at a point x, o_k being joint k's Jc origin (bench/README.md, "Two ranks vs one").
+/// and twists take. The pose is a product of rigid transforms and the twist
+/// a sum of relative twists, both associative: the path is split into eight
+/// runs composed in SIMD lanes, then chained (speed only; the equations in
+/// docs/hybrid.md, "Path states"; bench/README.md, "Two ranks vs one").
 #include <vector>
 
 #include "Dynamics_BodyKinematics.hpp"

@@ -1,26 +1,17 @@
 #pragma once
 /// \file Dynamics_RelativePoses.hpp
 /// A floating-base subchain swept in its base's frame, so that most of the
-/// sweep runs before the base's own motion is known. What a process does for
-/// a subchain whose proximal neighbour another process sweeps: the base's
-/// world pose and twist come from there (HybridDynamics' HybridExchange).
+/// sweep runs before the base's own motion is known: what a process does for
+/// a subchain whose proximal neighbour another process sweeps (the base's
+/// world pose and twist come from there, by HybridExchange).
 ///
-/// The base's frame at this instant (axes of its computational frame,
-/// origin at its mass center) is an inertial frame turned and moved by a
-/// constant, so the recursion keeps its form in it. Meanwhile the process
-/// forms its bodies' poses in that frame with the base held still (the
-/// sines, cosines and rotation products), and from the poses alone P, S,
-/// each body's inertia and the inertia half of the triangularization
-/// (I-hat, U, M_kk^-1, and the handles' compliance). Once the base's state
-/// arrives, the twists, A_t and the force half follow in the same frame,
-/// and O(1) blocks turn into world.
-///
-/// The twists relative to the base, formed with the poses, give any body's
-/// world pose and twist in O(1) (a parent state sent on at once):
-///     R = R_b R_rel,  x = c_b + R_b x_rel,
-/// and in a frame turning with the base's angular velocity w_b,
-///     w = w_b + w_rel,  v = v_b + w_b x r + v_rel,
-/// r the mass center relative to the base's.
+/// The base's frame at this instant is an inertial frame turned and moved by
+/// a constant, so the recursion keeps its form in it: the poses, P, S, the
+/// inertias and the inertia half of the triangularization are formed with
+/// the base held still; once its state arrives, the twists, A_t and the force
+/// half follow, and O(1) blocks turn into world. The relative twists give any
+/// body's world pose and twist in O(1) (relativeToWorld()). The equations:
+/// docs/hybrid.md, "The base frame".
 #include "Dynamics_BodyKinematics.hpp"
 #include "Dynamics_SubchainData.hpp"
 
