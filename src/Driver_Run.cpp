@@ -52,6 +52,41 @@ std::string seconds(double s)
   return buf;
 }
 
+/// Where a run writes, and from which row: a restart continues the run of
+/// a results file, into that file unless --output names another (its rows
+/// up to the restart row copied first).
+struct Destination {
+  std::string path;
+  bool overwrite = false;
+  long long firstRow = 1;
+};
+
+Destination destinationOf(const CommandLine& cl, const decks::Deck& deck, Simulation& sim)
+{
+  Destination d{cl.value("output", deck.output.file), deck.output.overwrite || cl.has("overwrite"), 1};
+  if (!cl.has("restart")) {
+    if (cl.has("from-time")) throw UsageError{"--from-time goes with --restart"};
+    return d;
+  }
+  double from = std::numeric_limits<double>::quiet_NaN();
+  if (cl.has("from-time")) {
+    const std::string f = cl.value("from-time");
+    std::size_t used = 0;
+    try {
+      from = std::stod(f, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != f.size() || !std::isfinite(from)) throw UsageError{"--from-time needs a time in s, got '" + f + "'"};
+  }
+  d.firstRow = sim.restartFrom(cl.value("restart"), from) + 1;
+  if (!cl.has("output")) {
+    d.path = cl.value("restart");
+    d.overwrite = true;  // the file is continued: its rows so far are copied
+  }
+  return d;
+}
+
 }  // namespace
 
 int runCommand(const CommandLine& cl, const ParallelSession& session)
@@ -64,33 +99,11 @@ int runCommand(const CommandLine& cl, const ParallelSession& session)
   const bool root = session.rank() == 0;
   const bool quiet = cl.has("quiet") || deck.output.progressInterval <= 0.0 || !root;
 
-  // a restart continues the run of a results file, into that file unless
-  // --output names another (rows up to the restart row copied first)
-  long long firstRow = 1;
-  std::string path = cl.value("output", deck.output.file);
-  bool overwrite = deck.output.overwrite || cl.has("overwrite");
-  if (cl.has("restart")) {
-    double from = std::numeric_limits<double>::quiet_NaN();
-    if (cl.has("from-time")) {
-      const std::string f = cl.value("from-time");
-      std::size_t used = 0;
-      try {
-        from = std::stod(f, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != f.size() || !std::isfinite(from)) throw UsageError{"--from-time needs a time in s, got '" + f + "'"};
-    }
-    firstRow = sim.restartFrom(cl.value("restart"), from) + 1;
-    if (!cl.has("output")) {
-      path = cl.value("restart");
-      overwrite = true;  // the file is continued: its rows so far are copied
-    }
-  } else if (cl.has("from-time")) {
-    throw UsageError{"--from-time goes with --restart"};
-  }
+  const Destination out = destinationOf(cl, deck, sim);
+  const std::string& path = out.path;
+  const long long firstRow = out.firstRow;
   // rank 0 creates the file first: an existing one is refused before any work
-  sim.openResults(path, overwrite);
+  sim.openResults(path, out.overwrite);
   if (root && !quiet) std::fprintf(stderr, "catena: %s: %s\n", deck.file.c_str(), sim.description().c_str());
 
   g_interrupted = 0;
