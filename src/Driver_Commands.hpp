@@ -2,6 +2,9 @@
 /// \file Driver_Commands.hpp
 /// The `catena` sub-commands. Each returns the process exit code and throws
 /// on errors, which main() prints as one line.
+#include <cmath>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,6 +42,20 @@ struct CommandLine {
 struct UsageError {
   std::string message;
 };
+
+/// `text` read as one finite number and nothing else (no trailing junk), or none.
+inline std::optional<double> finiteNumber(const std::string& text)
+{
+  std::size_t used = 0;
+  double x = 0.0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (text.empty() || used != text.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
 
 int runCommand(const CommandLine& cl, const ParallelSession& session);    ///< catena run DECK.xml
 int accelCommand(const CommandLine& cl, const ParallelSession& session);  ///< catena accel DECK.xml

@@ -22,15 +22,10 @@ int importCommand(const CommandLine& cl)
     for (int i = 0; i < 3; ++i) {
       const std::size_t comma = v.find(',', at);
       const std::string part = v.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
-      std::size_t used = 0;
-      try {
-        g[i] = std::stod(part, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != part.size() || !std::isfinite(g[i]) || (i < 2 && comma == std::string::npos) ||
-          (i == 2 && comma != std::string::npos))
+      const std::optional<double> x = finiteNumber(part);
+      if (!x || (i < 2 && comma == std::string::npos) || (i == 2 && comma != std::string::npos))
         throw UsageError{"--gravity needs three numbers gx,gy,gz [m/s^2], got '" + v + "'"};
+      g[i] = *x;
       at = comma + 1;
     }
   }

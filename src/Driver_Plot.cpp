@@ -41,14 +41,8 @@ void requireNumber(const CommandLine& cl, const std::string& option, double lo, 
 {
   if (!cl.has(option)) return;
   const std::string v = cl.value(option);
-  std::size_t used = 0;
-  double x = 0.0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || !std::isfinite(x) || x < lo || x > hi || (integer && x != std::floor(x))) {
+  const std::optional<double> x = finiteNumber(v);
+  if (!x || *x < lo || *x > hi || (integer && *x != std::floor(*x))) {
     char range[64];
     std::snprintf(range, sizeof range, "from %g to %g", lo, hi);
     throw UsageError{"--" + option + " needs " + (integer ? "a whole number " : "a number ") + range + ", got '" + v + "'"};

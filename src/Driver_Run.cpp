@@ -71,13 +71,9 @@ Destination destinationOf(const CommandLine& cl, const decks::Deck& deck, Simula
   double from = std::numeric_limits<double>::quiet_NaN();
   if (cl.has("from-time")) {
     const std::string f = cl.value("from-time");
-    std::size_t used = 0;
-    try {
-      from = std::stod(f, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != f.size() || !std::isfinite(from)) throw UsageError{"--from-time needs a time in s, got '" + f + "'"};
+    const std::optional<double> t = finiteNumber(f);
+    if (!t) throw UsageError{"--from-time needs a time in s, got '" + f + "'"};
+    from = *t;
   }
   d.firstRow = sim.restartFrom(cl.value("restart"), from) + 1;
   if (!cl.has("output")) {
