@@ -13,8 +13,15 @@
 //       Section III.C: a star (bodies 2..N on body 1) or a binary tree, per-evaluation
 //       time and Gamma's size, fill and bandwidth with and without reverse Cuthill-McKee
 //       (CG with Jacobi and with ILU(0), whose fill depends on the numbering).
+//   catena-bench-paper solve [--bodies N] [--steps S] [--preconditioners jacobi,...] [--out FILE]
+//       The cost of one solve of Gamma F_c = Psi alone, along the RK4 trajectory:
+//       a 5-row Gamma (the 2-body chain cut at its joint: the fixed cost of a
+//       solve) and the full descriptor of the N-body chain (default 32); the
+//       median over the 4 S solves of S RK4 steps (default 10) after one step of
+//       warm-up, and iterations per solve.
 //
 // Each mode appends CSV rows to FILE (default bench/results/paper-<mode>.csv).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -176,6 +183,40 @@ void iterations(const Options& o)
   std::fclose(csv);
 }
 
+// the cost of one solve alone: the fixed cost on a 5-row Gamma, and the descriptor
+void solveCost(const Options& o)
+{
+  FILE* csv = bench::openCsv(o.out, "bodies,method,cuts,rows,solver,preconditioner,ns_per_solve_median,ns_per_solve_min,solves,iterations_per_solve");
+  for (const int n : {2, o.bodies}) {
+    const decks::Deck d = bench::fig4Chain(n, bench::kReleasedFromRest);
+    const bool descriptor = n != 2;
+    const CutSet cs = descriptor ? CutSet::all(d.model) : CutSet::joints(d.model, {1});
+    const char* method = descriptor ? "descriptor" : "one cut";
+    std::vector<std::pair<std::string, std::string>> runs = {{"Direct", "-"}};
+    for (const std::string& p : o.preconditioners) runs.emplace_back("Pseudo Block CG", p);
+    for (const auto& [type, prec] : runs) {
+      bench::TimedCutSolver solver(cs, std::vector<int>(cs.cuts().size(), 0),
+                                   bench::solverLists(type, 0, 1e-8, prec == "-" ? "jacobi" : prec));
+      dynamics::HybridDynamics hyb(d.model, cs, solver);
+      bench::TrajectoryRun run(d, hyb);
+      run.advanceSteps(1);  // the first solve builds the Tpetra objects
+      solver.clearRecord();
+      run.advanceSteps(o.steps);
+      std::vector<double> ns = solver.solveNs();
+      std::sort(ns.begin(), ns.end());
+      const double median = ns[ns.size() / 2];
+      std::printf("%5d bodies %-10s %4zu cuts %5d rows %-15s %-9s: %9.0f ns per solve (min %.0f), %6.2f iterations per solve\n",
+                  n, method, cs.cuts().size(), cs.rowCount(), type.c_str(), prec.c_str(), median, ns.front(),
+                  solver.meanIterations());
+      std::fprintf(csv, "%d,%s,%zu,%d,%s,%s,%.0f,%.0f,%zu,%.3f\n", n, method, cs.cuts().size(), cs.rowCount(),
+                   type.c_str(), prec.c_str(), median, ns.front(), ns.size(), solver.meanIterations());
+      std::fflush(stdout);
+      std::fflush(csv);
+    }
+  }
+  std::fclose(csv);
+}
+
 // the block pattern of Gamma, one row per coupled pair of cuts
 void writePattern(const std::string& path, const std::string& label, const CutSet& cs)
 {
@@ -277,7 +318,7 @@ std::vector<T> listOf(const std::string& s)
 int main(int argc, char** argv)
 {
   cutjoint::ParallelSession session(&argc, &argv);
-  const char* usage = "usage: %s fig4|iterations|branched [--bodies N] [--max-bodies N] [--steps S] [--speed W] [--holds 0,1,2] "
+  const char* usage = "usage: %s fig4|iterations|branched|solve [--bodies N] [--max-bodies N] [--steps S] [--speed W] [--holds 0,1,2] "
                       "[--preconditioners jacobi,...] [--system star|tree] [--pattern FILE] [--out FILE]\n";
   if (argc < 2) {
     std::fprintf(stderr, usage, argv[0]);
@@ -286,6 +327,7 @@ int main(int argc, char** argv)
   const std::string mode = argv[1];
   Options o;
   o.out = "bench/results/paper-" + mode + ".csv";
+  if (mode == "solve") o.bodies = 32;
   const bool ok = bench::parseOptions(argc, argv, usage, [&o](const std::string& key, const std::string& value) {
     if (key == "--bodies") o.bodies = std::atoi(value.c_str());
     else if (key == "--max-bodies") o.maxBodies = std::atoi(value.c_str());
@@ -303,6 +345,7 @@ int main(int argc, char** argv)
   if (mode == "fig4") fig4(o);
   else if (mode == "iterations") iterations(o);
   else if (mode == "branched") branched(o);
+  else if (mode == "solve") solveCost(o);
   else {
     std::fprintf(stderr, "unknown mode '%s'\n", mode.c_str());
     std::fprintf(stderr, usage, argv[0]);

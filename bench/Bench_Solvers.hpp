@@ -30,7 +30,8 @@ struct SolverLists {
 /// \param type "Direct" (sparse LDL^T) or a Belos name ("Pseudo Block CG")
 /// \param preconditioner jacobi, sgs (symmetric Gauss-Seidel), block (block
 ///   Jacobi, one block per cut joint), chebyshev (degree 3), riluk (ILU(0)),
-///   ilut (threshold ILU, fill 2), none
+///   ilut (threshold ILU, fill 2), cut-blocks (Catena's block Jacobi), rank-ldlt
+///   (Catena's sparse LDL^T of each rank's rows), none
 inline SolverLists solverLists(const std::string& type, int hold = 0, double tol = 1e-8,
                                const std::string& preconditioner = "jacobi")
 {
@@ -58,10 +59,14 @@ inline SolverLists solverLists(const std::string& type, int hold = 0, double tol
     p.set("Type", std::string("ILUT"));
     p.set("fact: ilut level-of-fill", 2.0);
     p.set("fact: drop tolerance", 0.0);
+  } else if (preconditioner == "cut-blocks") {
+    p.set("Type", std::string("CUT BLOCKS"));  // Catena's block Jacobi, a block per cut joint
+  } else if (preconditioner == "rank-ldlt") {
+    p.set("Type", std::string("RANK LDLT"));  // each rank's rows by sparse LDL^T
   } else if (preconditioner == "none") {
     p.set("Type", std::string("NONE"));
   } else {
-    std::fprintf(stderr, "unknown preconditioner '%s' (jacobi, sgs, block, chebyshev, riluk, ilut, none)\n",
+    std::fprintf(stderr, "unknown preconditioner '%s' (jacobi, sgs, block, chebyshev, riluk, ilut, cut-blocks, rank-ldlt, none)\n",
                  preconditioner.c_str());
     std::exit(2);
   }

@@ -6,8 +6,8 @@ find_package(Ifpack2 REQUIRED)
 find_package(Amesos2 REQUIRED)
 
 add_library(catena_cutjoint src/CutJoint_WarmStart.cpp src/CutJoint_Solver.cpp src/CutJoint_SolverSparse.cpp src/CutJoint_Redundancy.cpp src/CutJoint_SolverParameters.cpp
-  src/CutJoint_Parallel.cpp src/CutJoint_Gather.cpp src/CutJoint_RankReduction.cpp)
-catena_package_target(catena_cutjoint cutjoint PRIVATE_HEADERS CutJoint_SolverImpl.hpp CutJoint_SolverTypes.hpp CutJoint_RankReduction.hpp)
+  src/CutJoint_Parallel.cpp src/CutJoint_Gather.cpp src/CutJoint_RankReduction.cpp src/CutJoint_Operators.cpp)
+catena_package_target(catena_cutjoint cutjoint PRIVATE_HEADERS CutJoint_Operators.hpp CutJoint_SolverImpl.hpp CutJoint_SolverTypes.hpp CutJoint_RankReduction.hpp)
 target_include_directories(catena_cutjoint SYSTEM PRIVATE
   ${Tpetra_INCLUDE_DIRS} ${Belos_INCLUDE_DIRS} ${Ifpack2_INCLUDE_DIRS} ${Amesos2_INCLUDE_DIRS}
   ${Tpetra_TPL_INCLUDE_DIRS} ${Belos_TPL_INCLUDE_DIRS} ${Ifpack2_TPL_INCLUDE_DIRS} ${Amesos2_TPL_INCLUDE_DIRS})

@@ -45,7 +45,7 @@ void TrilinosCutSolver::setDefaults(Teuchos::ParameterList& ls, Teuchos::Paramet
   ls.get<std::string>("Direct Solver", "Sparse LDLT");
   ls.get<double>("Convergence Tolerance", 1e-10);
   ls.get<int>("Maximum Iterations", 1000);
-  pc.get<std::string>("Type", "RELAXATION");
+  if (!pc.isParameter("Type")) pc.set<std::string>("Type", preconditionerType(pc));
 }
 
 void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
@@ -103,15 +103,28 @@ void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynami
   auto ownedGraph = Teuchos::rcp(new graph_type(ownedMap, 0));
   ownedGraph->doExport(*overlapGraph, *exporter, Tpetra::INSERT);
   ownedGraph->fillComplete(ownedMap, ownedMap);
-  gammaOverlap = Teuchos::rcp(new crs_type(overlapGraph));
   gamma = Teuchos::rcp(new crs_type(ownedGraph));
+  gamma->fillComplete(ownedMap, ownedMap);  // once: its values are replaced in place (fill())
+  layoutEntries(cuts, values);
+  gammaOp = Teuchos::rcp(new GammaOperator(gamma));
   psiOverlap = Teuchos::rcp(new mv_type(overlapMap, 1));
   psi = Teuchos::rcp(new mv_type(ownedMap, 1));
   x = Teuchos::rcp(new mv_type(ownedMap, 1));
+  residual = Teuchos::rcp(new mv_type(ownedMap, 1));
   xOverlap = Teuchos::rcp(new mv_type(overlapMap, 1));
   guess.assign(cuts.rowCount(), 0.0);
 
   initialized = true;
+}
+
+std::vector<std::pair<LO, int>> TrilinosCutSolver::Impl::cutBlocks(const model::CutSet& cuts) const
+{
+  // the owned rows are the owned cuts' rows, cut by cut (initialize())
+  std::vector<std::pair<LO, int>> blocks;
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c)
+    if (owner[c] == comm->getRank() && cuts.cuts()[c].rows > 0)
+      blocks.emplace_back(ownedMap->getLocalElement(cuts.cuts()[c].rowAdr), cuts.cuts()[c].rows);
+  return blocks;
 }
 
 void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
@@ -140,7 +153,11 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
         note = " (BLOCK_RELAXATION replaced: a rank holds no cut rows)";
       }
     }
-    if (precType != "NONE") {
+    if (precType == "CUT BLOCKS") {
+      ownPrec = Teuchos::rcp(new CutBlocks(gamma, cutBlocks(cuts)));
+    } else if (precType == "RANK LDLT") {
+      ownPrec = Teuchos::rcp(new RankLdlt(gamma));
+    } else if (precType != "NONE") {
       Ifpack2::Factory factory;
       try {
         prec = factory.create<row_matrix_type>(precType, gamma);
@@ -154,22 +171,13 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
       Teuchos::ParameterList p = precond;
       if (precType == "BLOCK_RELAXATION" && !p.isParameter("partitioner: type")) {
         // one block per cut joint: its 6 - nu rows
-        const LO nlocal = static_cast<LO>(ownedMap->getNodeNumElements());
-        Teuchos::ArrayRCP<LO> part(nlocal);
-        LO block = -1, lastCut = -1;
-        for (LO i = 0; i < nlocal; ++i) {
-          const GO row = ownedMap->getGlobalElement(i);
-          LO c = 0;
-          while (!(row >= cuts.cuts()[c].rowAdr && row < cuts.cuts()[c].rowAdr + cuts.cuts()[c].rows)) ++c;
-          if (c != lastCut) {
-            ++block;
-            lastCut = c;
-          }
-          part[i] = block;
-        }
+        const auto blocks = cutBlocks(cuts);
+        Teuchos::ArrayRCP<LO> part(ownedMap->getNodeNumElements());
+        for (std::size_t b = 0; b < blocks.size(); ++b)
+          for (int i = 0; i < blocks[b].second; ++i) part[blocks[b].first + i] = static_cast<LO>(b);
         p.set("partitioner: type", std::string("user"));
         // a rank without cut rows still names one (empty) part, as every rank must
-        p.set("partitioner: local parts", static_cast<LO>(std::max<LO>(1, block + 1)));
+        p.set("partitioner: local parts", static_cast<LO>(std::max<std::size_t>(1, blocks.size())));
         p.set("partitioner: map", part);
       }
       try {
@@ -179,14 +187,16 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
         throw std::invalid_argument("Preconditioner: Ifpack2's " + precType + ": " + model::trilinosReason(e.what()));
       }
     }
-    problem = Teuchos::rcp(new problem_type(gamma, x, psi));
-    if (!prec.is_null()) {
+    problem = Teuchos::rcp(new problem_type(gammaOp, x, psi));
+    const Teuchos::RCP<const op_type> precOp =
+        !ownPrec.is_null() ? Teuchos::rcp_implicit_cast<const op_type>(ownPrec) : Teuchos::rcp_implicit_cast<const op_type>(prec);
+    if (!precOp.is_null()) {
       // CG and MINRES keep a symmetric operator with a left preconditioner;
       // BiCGStab takes only a right one, which GMRES and TFQMR also accept
       const bool symmetric = (solverType.find("CG") != std::string::npos && solverType.find("BiCG") == std::string::npos) ||
                              solverType.find("MINRES") != std::string::npos;
-      if (symmetric) problem->setLeftPrec(prec);
-      else problem->setRightPrec(prec);
+      if (symmetric) problem->setLeftPrec(precOp);
+      else problem->setRightPrec(precOp);
     }
     belos_factory_type factory = belosFactory();
     try {
@@ -212,42 +222,173 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
     } catch (const std::exception& e) {
       throw std::invalid_argument("Linear Solver: Belos' " + solverType + ": " + model::trilinosReason(e.what()));
     }
+    makeKeptCg(*params);
   }
+}
+
+bool TrilinosCutSolver::Impl::makeKeptCg(const Teuchos::ParameterList& params)
+{
+  if (solverType != "Pseudo Block CG" && solverType != "Block CG" && solverType != "CG") return false;
+  // the keys the kept iteration honours (anything else: the solver manager)
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    const std::string& key = params.name(it);
+    if (key == "Convergence Tolerance" || key == "Maximum Iterations" || key == "Assert Positive Definiteness") continue;
+    if ((key == "Implicit Residual Scaling" || key == "Explicit Residual Scaling") &&
+        params.get<std::string>(key) == "Norm of RHS")
+      continue;
+    if (key == "Block Size" && params.get<int>(key) == 1) continue;
+    if (key == "Estimate Condition Number" && !params.get<bool>(key)) continue;
+    return false;
+  }
+  using test_type = Belos::StatusTest<SC, mv_type, op_type>;
+  cgConverged = Teuchos::rcp(new Belos::StatusTestGenResNorm<SC, mv_type, op_type>(
+      valueOr<double>(params, "Convergence Tolerance", 1e-10)));
+  cgConverged->defineResForm(Belos::StatusTestGenResNorm<SC, mv_type, op_type>::Implicit, Belos::TwoNorm);
+  cgConverged->defineScaleForm(Belos::NormOfRHS, Belos::TwoNorm);
+  const Teuchos::RCP<test_type> maxIters =
+      Teuchos::rcp(new Belos::StatusTestMaxIters<SC, mv_type, op_type>(valueOr<int>(params, "Maximum Iterations", 1000)));
+  cgStop = Teuchos::rcp(new Belos::StatusTestCombo<SC, mv_type, op_type>(
+      Belos::StatusTestCombo<SC, mv_type, op_type>::OR, maxIters, Teuchos::rcp_implicit_cast<test_type>(cgConverged)));
+  Teuchos::ParameterList iterParams;
+  iterParams.set("Assert Positive Definiteness", valueOr<bool>(params, "Assert Positive Definiteness", true));
+  const auto printer = Teuchos::rcp(new Belos::OutputManager<SC>(Belos::Errors));
+  cg = Teuchos::rcp(new Belos::CGIter<SC, mv_type, op_type>(problem, printer, cgStop, cgConverged, iterParams));
+  return true;
+}
+
+bool TrilinosCutSolver::Impl::solveKeptCg(std::string& breakdown)
+{
+  // what Belos::BlockCGSolMgr::solve() does for one right-hand side, less
+  // making the iteration and its tests, and less LinearProblem::setProblem()
+  // (x and Psi are the same vectors at every solve; it would precondition
+  // the start's residual, which the iteration's start does again)
+  if (!cgProblemSet) {
+    problem->setProblem(x, psi);
+    problem->setLSIndex(std::vector<int>{0});  // the current system is x itself, for good
+    cgProblemSet = true;
+  }
+  gammaOp->apply(*x, *residual);
+  residual->update(1.0, *psi, -1.0);
+  cgStop->reset();
+  cg->resetNumIters();
+  Belos::CGIterationState<SC, mv_type> start;
+  start.R = residual;
+  try {
+    cg->initializeCG(start);
+    cg->iterate();
+  } catch (const std::exception& e) {
+    breakdown = e.what();
+  }
+  stats.iterations = cg->getNumIters();
+  return breakdown.empty() && cgConverged->getStatus() == Belos::Passed;
+}
+
+void TrilinosCutSolver::Impl::layoutEntries(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
+{
+  // an entry of Gamma is named by its place in the global block pattern
+  // (`slots`), which every rank knows
+  std::vector<int> cutOfRow(cuts.rowCount());
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c)
+    for (int r = 0; r < cuts.cuts()[c].rows; ++r) cutOfRow[cuts.cuts()[c].rowAdr + r] = static_cast<int>(c);
+  auto entryId = [&](GO row, GO col) -> GO {
+    const int rc = cutOfRow[row], cc = cutOfRow[col];
+    const model::CutJoint& colCut = cuts.cuts()[cc];
+    return slots[slotOf.at({rc, cc})].offset + (row - cuts.cuts()[rc].rowAdr) * colCut.rows + (col - colCut.rowAdr);
+  };
+  // the entries this rank's blocks add to
+  std::vector<GO> summedIds;
+  std::map<GO, int> summedIndex;
+  blockEntries.assign(values.gamma.size(), {});
+  for (std::size_t k = 0; k < values.gamma.size(); ++k) {
+    const model::CutJoint& rc = cuts.cuts()[values.gamma[k].rowCut];
+    const model::CutJoint& cc = cuts.cuts()[values.gamma[k].colCut];
+    for (int i = 0; i < rc.rows; ++i)
+      for (int j = 0; j < cc.rows; ++j) {
+        const GO id = entryId(rc.rowAdr + i, cc.rowAdr + j);
+        const auto [it, added] = summedIndex.emplace(id, static_cast<int>(summedIds.size()));
+        if (added) summedIds.push_back(id);
+        blockEntries[k].push_back(it->second);
+      }
+  }
+  summedValues.assign(summedIds.size(), 0.0);
+  // Gamma's own entries (its owned rows), in the order of its value array
+  const auto local = gamma->getLocalMatrixHost();
+  const Teuchos::RCP<const map_type> colMap = gamma->getColMap();
+  const LO nlocal = static_cast<LO>(ownedMap->getNodeNumElements());
+  std::vector<GO> ownedIds;
+  entryRow.clear();
+  entryCol.clear();
+  for (LO lr = 0; lr < nlocal; ++lr)
+    for (auto p = local.graph.row_map(lr); p < local.graph.row_map(lr + 1); ++p) {
+      entryRow.push_back(ownedMap->getGlobalElement(lr));
+      entryCol.push_back(colMap->getGlobalElement(local.graph.entries(p)));
+      ownedIds.push_back(entryId(entryRow.back(), entryCol.back()));
+    }
+  if (comm->getSize() == 1) {
+    // one rank adds every entry itself: straight into Gamma
+    sourceOfEntry.resize(ownedIds.size());
+    for (std::size_t p = 0; p < ownedIds.size(); ++p) {
+      const auto it = summedIndex.find(ownedIds[p]);
+      sourceOfEntry[p] = it == summedIndex.end() ? -1 : it->second;
+    }
+    return;
+  }
+  const GO invalid = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
+  const auto summedMap = Teuchos::rcp(new map_type(invalid, Teuchos::ArrayView<const GO>(summedIds), 0, comm));
+  const auto ownedEntryMap = Teuchos::rcp(new map_type(invalid, Teuchos::ArrayView<const GO>(ownedIds), 0, comm));
+  entryExporter = Teuchos::rcp(new Tpetra::Export<>(summedMap, ownedEntryMap));
+  summed = Teuchos::rcp(new mv_type(summedMap, 1));
+  ownedEntries = Teuchos::rcp(new mv_type(ownedEntryMap, 1));
 }
 
 void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
 {
-  gammaOverlap->resumeFill();
-  gammaOverlap->setAllToScalar(0.0);
-  std::vector<GO> cols(6);
-  std::vector<SC> vals(6);
-  for (const auto& b : values.gamma) {
-    const model::CutJoint& rc = cuts.cuts()[b.rowCut];
-    const model::CutJoint& cc = cuts.cuts()[b.colCut];
-    cols.resize(cc.rows);
-    vals.resize(cc.rows);
-    for (int j = 0; j < cc.rows; ++j) cols[j] = cc.rowAdr + j;
-    for (int i = 0; i < rc.rows; ++i) {
-      // dropped rows and columns decoupled (their diagonal set after the export)
-      const bool rowDropped = droppedIndex[rc.rowAdr + i] >= 0;
-      for (int j = 0; j < cc.rows; ++j)
-        vals[j] = rowDropped || droppedIndex[cc.rowAdr + j] >= 0 ? 0.0 : b.value(i, j);
-      gammaOverlap->sumIntoGlobalValues(rc.rowAdr + i, Teuchos::ArrayView<const GO>(cols),
-                                        Teuchos::ArrayView<const SC>(vals));
-    }
+  // the blocks summed on this rank, then (several ranks) summed over the
+  // owners of their rows, and written over Gamma's values: the graph, the
+  // maps and the fill-complete state stay as they are
+  std::fill(summedValues.begin(), summedValues.end(), 0.0);
+  for (std::size_t k = 0; k < values.gamma.size(); ++k) {
+    const auto& b = values.gamma[k];
+    const int rows = cuts.cuts()[b.rowCut].rows, cols = cuts.cuts()[b.colCut].rows;
+    const int* place = blockEntries[k].data();
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) summedValues[*place++] += b.value(i, j);
   }
-  gammaOverlap->fillComplete(ownedMap, ownedMap);
-  gamma->resumeFill();
-  gamma->setAllToScalar(0.0);
-  gamma->doExport(*gammaOverlap, *exporter, Tpetra::ADD);
-  for (int r : selection.dropped)
-    if (ownedMap->isNodeGlobalElement(r)) {
-      const GO row = r;
-      const SC one = decoupledDiagonal;
-      gamma->replaceGlobalValues(row, Teuchos::ArrayView<const GO>(&row, 1), Teuchos::ArrayView<const SC>(&one, 1));
+  const auto gv = gamma->getLocalMatrixHost().values;
+  const std::size_t entries = entryRow.size();
+  // dropped rows and columns decoupled: zero, and decoupledDiagonal on their diagonal
+  auto entryValue = [&](std::size_t p, double v) {
+    if (droppedIndex[entryRow[p]] < 0 && droppedIndex[entryCol[p]] < 0) return v;
+    return entryRow[p] == entryCol[p] ? decoupledDiagonal : 0.0;
+  };
+  if (comm->getSize() == 1) {
+    if (selection.dropped.empty()) {
+      for (std::size_t p = 0; p < entries; ++p) gv(p) = sourceOfEntry[p] < 0 ? 0.0 : summedValues[sourceOfEntry[p]];
+    } else {
+      for (std::size_t p = 0; p < entries; ++p)
+        gv(p) = entryValue(p, sourceOfEntry[p] < 0 ? 0.0 : summedValues[sourceOfEntry[p]]);
     }
-  gamma->fillComplete(ownedMap, ownedMap);
+  } else {
+    {
+      auto sv = summed->getDataNonConst(0);
+      std::copy(summedValues.begin(), summedValues.end(), sv.begin());
+    }
+    ownedEntries->putScalar(0.0);
+    ownedEntries->doExport(*summed, *entryExporter, Tpetra::ADD);
+    const auto ov = ownedEntries->getData(0);
+    for (std::size_t p = 0; p < entries; ++p) gv(p) = entryValue(p, ov[p]);
+  }
 
+  if (comm->getSize() == 1) {
+    psi->putScalar(0.0);
+    auto pv = psi->getDataNonConst(0);
+    for (const auto& p : values.psi) {
+      const model::CutJoint& rc = cuts.cuts()[p.cut];
+      for (int i = 0; i < rc.rows; ++i)
+        if (droppedIndex[rc.rowAdr + i] < 0) pv[ownedMap->getLocalElement(rc.rowAdr + i)] += p.value[i];
+    }
+    return;
+  }
   psiOverlap->putScalar(0.0);
   for (const auto& p : values.psi) {
     const model::CutJoint& rc = cuts.cuts()[p.cut];
@@ -257,15 +398,6 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
   psi->putScalar(0.0);
   psi->doExport(*psiOverlap, *exporter, Tpetra::ADD);
 }
-
-
-
-
-
-
-
-
-
 
 void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,
                               bool discontinuity, std::vector<double>& lambda)
@@ -371,7 +503,8 @@ bool TrilinosCutSolver::preconditionerFails(const model::CutSet& cuts, double t)
   Impl& d = *impl_;
   std::string precFailure;
   try {
-    d.prec->compute();
+    if (!d.ownPrec.is_null()) d.ownPrec->compute();
+    else d.prec->compute();
   } catch (const std::exception& e) {
     precFailure = e.what();
   }
@@ -387,33 +520,40 @@ void TrilinosCutSolver::solveKrylov(const model::CutSet& cuts, const dynamics::C
 {
   Impl& d = *impl_;
   SolveStats& st = d.stats;
-  if (!d.singular && !d.prec.is_null() && preconditionerFails(cuts, t)) d.singular = true;
+  if (!d.singular && (!d.prec.is_null() || !d.ownPrec.is_null()) && preconditionerFails(cuts, t)) d.singular = true;
   if (d.singular) {
     sparseSolveIntoSolution(cuts, values, t);
     return;
   }
-  d.problem->setProblem(d.x, d.psi);
-  d.belos->setProblem(d.problem);
   // Belos throws on a breakdown (NaN in the residual, as CG on a singular Gamma can give)
   Belos::ReturnType ret = Belos::Unconverged;
   std::string breakdown;
-  try {
-    ret = d.belos->solve();
-  } catch (const std::exception& e) {
-    breakdown = e.what();
+  if (!d.cg.is_null()) {
+    ret = d.solveKeptCg(breakdown) ? Belos::Converged : Belos::Unconverged;
+    st.condition = -1.0;
+  } else {
+    d.problem->setProblem(d.x, d.psi);
+    d.belos->setProblem(d.problem);
+    try {
+      ret = d.belos->solve();
+    } catch (const std::exception& e) {
+      breakdown = e.what();
+    }
+    st.iterations = d.belos->getNumIters();
+    auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
+    st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
+                       ? cg->getConditionEstimate() : -1.0;
   }
-  st.iterations = d.belos->getNumIters();
-  auto cg = Teuchos::rcp_dynamic_cast<Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>>(d.belos);
-  st.condition = (!cg.is_null() && valueOr<bool>(d.linear, "Estimate Condition Number", false))
-                     ? cg->getConditionEstimate() : -1.0;
   // a singular position can leave CG's recurrence "converged" while the
   // true residual is not: the explicit residual decides
   if (ret == Belos::Converged && cuts.hasLoops()) {
-    const auto [rn, bn] = d.residualNorms();
+    d.measuredResidual = d.residualNorms();
+    const auto [rn, bn] = *d.measuredResidual;
     const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
     if (rn > 1e3 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;
   }
   if (ret == Belos::Converged) return;
+  d.measuredResidual.reset();
   // a singular position of a loop (or a badly conditioned Gamma) stalls
   // Krylov solvers: the sparse direct solve takes over (until Gamma is
   // regular again)
@@ -422,8 +562,9 @@ void TrilinosCutSolver::solveKrylov(const model::CutSet& cuts, const dynamics::C
     return;
   }
   std::ostringstream os;
+  const auto [rn, bn] = d.residualNorms();
   os << "Linear Solver: " << d.solverType << " did not converge at t = " << t << " after " << st.iterations
-     << " iterations (relative residual " << d.belos->achievedTol() << ")";
+     << " iterations (relative residual " << (bn > 0.0 ? rn / bn : rn) << ")";
   if (!breakdown.empty()) os << ": it broke down (" << model::trilinosReason(breakdown) << ")";
   os << "; raise 'Maximum Iterations', loosen 'Convergence Tolerance' or use a better 'Preconditioner'";
   throw std::runtime_error(os.str());
@@ -446,17 +587,20 @@ void TrilinosCutSolver::Impl::finishSolve(double t, std::vector<double>& lambda)
 {
   // relative residual |Psi - Gamma x| / |Psi|
   {
-    const auto [rn, bn] = residualNorms();
+    const auto [rn, bn] = measuredResidual ? *measuredResidual : residualNorms();
+    measuredResidual.reset();
     stats.residual = bn > 0.0 ? rn / bn : rn;
   }
   ++stats.solves;
   stats.totalIterations += stats.iterations;
   stats.maxResidual = std::max(stats.maxResidual, stats.residual);
   // every rank gets the rows its subchains need
-  xOverlap->doImport(*x, *importer, Tpetra::INSERT);
-  auto xo = xOverlap->getData(0);
-  for (LO i = 0; i < static_cast<LO>(overlapMap->getNodeNumElements()); ++i)
-    lambda[overlapMap->getGlobalElement(i)] = xo[i];
+  const bool oneRank = comm->getSize() == 1;
+  if (!oneRank) xOverlap->doImport(*x, *importer, Tpetra::INSERT);
+  const mv_type& from = oneRank ? *x : *xOverlap;
+  const map_type& rows = oneRank ? *ownedMap : *overlapMap;
+  auto xo = from.getData(0);
+  for (LO i = 0; i < static_cast<LO>(rows.getNodeNumElements()); ++i) lambda[rows.getGlobalElement(i)] = xo[i];
   if (lastSingular) {
     // loads at a singular position predict nothing (they are not unique, and
     // near it they are large): the next solve starts from zero

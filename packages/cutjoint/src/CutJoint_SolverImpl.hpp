@@ -12,12 +12,17 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <Amesos2.hpp>
+#include <BelosCGIter.hpp>
 #include <BelosPseudoBlockCGSolMgr.hpp>
+#include <BelosStatusTestCombo.hpp>
+#include <BelosStatusTestGenResNorm.hpp>
+#include <BelosStatusTestMaxIters.hpp>
 #include <BelosSolverFactory.hpp>
 #include <BelosTpetraAdapter.hpp>
 #include <Ifpack2_Factory.hpp>
@@ -35,6 +40,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 
+#include "CutJoint_Operators.hpp"
 #include "CutJoint_RankReduction.hpp"
 #include "CutJoint_Redundancy.hpp"
 #include "CutJoint_SolverTypes.hpp"
@@ -57,11 +63,26 @@ struct TrilinosCutSolver::Impl {
   Teuchos::RCP<const map_type> ownedMap, overlapMap;
   Teuchos::RCP<Tpetra::Export<>> exporter;
   Teuchos::RCP<Tpetra::Import<>> importer;
-  Teuchos::RCP<crs_type> gammaOverlap, gamma;
+  Teuchos::RCP<crs_type> gamma;
   Teuchos::RCP<mv_type> psiOverlap, psi, x, xOverlap;
-  Teuchos::RCP<prec_type> prec;
+  Teuchos::RCP<prec_type> prec;            ///< an Ifpack2 preconditioner, or
+  Teuchos::RCP<CutPreconditioner> ownPrec;  ///< one of Catena's (kOwnPreconditioners)
+  Teuchos::RCP<GammaOperator> gammaOp;      ///< Gamma as Belos applies it
   Teuchos::RCP<problem_type> problem;
   Teuchos::RCP<belos_type> belos;
+  // CG ("Pseudo Block CG", "Block CG" or "CG" on the one right-hand side,
+  // with no keys but those cgKeys() names): Belos' CG iteration and status
+  // tests made once and reset at each solve. A solver manager makes them,
+  // and their work vectors, at every solve: most of a small solve's cost.
+  Teuchos::RCP<Belos::CGIter<SC, mv_type, op_type>> cg;
+  Teuchos::RCP<Belos::StatusTestGenResNorm<SC, mv_type, op_type>> cgConverged;
+  Teuchos::RCP<Belos::StatusTestCombo<SC, mv_type, op_type>> cgStop;
+  bool cgProblemSet = false;
+  /// Makes `cg` where the solver and its keys allow; false where they do not.
+  bool makeKeptCg(const Teuchos::ParameterList& params);
+  /// One solve by `cg` from x; true when it converged (else `breakdown` may say why).
+  bool solveKeptCg(std::string& breakdown);
+  Teuchos::RCP<mv_type> residual;  ///< Psi - Gamma x, kept for residualNorms()
   Teuchos::RCP<amesos_type> direct;
   std::vector<double> guess;
 
@@ -139,14 +160,16 @@ struct TrilinosCutSolver::Impl {
   /// |Psi - Gamma x| and |Psi| of the Trilinos system (collective).
   std::pair<double, double> residualNorms() const
   {
-    mv_type r(ownedMap, 1);
-    gamma->apply(*x, r);
+    mv_type& r = *residual;
+    gammaOp->apply(*x, r);
     r.update(1.0, *psi, -1.0);
     Teuchos::Array<SC> rn(1), bn(1);
     r.norm2(rn());
     psi->norm2(bn());
     return {rn[0], bn[0]};
   }
+  /// residualNorms() of this solve where solveKrylov() measured them already.
+  std::optional<std::pair<double, double>> measuredResidual;
   /// Sums every rank's blocks into `sparse` and Psi into `psiGlobal`, on every rank.
   /// With `turn`, the turned cuts' rows (below) are turned (none before the first detection).
   void assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values, bool turn = true);
@@ -160,7 +183,7 @@ struct TrilinosCutSolver::Impl {
        const Teuchos::RCP<const Teuchos::Comm<int>>& c)
       : owner(std::move(own)), linear(ls), precond(pc),
         solverType(valueOr<std::string>(ls, "Solver Type", "Pseudo Block CG")),
-        precType(valueOr<std::string>(pc, "Type", "RELAXATION")),
+        precType(preconditionerType(pc)),
         directName(valueOr<std::string>(ls, "Direct Solver", "Sparse LDLT")),
         hold(valueOr<int>(ls, "Hold Order", 1))
   {
@@ -173,7 +196,22 @@ struct TrilinosCutSolver::Impl {
   void initialize(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
   /// After the first fill: preconditioners and solvers need a fill-complete Gamma.
   void setupSolvers(const model::CutSet& cuts);
+  /// (first owned local row, rows) of each cut joint this rank owns.
+  std::vector<std::pair<LO, int>> cutBlocks(const model::CutSet& cuts) const;
+  /// Gamma's values and Psi from the blocks, in place (Gamma stays fill-complete).
   void fill(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
+  // where fill() puts the blocks' values: each block entry's place among the
+  // entries this rank sums (`summedValues`), and for each of Gamma's entries
+  // (its value array's order) its row, column and, on one rank, its place
+  // in summedValues (-1: none); on several, the summed entries go to the
+  // owners of their rows by `entryExporter`
+  std::vector<std::vector<int>> blockEntries;  ///< (values.gamma) rows x cols places, row-major
+  std::vector<double> summedValues;
+  std::vector<GO> entryRow, entryCol;
+  std::vector<int> sourceOfEntry;
+  Teuchos::RCP<Tpetra::Export<>> entryExporter;
+  Teuchos::RCP<mv_type> summed, ownedEntries;
+  void layoutEntries(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
 };
 
 }  // namespace catena::cutjoint

@@ -75,6 +75,36 @@ Teuchos::RCP<const Teuchos::ParameterList> belosValidParameters(const std::strin
   return factory.create(type, Teuchos::null)->getValidParameters();
 }
 
+/// An Ifpack2 preconditioner's keys and values (NONE: any key is Ifpack2's).
+void validateIfpack2(const std::string& prec, const Teuchos::ParameterList& pc)
+{
+  Teuchos::ParameterList ifpack2;
+  // Ifpack2's keys, and those Relaxation knows beyond them
+  Ifpack2::getValidParameters(ifpack2);
+  if (prec == "RELAXATION") {
+    const Ifpack2::Relaxation<row_matrix_type> relaxation(tinyMatrix());
+    const Teuchos::RCP<const Teuchos::ParameterList> own = relaxation.getValidParameters();
+    for (auto it = own->begin(); it != own->end(); ++it)
+      if (!ifpack2.isParameter(own->name(it))) ifpack2.setEntry(own->name(it), plainEntry(own->entry(it)));
+  }
+  for (auto it = pc.begin(); it != pc.end(); ++it) {
+    const std::string& key = pc.name(it);
+    if (key != "Type" && !ifpack2.isParameter(key)) unknownKey("Preconditioner", key, "Ifpack2", ifpack2);
+  }
+  // the values as the solvers will take them: each tried on a 1 x 1 system
+  if (prec != "NONE") {
+    Teuchos::ParameterList p = pc;
+    p.remove("Type", false);
+    try {
+      auto tried = Ifpack2::Factory().create<row_matrix_type>(prec, tinyMatrix());
+      tried->setParameters(p);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("Preconditioner: Ifpack2's " + prec + " refuses these parameters: " +
+                                  model::trilinosReason(e.what()));
+    }
+  }
+}
+
 }  // namespace
 
 void TrilinosCutSolver::validate(const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc)
@@ -104,35 +134,20 @@ void TrilinosCutSolver::validate(const Teuchos::ParameterList& ls, const Teuchos
   if (pc.isParameter("Type")) {
     if (!pc.isType<std::string>("Type")) throw std::invalid_argument("Preconditioner: 'Type' must be a string");
     const std::string prec = pc.get<std::string>("Type");
-    if (prec != "NONE" && !Ifpack2::Factory::isSupported<crs_type>(prec))
-      throw std::invalid_argument("Preconditioner: 'Type' = '" + prec + "' is not an Ifpack2 preconditioner (RELAXATION, "
-                                  "BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, ... or NONE)");
+    if (prec != "NONE" && !isOwnPreconditioner(prec) && !Ifpack2::Factory::isSupported<crs_type>(prec))
+      throw std::invalid_argument("Preconditioner: 'Type' = '" + prec + "' is neither Catena's (CUT BLOCKS, RANK LDLT) "
+                                  "nor an Ifpack2 preconditioner (RELAXATION, BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, "
+                                  "SCHWARZ, ...) nor NONE");
   }
-  // Ifpack2's keys, and those Relaxation knows beyond them
-  const std::string prec = valueOr<std::string>(pc, "Type", "RELAXATION");
-  Teuchos::ParameterList ifpack2;
-  Ifpack2::getValidParameters(ifpack2);
-  if (prec == "RELAXATION") {
-    const Ifpack2::Relaxation<row_matrix_type> relaxation(tinyMatrix());
-    const Teuchos::RCP<const Teuchos::ParameterList> own = relaxation.getValidParameters();
-    for (auto it = own->begin(); it != own->end(); ++it)
-      if (!ifpack2.isParameter(own->name(it))) ifpack2.setEntry(own->name(it), plainEntry(own->entry(it)));
-  }
-  for (auto it = pc.begin(); it != pc.end(); ++it) {
-    const std::string& key = pc.name(it);
-    if (key != "Type" && !ifpack2.isParameter(key)) unknownKey("Preconditioner", key, "Ifpack2", ifpack2);
-  }
-  // the values as the solvers will take them: each tried on a 1 x 1 system
-  if (prec != "NONE") {
-    Teuchos::ParameterList p = pc;
-    p.remove("Type", false);
-    try {
-      auto tried = Ifpack2::Factory().create<row_matrix_type>(prec, tinyMatrix());
-      tried->setParameters(p);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument("Preconditioner: Ifpack2's " + prec + " refuses these parameters: " +
-                                  model::trilinosReason(e.what()));
-    }
+  const std::string prec = preconditionerType(pc);
+  if (isOwnPreconditioner(prec)) {
+    // Catena's own take no parameters
+    for (auto it = pc.begin(); it != pc.end(); ++it)
+      if (pc.name(it) != "Type")
+        throw std::invalid_argument("Preconditioner: '" + pc.name(it) + "' is not a parameter of Catena's " + prec +
+                                    " (it takes none; Ifpack2's keys go with an Ifpack2 'Type')");
+  } else {
+    validateIfpack2(prec, pc);
   }
   if (type != "Direct" && type != "Dense") {
     auto p = Teuchos::rcp(new Teuchos::ParameterList(ls));
@@ -161,9 +176,11 @@ void TrilinosCutSolver::validParameters(Teuchos::ParameterList& ls, Teuchos::Par
       ls.setEntry(belos->name(it), plainEntry(belos->entry(it)));
   ls.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance (Catena's default)");
   ls.set("Maximum Iterations", 1000, "Belos iteration limit (Catena's default)");
-  pc.set("Type", std::string("RELAXATION"),
-         "an Ifpack2 preconditioner: RELAXATION, BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ, or NONE");
-  // the default preconditioner's own parameters, with its defaults
+  pc.set("Type", std::string(kDefaultPreconditioner),
+         "Catena's CUT BLOCKS (block Jacobi, a block per cut joint) or RANK LDLT (each rank's rows factored), an "
+         "Ifpack2 preconditioner (RELAXATION, BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ), or NONE; with no "
+         "Type, a list of Ifpack2 relaxation keys means RELAXATION");
+  // RELAXATION's parameters (Ifpack2), with their defaults: for Type = RELAXATION
   const Ifpack2::Relaxation<row_matrix_type> relaxation(tinyMatrix());
   const Teuchos::RCP<const Teuchos::ParameterList> own = relaxation.getValidParameters();
   for (auto it = own->begin(); it != own->end(); ++it)

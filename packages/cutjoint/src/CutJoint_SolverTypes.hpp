@@ -36,6 +36,27 @@ using belos_type = Belos::SolverManager<SC, mv_type, op_type>;
 using amesos_type = Amesos2::Solver<crs_type, mv_type>;
 
 
+/// Catena's own preconditioners (CutJoint_Operators.hpp), beside Ifpack2's.
+inline const char* const kOwnPreconditioners[] = {"CUT BLOCKS", "RANK LDLT"};
+/// The preconditioner of a deck that names none.
+inline const char* const kDefaultPreconditioner = "CUT BLOCKS";
+inline bool isOwnPreconditioner(const std::string& type)
+{
+  for (const char* own : kOwnPreconditioners)
+    if (type == own) return true;
+  return false;
+}
+/// A Preconditioner list's Type: the one it names; with none, RELAXATION
+/// where it sets other (Ifpack2 relaxation) keys, as decks did before the
+/// default was CUT BLOCKS, and kDefaultPreconditioner where it sets nothing.
+inline std::string preconditionerType(const Teuchos::ParameterList& pc)
+{
+  if (pc.isType<std::string>("Type")) return pc.get<std::string>("Type");
+  for (auto it = pc.begin(); it != pc.end(); ++it)
+    if (pc.name(it) != "Type") return "RELAXATION";
+  return kDefaultPreconditioner;
+}
+
 /// "Linear Solver" keys that are Catena's, not Belos'.
 inline const char* const kOwnKeys[] = {"Solver Type", "Hold Order", "Direct Solver"};
 

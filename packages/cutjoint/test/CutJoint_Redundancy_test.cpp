@@ -232,6 +232,7 @@ TEST(Redundancy, HybridWithRowsDroppedMatchesTheReducedMassMatrixSolution)
   double directLoadNorm = -1.0;  // (Direct runs first)
   for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
                                    {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "BLOCK_RELAXATION"},
+                                   {"Pseudo Block CG", "CUT BLOCKS"}, {"Pseudo Block CG", "RANK LDLT"},
                                    {"GMRES", "RELAXATION"}, {"MINRES", "NONE"}}) {
     cutjoint::TrilinosCutSolver solver(cuts, std::vector<int>(cuts.cuts().size(), 0), solverList(type),
                                        preconditioner(prec), comm);
@@ -286,9 +287,13 @@ TEST(Redundancy, SingularPositionsStaySparseAndMatchLagrange)
   const Model m = ladder(n);
   const CutSet cuts = CutSet::none(m);
   auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
-  for (const std::string type : {"Direct", "Pseudo Block CG"}) {
+  // (Catena's preconditioners find the singular position in their own
+  // factorization and hand it to the sparse solve, as Ifpack2's block LU does)
+  for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
+                                   {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "CUT BLOCKS"},
+                                   {"Pseudo Block CG", "RANK LDLT"}}) {
     cutjoint::TrilinosCutSolver solver(cuts, std::vector<int>(cuts.cuts().size(), 0), solverList(type),
-                                       preconditioner("RELAXATION"), comm);
+                                       preconditioner(prec), comm);
     solver.setWarningSink({});
     dynamics::HybridDynamics hyb(m, cuts, solver);
     std::vector<double> q, v, qdd(m.nv());
@@ -326,7 +331,7 @@ TEST(Redundancy, SingularPositionsStaySparseAndMatchLagrange)
       // right again
       const bool cgExactlySingular = type != "Direct" && phi == kPi;
       if (!cgExactlySingular) {
-        EXPECT_LT(test::relativeDifference(qdd, expected), band ? 1e-6 : 1e-9) << type << " at phi = " << phi;
+        EXPECT_LT(test::relativeDifference(qdd, expected), band ? 1e-6 : 1e-9) << type << " + " << prec << " at phi = " << phi;
       }
       // exactly aligned, the direct solve finds the kept rows' Gamma singular
       // (rank 2N - N) and takes the rank-revealing sparse solve
@@ -348,9 +353,13 @@ TEST(Redundancy, RowsFoundAtASingularPositionAreFoundAgainWhenTheRankComesBack)
   const Model m = ladder(n);
   const CutSet cuts = CutSet::none(m);
   auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
-  for (const std::string type : {"Direct", "Pseudo Block CG"}) {
+  // (Catena's preconditioners find the singular position in their own
+  // factorization and hand it to the sparse solve, as Ifpack2's block LU does)
+  for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
+                                   {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "CUT BLOCKS"},
+                                   {"Pseudo Block CG", "RANK LDLT"}}) {
     cutjoint::TrilinosCutSolver solver(cuts, std::vector<int>(cuts.cuts().size(), 0), solverList(type),
-                                       preconditioner("RELAXATION"), comm);
+                                       preconditioner(prec), comm);
     std::vector<std::string> warnings;
     solver.setWarningSink([&](const std::string& w) { warnings.push_back(w); });
     dynamics::HybridDynamics hyb(m, cuts, solver);

@@ -52,7 +52,7 @@ const ParameterList& validSweep()
   static const ParameterList v = [] {
     ParameterList s("Sweep");
     s.set("Solver Types", Array<std::string>{}, "Belos solvers (Pseudo Block CG, GMRES, MINRES, BiCGStab, ...), Direct or Dense");
-    s.set("Preconditioner Types", Array<std::string>{}, "Jacobi, Gauss-Seidel, Symmetric Gauss-Seidel or an Ifpack2 type (ILUT, RILUK, CHEBYSHEV, BLOCK_RELAXATION, NONE); default: the deck's Preconditioner");
+    s.set("Preconditioner Types", Array<std::string>{}, "Jacobi, Gauss-Seidel, Symmetric Gauss-Seidel, Catena's CUT BLOCKS or RANK LDLT, or an Ifpack2 type (ILUT, RILUK, CHEBYSHEV, BLOCK_RELAXATION, NONE); default: the deck's Preconditioner");
     s.set("Hold Orders", Array<int>{}, "warm-start hold orders 0, 1, 2; default: the Sweep's Linear Solver 'Hold Order'");
     s.set("Cut Methods", Array<std::string>{}, "None, All, List, Balanced; default: the method of the Sweep's Cut Joints");
     s.sublist("Linear Solver");    // the base list of every swept solver

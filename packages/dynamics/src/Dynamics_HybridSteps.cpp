@@ -107,24 +107,22 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
   for (const SubchainHandles::Touch& a : h.touch) {
     const int ra = cutKin[a.cut].rows;
     for (const SubchainHandles::Touch& b : h.touch) {
-      const int rb = cutKin[b.cut].rows;
       CutSystemValues::Block blk;
       blk.rowCut = a.cut;
       blk.colCut = b.cut;
-      blk.value.setZero();
-      blk.value.topLeftCorner(ra, rb) =
-          a.G.leftCols(ra).transpose() * h.Lambda[a.handle * nh + b.handle] * b.G.leftCols(rb);
+      // G's columns past a cut's rows are zero: the fixed-size 6 x 6 product
+      // (no temporaries on the heap) leaves zeros past them too
+      blk.value.noalias() = a.G.transpose() * (h.Lambda[a.handle * nh + b.handle] * b.G);
       values.gamma.push_back(blk);
     }
     // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33);
     // a loop joint asks for C'' = -2 alpha C' - beta^2 C instead of C'' = 0
     CutSystemValues::Rhs rhs;
     rhs.cut = a.cut;
-    rhs.value.setZero();
-    rhs.value.head(ra) = -a.G.leftCols(ra).transpose() * h.A0[a.handle];
+    rhs.value.noalias() = -a.G.transpose() * h.A0[a.handle];  // zero past the rows, as G's columns
     if (a.child) {
       const CutKinematics& ck = cutKin[a.cut];
-      rhs.value.head(ra) += ck.chi.topRows(ra) * ck.kappa;
+      rhs.value.noalias() += ck.chi * ck.kappa;  // chi's rows past the cut's are zero
       if (cuts.cuts()[a.cut].isLoop())
         rhs.value.head(ra) -= 2.0 * gains.alpha * ck.velocityError.head(ra) +
                               gains.beta * gains.beta * ck.positionError.head(ra);

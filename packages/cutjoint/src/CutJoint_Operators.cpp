@@ -1,0 +1,253 @@
+#include "CutJoint_Operators.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace catena::cutjoint::detail {
+
+namespace {
+
+/// Y = beta Y + alpha Z, column by column (beta = 0 overwrites Y, NaN or not).
+inline void scaleInto(double& y, double z, SC alpha, SC beta)
+{
+  y = beta == 0.0 ? alpha * z : beta * y + alpha * z;
+}
+
+}  // namespace
+
+GammaOperator::GammaOperator(Teuchos::RCP<const crs_type> gamma)
+    : gamma_(std::move(gamma)), local_(gamma_->getLocalMatrixHost()), importer_(gamma_->getGraph()->getImporter())
+{
+}
+
+void GammaOperator::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp mode, SC alpha, SC beta) const
+{
+  // Gamma is symmetric: every mode is the same product
+  (void)mode;
+  const mv_type* from = &X;
+  if (!importer_.is_null()) {
+    if (columns_.is_null() || columns_->getNumVectors() != X.getNumVectors())
+      columns_ = Teuchos::rcp(new mv_type(gamma_->getColMap(), X.getNumVectors()));
+    columns_->doImport(X, *importer_, Tpetra::INSERT);
+    from = columns_.get();
+  }
+  const auto x = from->getLocalViewHost(Tpetra::Access::ReadOnly);
+  const auto y = Y.getLocalViewHost(Tpetra::Access::ReadWrite);
+  const auto& start = local_.graph.row_map;
+  const auto& column = local_.graph.entries;
+  const auto& value = local_.values;
+  const LO rows = static_cast<LO>(y.extent(0));
+  for (std::size_t k = 0; k < y.extent(1); ++k)
+    for (LO r = 0; r < rows; ++r) {
+      double s = 0.0;
+      for (auto p = start(r); p < start(r + 1); ++p) s += value(p) * x(column(p), k);
+      scaleInto(y(r, k), s, alpha, beta);
+    }
+}
+
+CutPreconditioner::CutPreconditioner(Teuchos::RCP<const crs_type> gamma)
+    : gamma_(std::move(gamma)), local_(gamma_->getLocalMatrixHost())
+{
+  const map_type& columns = *gamma_->getColMap();
+  const map_type& owned = *gamma_->getDomainMap();
+  ownedColumn_.resize(columns.getNodeNumElements());
+  for (LO c = 0; c < static_cast<LO>(ownedColumn_.size()); ++c)
+    ownedColumn_[c] = owned.getLocalElement(columns.getGlobalElement(c));
+}
+
+long long CutPreconditioner::placeOf(LO row, LO column) const
+{
+  for (auto p = local_.graph.row_map(row); p < local_.graph.row_map(row + 1); ++p)
+    if (ownedColumn_[local_.graph.entries(p)] == column) return static_cast<long long>(p);
+  return -1;
+}
+
+CutBlocks::CutBlocks(Teuchos::RCP<const crs_type> gamma, std::vector<std::pair<LO, int>> blocks)
+    : CutPreconditioner(std::move(gamma)), blocks_(std::move(blocks))
+{
+  for (const auto& [first, rows] : blocks_) {
+    if (rows < 1 || rows > 6) throw std::logic_error("CutBlocks: a cut joint has 1 to 6 rows");
+    std::vector<long long> places;
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < rows; ++j) places.push_back(placeOf(first + i, first + j));
+    places_.push_back(std::move(places));
+  }
+  inverse_.resize(blocks_.size());
+}
+
+void CutBlocks::compute()
+{
+  // each block's Cholesky factor L and then its inverse, in plain loops
+  // (at most 6 x 6: Eigen's dynamic-size LLT costs more than the arithmetic)
+  const auto& value = local_.values;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const int n = blocks_[b].second;
+    double g[6][6], l[6][6] = {};
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const long long p = places_[b][i * n + j];
+        g[i][j] = p < 0 ? 0.0 : value(p);
+      }
+    double largest = 0.0;
+    for (int i = 0; i < n; ++i) largest = std::max(largest, g[i][i]);
+    for (int j = 0; j < n; ++j) {
+      double pivot = g[j][j];
+      for (int k = 0; k < j; ++k) pivot -= l[j][k] * l[j][k];
+      // a cut's block is singular where its rows are dependent (a singular
+      // position of a loop, or a joint's rows that repeat each other)
+      if (!(largest > 0.0) || !(pivot > 1e-14 * largest))
+        throw std::runtime_error("CUT BLOCKS: the diagonal block of the cut joint at row " +
+                                 std::to_string(gamma_->getRowMap()->getGlobalElement(blocks_[b].first)) +
+                                 " is singular");
+      l[j][j] = std::sqrt(pivot);
+      for (int i = j + 1; i < n; ++i) {
+        double s = g[i][j];
+        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+        l[i][j] = s / l[j][j];
+      }
+    }
+    // inverse = L^-T L^-1, a column of the identity at a time
+    Block& inv = inverse_[b];
+    inv.resize(n, n);
+    for (int c = 0; c < n; ++c) {
+      double y[6];
+      for (int i = 0; i < n; ++i) {
+        double s = i == c ? 1.0 : 0.0;
+        for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
+        y[i] = s / l[i][i];
+      }
+      for (int i = n - 1; i >= 0; --i) {
+        double s = y[i];
+        for (int k = i + 1; k < n; ++k) s -= l[k][i] * y[k];
+        y[i] = s / l[i][i];
+      }
+      for (int i = 0; i < n; ++i) inv(i, c) = y[i];
+    }
+  }
+}
+
+void CutBlocks::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, SC beta) const
+{
+  const auto x = X.getLocalViewHost(Tpetra::Access::ReadOnly);
+  const auto y = Y.getLocalViewHost(Tpetra::Access::ReadWrite);
+  for (std::size_t k = 0; k < y.extent(1); ++k)
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const auto [first, rows] = blocks_[b];
+      double z[6];
+      for (int i = 0; i < rows; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < rows; ++j) s += inverse_[b](i, j) * x(first + j, k);
+        z[i] = s;
+      }
+      for (int i = 0; i < rows; ++i) scaleInto(y(first + i, k), z[i], alpha, beta);
+    }
+}
+
+RankLdlt::RankLdlt(Teuchos::RCP<const crs_type> gamma) : CutPreconditioner(std::move(gamma))
+{
+  n_ = static_cast<Eigen::Index>(gamma_->getDomainMap()->getNodeNumElements());
+  std::vector<Eigen::Triplet<double, int>> entries;
+  int band = 0;
+  for (LO r = 0; r < n_; ++r)
+    for (auto p = local_.graph.row_map(r); p < local_.graph.row_map(r + 1); ++p) {
+      const LO c = ownedColumn_[local_.graph.entries(p)];
+      if (c < 0) continue;
+      band = std::max(band, static_cast<int>(r - c));
+      // an entry's value is its place, + 1 (0 would not be stored)
+      entries.emplace_back(r, c, static_cast<double>(p) + 1.0);
+    }
+  in_.resize(n_);
+  out_.resize(n_);
+  if (band <= kBandLimit) {
+    band_ = band;
+    const int w = band_ + 1;
+    bandPlaces_.assign(static_cast<std::size_t>(n_) * w, -1);
+    factor_.assign(bandPlaces_.size(), 0.0);
+    for (const auto& e : entries)
+      if (e.col() <= e.row()) bandPlaces_[e.row() * w + (e.col() - e.row() + band_)] = static_cast<long long>(e.value()) - 1;
+    return;
+  }
+  rows_.resize(n_, n_);
+  rows_.setFromTriplets(entries.begin(), entries.end());
+  rows_.makeCompressed();
+  places_.resize(rows_.nonZeros());
+  for (Eigen::Index k = 0; k < rows_.nonZeros(); ++k) places_[k] = static_cast<long long>(rows_.valuePtr()[k]) - 1;
+  ldlt_.analyzePattern(rows_);
+}
+
+void RankLdlt::singular(double pivot, double largest) const
+{
+  throw std::runtime_error("RANK LDLT: this rank's rows of Gamma are singular (a pivot of " + std::to_string(pivot) +
+                           " against " + std::to_string(largest) + ")");
+}
+
+void RankLdlt::compute()
+{
+  // Gamma is positive definite where the constraints are independent: a
+  // non-positive or vanishing pivot is a singular position
+  const auto& value = local_.values;
+  if (n_ == 0) return;
+  if (band_ >= 0) {
+    const int w = band_ + 1;
+    double largest = 0.0;
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      const long long p = bandPlaces_[i * w + band_];
+      largest = std::max(largest, p < 0 ? 0.0 : value(p));
+    }
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      double* li = factor_.data() + i * w;  // li[k] = L(i, i - band_ + k)
+      const Eigen::Index first = std::max<Eigen::Index>(0, i - band_);
+      for (Eigen::Index j = first; j <= i; ++j) {
+        const long long p = bandPlaces_[i * w + (j - i + band_)];
+        double s = p < 0 ? 0.0 : value(p);
+        const double* lj = factor_.data() + j * w;
+        for (Eigen::Index k = first; k < j; ++k) s -= li[k - i + band_] * lj[k - j + band_];
+        if (j < i) {
+          li[j - i + band_] = s / lj[band_];
+        } else {
+          if (!(largest > 0.0) || !(s > 1e-14 * largest)) singular(s, largest);
+          li[band_] = std::sqrt(s);
+        }
+      }
+    }
+    return;
+  }
+  for (Eigen::Index k = 0; k < rows_.nonZeros(); ++k) rows_.valuePtr()[k] = value(places_[k]);
+  ldlt_.factorize(rows_);
+  const Eigen::VectorXd d = ldlt_.vectorD();
+  const double largest = d.maxCoeff();
+  if (ldlt_.info() != Eigen::Success || !(largest > 0.0) || !(d.minCoeff() > 1e-14 * largest))
+    singular(d.minCoeff(), largest);
+}
+
+void RankLdlt::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, SC beta) const
+{
+  const auto x = X.getLocalViewHost(Tpetra::Access::ReadOnly);
+  const auto y = Y.getLocalViewHost(Tpetra::Access::ReadWrite);
+  const int w = band_ + 1;
+  for (std::size_t k = 0; k < y.extent(1); ++k) {
+    for (Eigen::Index i = 0; i < n_; ++i) in_[i] = x(i, k);
+    if (band_ >= 0) {
+      // L z = x, then L^T out = z
+      for (Eigen::Index i = 0; i < n_; ++i) {
+        const double* li = factor_.data() + i * w;
+        double s = in_[i];
+        for (Eigen::Index j = std::max<Eigen::Index>(0, i - band_); j < i; ++j) s -= li[j - i + band_] * out_[j];
+        out_[i] = s / li[band_];
+      }
+      for (Eigen::Index i = n_ - 1; i >= 0; --i) {
+        double s = out_[i];
+        for (Eigen::Index r = i + 1; r <= std::min<Eigen::Index>(n_ - 1, i + band_); ++r)
+          s -= factor_[r * w + (i - r + band_)] * out_[r];
+        out_[i] = s / factor_[i * w + band_];
+      }
+    } else {
+      out_ = ldlt_.solve(in_);
+    }
+    for (Eigen::Index i = 0; i < n_; ++i) scaleInto(y(i, k), out_[i], alpha, beta);
+  }
+}
+
+}  // namespace catena::cutjoint::detail
