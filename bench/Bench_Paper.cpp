@@ -2,9 +2,10 @@
 //
 //   catena-bench-paper fig4 [--max-bodies N] [--out FILE]
 //       Fig. 4: one evaluation along an RK4 trajectory for the chain of N = 2 ... 4096
-//       bodies: state-space O(n), full descriptor (Jacobi-CG, zero-order hold, 1e-8;
-//       Catena's Trilinos solver and a lean Eigen CG), and the hybrid with 4 and 16
-//       cuts (sparse direct and Trilinos Jacobi-CG).
+//       bodies: state-space O(n), full descriptor (CG, zero-order hold, 1e-8;
+//       Catena's Trilinos solver with point Jacobi, CUT BLOCKS and RANK LDLT, and a
+//       lean Eigen Jacobi-CG), and the hybrid with 4 and 16 cuts (sparse direct and
+//       Trilinos Jacobi-CG).
 //   catena-bench-paper iterations --bodies N [--steps S] [--speed W] [--holds 0,1,2]
 //                      [--preconditioners jacobi,sgs,...] [--out FILE]
 //       CG iterations per solve over S RK4 steps (default 10), full descriptor and 16
@@ -112,10 +113,10 @@ std::vector<int> evenCuts(int n, int k)
 void fig4(const Options& o)
 {
   FILE* csv = bench::openCsv(o.out, "bodies,method,cuts,rows,solver,ns_per_eval_median,ns_per_eval_min,evaluations,iterations_per_solve");
-  std::printf("%6s %-12s %5s %6s %-7s %14s %10s\n", "bodies", "method", "cuts", "rows", "solver", "ns/eval", "iter/solve");
+  std::printf("%6s %-12s %5s %6s %-13s %14s %10s\n", "bodies", "method", "cuts", "rows", "solver", "ns/eval", "iter/solve");
   auto report = [&](int n, const char* method, const CutSet* cs, const char* solver, const Measured& m) {
     const int cuts = cs ? static_cast<int>(cs->cuts().size()) : 0, rows = cs ? cs->rowCount() : 0;
-    std::printf("%6d %-12s %5d %6d %-7s %14.0f %10.2f\n", n, method, cuts, rows, solver, m.t.medianNs,
+    std::printf("%6d %-12s %5d %6d %-13s %14.0f %10.2f\n", n, method, cuts, rows, solver, m.t.medianNs,
                 m.iterationsPerSolve);
     std::fprintf(csv, "%d,%s,%d,%d,%s,%.0f,%.0f,%lld,%.3f\n", n, method, cuts, rows, solver, m.t.medianNs, m.t.minNs,
                  m.evaluations, m.iterationsPerSolve);
@@ -130,9 +131,14 @@ void fig4(const Options& o)
     }
     {
       const CutSet cs = CutSet::all(d.model);
-      bench::TimedCutSolver solver(cs, std::vector<int>(cs.cuts().size(), 0), bench::solverLists("Pseudo Block CG"));
-      dynamics::HybridDynamics hyb(d.model, cs, solver);
-      report(n, "descriptor", &cs, "cg", measure(d, hyb, &solver));
+      // the paper's Jacobi-CG, then Catena's block Jacobi and rank LDL^T preconditioners
+      for (const char* prec : {"jacobi", "cut-blocks", "rank-ldlt"}) {
+        bench::TimedCutSolver solver(cs, std::vector<int>(cs.cuts().size(), 0),
+                                     bench::solverLists("Pseudo Block CG", 0, 1e-8, prec));
+        dynamics::HybridDynamics hyb(d.model, cs, solver);
+        const std::string label = std::string("cg") + (prec[0] == 'j' ? "" : std::string("-") + prec);
+        report(n, "descriptor", &cs, label.c_str(), measure(d, hyb, &solver));
+      }
       bench::EigenCgSolver lean;
       dynamics::HybridDynamics leanHyb(d.model, cs, lean);
       report(n, "descriptor", &cs, "eigen-cg", measure(d, leanHyb, &lean));

@@ -346,6 +346,9 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
   // the blocks summed on this rank, then (several ranks) summed over the
   // owners of their rows, and written over Gamma's values: the graph, the
   // maps and the fill-complete state stay as they are
+  // the subchains give the same blocks in the same order at every evaluation
+  if (values.gamma.size() != blockEntries.size())
+    throw std::logic_error("TrilinosCutSolver: Gamma's blocks changed between solves");
   std::fill(summedValues.begin(), summedValues.end(), 0.0);
   for (std::size_t k = 0; k < values.gamma.size(); ++k) {
     const auto& b = values.gamma[k];

@@ -95,6 +95,7 @@ struct TrilinosCutSolver::Impl {
   std::map<std::pair<int, int>, int> slotOf;
   std::vector<double> flat;  ///< block values then Psi
   Eigen::SparseMatrix<double> sparse;
+  std::vector<int> flatOfValue;  ///< (sparse's stored entries) place in `flat`
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool ldltAnalyzed = false;
   bool singular = false;  ///< the last iterative solve found Gamma singular

@@ -60,16 +60,26 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
       p = (basis[c].transpose() * p).eval();
     }
   }
-  std::vector<Eigen::Triplet<double>> entries;
-  for (const BlockSlot& sl : slots) {
-    const model::CutJoint& rc = cuts.cuts()[sl.rowCut];
-    const model::CutJoint& cc = cuts.cuts()[sl.colCut];
-    for (int i = 0; i < rc.rows; ++i)
-      for (int j = 0; j < cc.rows; ++j)
-        entries.emplace_back(rc.rowAdr + i, cc.rowAdr + j, flat[sl.offset + i * cc.rows + j]);
+  if (flatOfValue.empty()) {
+    // the pattern once (each entry of Gamma is in one block slot); its
+    // values are written in place from then on
+    std::vector<Eigen::Triplet<double>> entries;
+    for (const BlockSlot& sl : slots) {
+      const model::CutJoint& rc = cuts.cuts()[sl.rowCut];
+      const model::CutJoint& cc = cuts.cuts()[sl.colCut];
+      for (int i = 0; i < rc.rows; ++i)
+        for (int j = 0; j < cc.rows; ++j) {
+          const int k = sl.offset + i * cc.rows + j;
+          entries.emplace_back(rc.rowAdr + i, cc.rowAdr + j, static_cast<double>(k) + 1.0);  // its place, + 1
+        }
+    }
+    sparse.resize(cuts.rowCount(), cuts.rowCount());
+    sparse.setFromTriplets(entries.begin(), entries.end());
+    flatOfValue.resize(sparse.nonZeros());
+    for (Eigen::Index p = 0; p < sparse.nonZeros(); ++p) flatOfValue[p] = static_cast<int>(sparse.valuePtr()[p]) - 1;
   }
-  sparse.resize(cuts.rowCount(), cuts.rowCount());
-  sparse.setFromTriplets(entries.begin(), entries.end());
+  double* value = sparse.valuePtr();
+  for (std::size_t p = 0; p < flatOfValue.size(); ++p) value[p] = flat[flatOfValue[p]];
   psiGlobal = Eigen::Map<const Eigen::VectorXd>(psiFlat, cuts.rowCount());
 }
 
