@@ -4,15 +4,16 @@ and 20 s runs against N, before and after the redundant rows of Gamma are
 dropped, in one run.
 
     bench/four_bar_ladder.py CATENA [--n 10,20,40,80] [--final-time 20] [--repeat 2000]
-                             [--before-runs 10] [--runs 10,20,40,80] [--out bench/results/four-bar-ladder.csv]
+                             [--before-runs 10] [--runs 10,20,40,80] [--solvers dense,direct,...]
+                             [--out bench/results/four-bar-ladder.csv]
 
 "before" is `Solver Type` `Dense`: Gamma assembled densely and solved in the
 minimum-norm sense by its eigendecomposition, what every solve of a
 redundant loop did before (the sparse LDL^T found Gamma singular and fell
 back to that solve, O(m^3) in Gamma's m rows). "after" is `Direct` (sparse
 LDL^T of Gamma with the redundant rows dropped, the regularized solve at
-singular positions) and `Pseudo Block CG` + `BLOCK_RELAXATION` (Belos on the
-same rows). "tree" is the uncut O(n) recursion of the same 2N+1 bodies with
+singular positions) and `Pseudo Block CG` with `BLOCK_RELAXATION` (Ifpack2),
+`CUT BLOCKS` or `RANK LDLT` (Catena's) (Belos on the same rows). "tree" is the uncut O(n) recursion of the same 2N+1 bodies with
 the loop joints removed (the issue's yardstick). The error is that of the
 first crank's tip against the one-degree-of-freedom reduction over every
 output row (every 0.05 s) of the run.
@@ -35,9 +36,11 @@ spec = importlib.util.spec_from_file_location("ladder", os.path.join(HERE, "..",
 ladder = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(ladder)
 
-SOLVERS = [("before: Dense (dense minimum-norm)", "Dense", None),
-           ("after: Direct (sparse LDLT, rows dropped)", "Direct", None),
-           ("after: Pseudo Block CG + BLOCK_RELAXATION", "Pseudo Block CG", "BLOCK_RELAXATION")]
+SOLVERS = {"dense": ("before: Dense (dense minimum-norm)", "Dense", None),
+           "direct": ("after: Direct (sparse LDLT, rows dropped)", "Direct", None),
+           "cg-block": ("after: Pseudo Block CG + BLOCK_RELAXATION", "Pseudo Block CG", "BLOCK_RELAXATION"),
+           "cg-cut-blocks": ("after: Pseudo Block CG + CUT BLOCKS", "Pseudo Block CG", "CUT BLOCKS"),
+           "cg-rank-ldlt": ("after: Pseudo Block CG + RANK LDLT", "Pseudo Block CG", "RANK LDLT")}
 
 
 def write_deck(path, n, final_time, solver, prec, loops=True):
@@ -100,6 +103,7 @@ def main():
     ap.add_argument("--before-runs", default="10", help="N for which the 'before' solver runs the whole trajectory")
     ap.add_argument("--runs", default="10,20,40,80", help="N for which the 'after' solvers run the whole trajectory")
     ap.add_argument("--timeout", type=float, default=300.0)
+    ap.add_argument("--solvers", default=",".join(SOLVERS), help="of " + ", ".join(SOLVERS))
     ap.add_argument("--out", default=os.path.join(HERE, "results", "four-bar-ladder.csv"))
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="catena-ladder-bench-")
@@ -110,7 +114,7 @@ def main():
         tree = os.path.join(tmp, f"tree-{n}.xml")
         write_deck(tree, n, a.final_time, "Direct", None, loops=False)
         tree_med, tree_min = accel_ns(a.catena, tree, a.repeat * 4, "recursive")
-        for label, solver, prec in SOLVERS:
+        for label, solver, prec in [SOLVERS[k] for k in a.solvers.split(",")]:
             deck = os.path.join(tmp, f"ladder-{n}-{solver.replace(' ', '_')}.xml")
             write_deck(deck, n, a.final_time, solver, prec)
             before, after = gamma_rows(a.catena, deck)

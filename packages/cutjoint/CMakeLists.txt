@@ -5,7 +5,7 @@ find_package(Belos REQUIRED)
 find_package(Ifpack2 REQUIRED)
 find_package(Amesos2 REQUIRED)
 
-add_library(catena_cutjoint src/CutJoint_WarmStart.cpp src/CutJoint_Solver.cpp src/CutJoint_SolverSparse.cpp src/CutJoint_Redundancy.cpp src/CutJoint_SolverParameters.cpp
+add_library(catena_cutjoint src/CutJoint_WarmStart.cpp src/CutJoint_Solver.cpp src/CutJoint_SolverKrylov.cpp src/CutJoint_SolverSparse.cpp src/CutJoint_Redundancy.cpp src/CutJoint_SolverParameters.cpp
   src/CutJoint_Parallel.cpp src/CutJoint_Gather.cpp src/CutJoint_RankReduction.cpp src/CutJoint_Operators.cpp)
 catena_package_target(catena_cutjoint cutjoint PRIVATE_HEADERS CutJoint_Operators.hpp CutJoint_SolverImpl.hpp CutJoint_SolverTypes.hpp CutJoint_RankReduction.hpp)
 target_include_directories(catena_cutjoint SYSTEM PRIVATE

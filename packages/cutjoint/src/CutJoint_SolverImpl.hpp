@@ -1,10 +1,10 @@
 #pragma once
 /// \file CutJoint_SolverImpl.hpp
 /// TrilinosCutSolver's state (private to the cutjoint package): the Tpetra
-/// system and the Belos/Ifpack2/Amesos2 solvers (CutJoint_Solver.cpp), and
-/// the sparse path on the kept rows of Gamma: redundancy detection, turned
-/// rows, the sparse LDL^T and the singular-position solve
-/// (CutJoint_SolverSparse.cpp).
+/// system and its values (CutJoint_Solver.cpp), the Belos/Ifpack2/Amesos2
+/// solvers (CutJoint_SolverKrylov.cpp), and the sparse path on the kept rows
+/// of Gamma: redundancy detection, turned rows, the sparse LDL^T and the
+/// singular-position solve (CutJoint_SolverSparse.cpp).
 
 #include "CutJoint_Solver.hpp"
 
