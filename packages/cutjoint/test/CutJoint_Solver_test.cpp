@@ -549,9 +549,10 @@ TEST(TrilinosCutSolver, DistributedIntegrationFollowsTheSerialOne)
   EXPECT_EQ(most, steps);
 }
 
-// The hold of earlier solutions along a trajectory: a second-order hold needs
-// fewer CG iterations than a zero-order one on a smooth motion.
-TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
+namespace {
+
+/// A 48-body chain of revolute joints, no applied loads but gravity.
+Model revoluteChain48()
 {
   test::RandomTreeOptions o;
   o.nbody = 48;
@@ -559,7 +560,16 @@ TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
   o.branching = 0.0;
   o.loads = false;
   o.seed = 3;
-  const Model m = test::randomTree(o);
+  return test::randomTree(o);
+}
+
+}  // namespace
+
+// The hold of earlier solutions along a trajectory: a second-order hold needs
+// fewer CG iterations than a zero-order one on a smooth motion.
+TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
+{
+  const Model m = revoluteChain48();
   const CutSet cuts = CutSet::all(m);
   const Distributed dist = distribute(cuts);
   std::vector<double> iterations;
@@ -600,13 +610,7 @@ struct ChainRun {
 
 ChainRun runChain(const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc)
 {
-  test::RandomTreeOptions o;
-  o.nbody = 48;
-  o.types = {model::JointType::Revolute};
-  o.branching = 0.0;
-  o.loads = false;
-  o.seed = 3;
-  const Model m = test::randomTree(o);
+  const Model m = revoluteChain48();
   const CutSet cuts = CutSet::all(m);
   const Distributed dist = distribute(cuts);
   cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
