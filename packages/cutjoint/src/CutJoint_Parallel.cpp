@@ -50,10 +50,16 @@ namespace {
 int raiseEagerLimit()
 {
   ::setenv("OMPI_MCA_btl_vader_eager_limit", "65536", /*overwrite=*/0);
-  // a rank waiting for a message yields its core: with more ranks than
-  // cores (the tests' 3 and 4 ranks on 2 cores) spinning ranks starve the
-  // ones with work
-  ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", /*overwrite=*/0);
+  // with more ranks on this machine than cores (the tests' 3 and 4 ranks on
+  // 2 cores) a rank waiting for a message yields its core, or spinning ranks
+  // starve the ones with work; with a core each it spins, since a yield in
+  // every poll costs each message microseconds (bench/README.md, "Two ranks
+  // vs one")
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const long ranksHere = local ? std::strtol(local, nullptr, 10) : 0;
+  const long cores = static_cast<long>(std::thread::hardware_concurrency());
+  if (ranksHere <= 0 || cores <= 0 || ranksHere > cores)
+    ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", /*overwrite=*/0);
   return 0;
 }
 
