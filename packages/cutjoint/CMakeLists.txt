@@ -16,7 +16,7 @@ target_link_libraries(catena_cutjoint PUBLIC catena_dynamics PRIVATE catena_teuc
   ${Amesos2_TPL_LIBRARIES} ${Ifpack2_TPL_LIBRARIES} MPI::MPI_CXX)
 
 if(CATENA_BUILD_TESTS)
-  add_executable(cutjoint_test test/CutJoint_WarmStart_test.cpp test/CutJoint_Solver_test.cpp test/CutJoint_Redundancy_test.cpp)
+  add_executable(cutjoint_test test/CutJoint_WarmStart_test.cpp test/CutJoint_Solver_test.cpp test/CutJoint_Krylov_test.cpp test/CutJoint_Redundancy_test.cpp)
   target_link_libraries(cutjoint_test PRIVATE catena_cutjoint catena_test_support catena_test_mpi_main catena_teuchos
     ${Tpetra_LIBRARIES} GTest::gtest)
   target_include_directories(cutjoint_test SYSTEM PRIVATE ${Tpetra_INCLUDE_DIRS} ${Tpetra_TPL_INCLUDE_DIRS})
