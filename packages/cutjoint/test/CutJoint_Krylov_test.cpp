@@ -38,56 +38,42 @@ Model revoluteChain48()
 
 }  // namespace
 
-// The hold of earlier solutions along a trajectory: a second-order hold needs
-// fewer CG iterations than a zero-order one on a smooth motion.
-TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
-{
-  const Model m = revoluteChain48();
-  const CutSet cuts = CutSet::all(m);
-  const Distributed dist = distribute(cuts);
-  std::vector<double> iterations;
-  for (int hold : {0, 1, 2}) {
-    Teuchos::ParameterList ls, pc;
-    ls.set("Solver Type", std::string("Pseudo Block CG"));
-    ls.set("Hold Order", hold);
-    ls.set("Convergence Tolerance", 1e-10);
-    pc.set("Type", std::string("RELAXATION"));
-    pc.set("relaxation: type", std::string("Jacobi"));
-    cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
-    dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
-    dynamics::IntegratorOptions io;
-    io.method = dynamics::IntegratorOptions::Method::RungeKutta4;
-    io.timeStep = 1e-3;
-    dynamics::Integrator integ(m, hyb, io);
-    std::vector<double> x(m.nq(), 0.3);
-    x.resize(m.nq() + m.nv(), 0.0);
-    double t = 0.0;
-    integ.advance(t, x, 0.01);  // fills the history
-    const long long before = solver.stats().totalIterations, solves = solver.stats().solves;
-    integ.advance(t, x, 0.02);  // 80 solves per hold order (136, 120 and 118 iterations each on 1 and 3 ranks)
-    iterations.push_back(double(solver.stats().totalIterations - before) / (solver.stats().solves - solves));
-  }
-  EXPECT_LT(iterations[2], iterations[0]) << iterations[0] << " " << iterations[1] << " " << iterations[2];
-  EXPECT_LT(iterations[1], iterations[0]);
-}
-
 namespace {
 
-/// Iterations per solve and the final state of 0.01 s of RK4 (1 ms steps)
-/// of the 48-body chain cut at every joint, released from 0.3 rad.
+/// Iterations per solve over [from, to] of RK4 (1 ms steps) of the 48-body
+/// chain cut at every joint, released from 0.3 rad, the most one solve took,
+/// and the state at `to`.
 struct ChainRun {
   double iterationsPerSolve = 0.0;
   int maxIterations = 0;
   std::vector<double> x;
 };
 
-ChainRun runChain(const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc)
+/// The solver, with the most iterations any one solve took.
+class MostIterations : public dynamics::CutSystemSolver {
+public:
+  explicit MostIterations(cutjoint::TrilinosCutSolver& s) : solver_(s) {}
+  void solve(const CutSet& cuts, const dynamics::CutSystemValues& values, double t, bool discontinuity,
+             std::vector<double>& lambda) override
+  {
+    solver_.solve(cuts, values, t, discontinuity, lambda);
+    most = std::max(most, solver_.stats().iterations);
+  }
+  int most = 0;
+
+private:
+  cutjoint::TrilinosCutSolver& solver_;
+};
+
+ChainRun runChain(const Teuchos::ParameterList& ls, const Teuchos::ParameterList& pc, double from = 0.0,
+                  double to = 0.01)
 {
   const Model m = revoluteChain48();
   const CutSet cuts = CutSet::all(m);
   const Distributed dist = distribute(cuts);
   cutjoint::TrilinosCutSolver solver(cuts, dist.cutOwner, ls, pc, Tpetra::getDefaultComm());
-  dynamics::HybridDynamics hyb(m, cuts, solver, dist.owned, dist.exchange);
+  MostIterations counted(solver);
+  dynamics::HybridDynamics hyb(m, cuts, counted, dist.owned, dist.exchange);
   dynamics::IntegratorOptions io;
   io.method = dynamics::IntegratorOptions::Method::RungeKutta4;
   io.timeStep = 1e-3;
@@ -96,17 +82,35 @@ ChainRun runChain(const Teuchos::ParameterList& ls, const Teuchos::ParameterList
   run.x.assign(m.nq(), 0.3);
   run.x.resize(m.nq() + m.nv(), 0.0);
   double t = 0.0;
-  int most = 0;
-  while (t < 0.01 - 1e-12) {
-    integ.advance(t, run.x, t + 1e-3);
-    most = std::max(most, solver.stats().iterations);
-  }
-  run.iterationsPerSolve = double(solver.stats().totalIterations) / solver.stats().solves;
-  run.maxIterations = most;
+  if (from > 0.0) integ.advance(t, run.x, from);  // fills the hold's history
+  const long long before = solver.stats().totalIterations, solves = solver.stats().solves;
+  counted.most = 0;
+  integ.advance(t, run.x, to);
+  run.iterationsPerSolve = double(solver.stats().totalIterations - before) / (solver.stats().solves - solves);
+  run.maxIterations = counted.most;
   return run;
 }
 
 }  // namespace
+
+// The hold of earlier solutions along a trajectory: a second-order hold needs
+// fewer CG iterations than a zero-order one on a smooth motion.
+TEST(TrilinosCutSolver, HigherHoldOrderSavesIterations)
+{
+  std::vector<double> iterations;
+  for (int hold : {0, 1, 2}) {
+    Teuchos::ParameterList ls, pc;
+    ls.set("Solver Type", std::string("Pseudo Block CG"));
+    ls.set("Hold Order", hold);
+    ls.set("Convergence Tolerance", 1e-10);
+    pc.set("Type", std::string("RELAXATION"));
+    pc.set("relaxation: type", std::string("Jacobi"));
+    // 80 solves per hold order (136, 120 and 118 iterations each on 1 and 3 ranks)
+    iterations.push_back(runChain(ls, pc, 0.01, 0.02).iterationsPerSolve);
+  }
+  EXPECT_LT(iterations[2], iterations[0]) << iterations[0] << " " << iterations[1] << " " << iterations[2];
+  EXPECT_LT(iterations[1], iterations[0]);
+}
 
 // CG with no keys but Catena's defaults keeps Belos' CG iteration and its
 // status tests across solves; any other key goes through Belos' solver
