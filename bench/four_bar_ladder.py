@@ -5,7 +5,7 @@ dropped, in one run.
 
     bench/four_bar_ladder.py CATENA [--n 10,20,40,80] [--final-time 20] [--repeat 2000]
                              [--before-runs 10] [--runs 10,20,40,80] [--solvers dense,direct,...]
-                             [--out bench/results/four-bar-ladder.csv]
+                             [--tolerances 1e-10] [--out bench/results/four-bar-ladder.csv]
 
 "before" is `Solver Type` `Dense`: Gamma assembled densely and solved in the
 minimum-norm sense by its eigendecomposition, what every solve of a
@@ -16,7 +16,12 @@ singular positions) and `Pseudo Block CG` with `BLOCK_RELAXATION` (Ifpack2),
 `CUT BLOCKS` or `RANK LDLT` (Catena's) (Belos on the same rows). "tree" is the uncut O(n) recursion of the same 2N+1 bodies with
 the loop joints removed (the issue's yardstick). The error is that of the
 first crank's tip against the one-degree-of-freedom reduction over every
-output row (every 0.05 s) of the run.
+output row (every 0.05 s) of the run; "branch" is the largest |sin| of a
+crank's angle less the first crank's over the rows (zero on the
+parallelogram branch: a value near 1 is a switch to another branch of the
+mechanism at a singular position). Every whole run is made at each of
+`--tolerances` (Dormand-Prince's absolute and relative tolerance; the
+steps are at most the output interval, 0.05 s).
 """
 import argparse
 import csv
@@ -43,8 +48,8 @@ SOLVERS = {"dense": ("before: Dense (dense minimum-norm)", "Dense", None),
            "cg-rank-ldlt": ("after: Pseudo Block CG + RANK LDLT", "Pseudo Block CG", "RANK LDLT")}
 
 
-def write_deck(path, n, final_time, solver, prec, loops=True):
-    text = ladder.deck(n, final_time=final_time, solver=solver)
+def write_deck(path, n, final_time, solver, prec, loops=True, tolerance=1e-10):
+    text = ladder.deck(n, final_time=final_time, solver=solver, tolerance=tolerance)
     if prec:
         text = text.replace('</ParameterList>\n</ParameterList>\n',
                             f'</ParameterList>\n  <ParameterList name="Preconditioner">\n'
@@ -81,17 +86,22 @@ def run(catena, deck, n, timeout):
         return {"wall_s": float("nan"), "status": f"over {timeout} s"}
     wall = time.perf_counter() - t0
     if p.returncode != 0:
-        return {"wall_s": wall, "status": "failed: " + p.stderr.strip().splitlines()[-1][:120]}
+        m = re.search(r"stopped at t = ([0-9.]+)", p.stderr)
+        return {"wall_s": wall, "simulated_s": float(m.group(1)) if m else float("nan"),
+                "status": "failed: " + p.stderr.strip().splitlines()[-1][:120]}
     with h5py.File(out, "r") as h:
         names = [s.decode() if isinstance(s, bytes) else s for s in h["model/coordinate_names"][()]]
         t = h["time"][()]
-        phi = h["q"][()][:, names.index("hinge0.q0")]
+        q = h["q"][()]
+        phi = q[:, names.index("hinge0.q0")]
+        cranks = np.array([q[:, names.index(f"hinge{i}.q0")] for i in range(n + 1)])
         evals = int(h["stats/evaluations"][()][-1])
         singular = int(h["solver/singular_solves"][()][-1]) if "solver/singular_solves" in h else 0
     ref = np.array(ladder.four_bar_ladder_reference(n, list(t)))
     err = np.hypot(np.cos(phi) - np.cos(ref), np.sin(phi) - np.sin(ref))
-    return {"wall_s": wall, "evaluations": evals, "tip_error": float(err.max()), "singular_solves": singular,
-            "simulated_s": float(t[-1]), "status": "ok"}
+    branch = float(np.abs(np.sin(cranks - cranks[0])).max())
+    return {"wall_s": wall, "evaluations": evals, "tip_error": float(err.max()), "branch": branch,
+            "singular_solves": singular, "simulated_s": float(t[-1]), "status": "ok"}
 
 
 def main():
@@ -104,6 +114,7 @@ def main():
     ap.add_argument("--runs", default="10,20,40,80", help="N for which the 'after' solvers run the whole trajectory")
     ap.add_argument("--timeout", type=float, default=300.0)
     ap.add_argument("--solvers", default=",".join(SOLVERS), help="of " + ", ".join(SOLVERS))
+    ap.add_argument("--tolerances", default="1e-10", help="Dormand-Prince tolerances of the whole runs")
     ap.add_argument("--out", default=os.path.join(HERE, "results", "four-bar-ladder.csv"))
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="catena-ladder-bench-")
@@ -122,12 +133,19 @@ def main():
             row = {"N": n, "bodies": 2 * n + 1, "solver": label, "gamma_rows": before, "gamma_rows_kept": after,
                    "eval_median_us": med / 1e3, "eval_min_us": mn / 1e3, "tree_sweep_us": tree_med / 1e3,
                    "eval_over_tree": med / tree_med}
-            if (solver != "Dense" and n in after_runs) or (solver == "Dense" and n in before_runs):
-                row.update(run(a.catena, deck, n, a.timeout))
-            rows.append(row)
-            print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()), flush=True)
+            if not ((solver != "Dense" and n in after_runs) or (solver == "Dense" and n in before_runs)):
+                rows.append(row)
+                print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()), flush=True)
+                continue
+            for tol in [float(x) for x in a.tolerances.split(",")]:
+                runDeck = deck.replace(".xml", f"-{tol:g}.xml")
+                write_deck(runDeck, n, a.final_time, solver, prec, tolerance=tol)
+                r = dict(row, tolerance=tol)
+                r.update(run(a.catena, runDeck, n, a.timeout))
+                rows.append(r)
+                print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()), flush=True)
     keys = ["N", "bodies", "solver", "gamma_rows", "gamma_rows_kept", "eval_median_us", "eval_min_us",
-            "tree_sweep_us", "eval_over_tree", "wall_s", "evaluations", "tip_error", "singular_solves",
+            "tree_sweep_us", "eval_over_tree", "tolerance", "wall_s", "evaluations", "tip_error", "branch", "singular_solves",
             "simulated_s", "status"]
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w", newline="") as f:

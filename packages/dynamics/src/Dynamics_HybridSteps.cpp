@@ -103,16 +103,27 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
       tc.G.col(r) = tc.child ? col : Vec6(-ck.S.shiftForce(col));
     }
   }
-  const int nh = h.nh();
-  for (const SubchainHandles::Touch& a : h.touch) {
-    const int ra = cutKin[a.cut].rows;
-    for (const SubchainHandles::Touch& b : h.touch) {
-      CutSystemValues::Block blk;
-      blk.rowCut = a.cut;
-      blk.colCut = b.cut;
+  const int nh = h.nh(), nt = static_cast<int>(h.touch.size());
+  // G_a^T Lambda_ab G_b for a <= b; below the diagonal its transpose (Gamma
+  // is symmetric: Lambda_ba = Lambda_ab^T), in the order of the touches
+  h.blocks.resize(static_cast<std::size_t>(nt) * nt);
+  for (int x = 0; x < nt; ++x)
+    for (int y = x; y < nt; ++y) {
+      const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
       // G's columns past a cut's rows are zero: the fixed-size 6 x 6 product
       // (no temporaries on the heap) leaves zeros past them too
-      blk.value.noalias() = a.G.transpose() * (h.Lambda[a.handle * nh + b.handle] * b.G);
+      Mat6& g = h.blocks[x * nt + y];
+      g.noalias() = a.G.transpose() * (h.Lambda[a.handle * nh + b.handle] * b.G);
+      if (y > x) h.blocks[y * nt + x] = g.transpose();
+    }
+  for (int x = 0; x < nt; ++x) {
+    const SubchainHandles::Touch& a = h.touch[x];
+    const int ra = cutKin[a.cut].rows;
+    for (int y = 0; y < nt; ++y) {
+      CutSystemValues::Block blk;
+      blk.rowCut = a.cut;
+      blk.colCut = h.touch[y].cut;
+      blk.value = h.blocks[x * nt + y];
       values.gamma.push_back(blk);
     }
     // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33);
@@ -174,7 +185,8 @@ void addCutJointLoad(const Model& m, const model::CutJoint& cut, const CutKinema
 {
   const Mat6x P = ck.P.leftCols(ck.nu);
   const Eigen::Map<const Eigen::VectorXd> tau(loads.tau.data() + m.vAdr(cut.joint), ck.nu);
-  const Vec6 F = P * (P.transpose() * P).ldlt().solve(tau);
+  const Vec6 F = ck.nu == 1 ? Vec6(ck.P.col(0) * (tau[0] / ck.P.col(0).squaredNorm()))
+                            : Vec6(P * (P.transpose() * P).ldlt().solve(tau));
   loads.R[cut.joint] += F;
   if (cut.parentBody >= 0) loads.R[cut.parentBody] -= ck.S.shiftForce(F);
 }
@@ -182,6 +194,13 @@ void addCutJointLoad(const Model& m, const model::CutJoint& cut, const CutKinema
 void cutJointShares(const CutKinematics& ck, const Vec6* childAcceleration, const Vec6* parentAcceleration,
                     Eigen::Matrix<double, 6, 1>& child, Eigen::Matrix<double, 6, 1>& parent)
 {
+  if (ck.nu == 1) {
+    // one free direction: the least squares of P x = a is P.a / P.P
+    const double pp = ck.P.col(0).squaredNorm();
+    if (childAcceleration) child[0] = ck.P.col(0).dot(*childAcceleration - ck.kappa) / pp;
+    if (parentAcceleration) parent[0] = ck.P.col(0).dot(-ck.S.shiftMotion(*parentAcceleration)) / pp;
+    return;
+  }
   const Mat6x P = ck.P.leftCols(ck.nu);
   const auto ls = (P.transpose() * P).ldlt();
   if (childAcceleration) child.head(ck.nu) = ls.solve(P.transpose() * (*childAcceleration - ck.kappa));

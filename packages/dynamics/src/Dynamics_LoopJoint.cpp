@@ -60,7 +60,8 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   const Vec6& Vb = kin.V[b];
   const Vec6 Vrel = Vb - ck.S.shiftMotion(Va);
   Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
-  if (ck.nu > 0) v.head(ck.nu) = (P.transpose() * P).ldlt().solve(P.transpose() * Vrel);
+  if (ck.nu == 1) v[0] = P.col(0).dot(Vrel) / P.col(0).squaredNorm();
+  else if (ck.nu > 0) v.head(ck.nu) = (P.transpose() * P).ldlt().solve(P.transpose() * Vrel);
   model::evaluateJoint(type, q, v.data(), jk);
 
   // kappa: the child's acceleration relative to the parent when every qdd and

@@ -89,6 +89,20 @@ orthogonalComplement(const Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>& A)
 {
   const int n = static_cast<int>(A.cols());
   if (n == 0) return Mat6::Identity();
+  if (n == 1) {
+    // one reflector, H = I - tau w w^T with w = (1, e): QR's Q is H, and its
+    // last five columns are (H symmetric) its last five rows, formed here
+    // without the QR's general machinery (a revolute or prismatic joint's chi)
+    const Eigen::Matrix<double, 6, 1> a = A.col(0);
+    Eigen::Matrix<double, 5, 1> e;
+    double tau = 0.0, beta = 0.0;
+    a.makeHouseholder(e, tau, beta);
+    Eigen::Matrix<double, 6, 1> w;
+    w << 1.0, e;
+    Eigen::Matrix<double, 5, 6> chi = (-tau * e) * w.transpose();
+    chi.rightCols<5>().diagonal().array() += 1.0;
+    return chi;
+  }
   Eigen::HouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(A);
   const Mat6 Q = qr.householderQ();
   return Q.rightCols(6 - n).transpose();

@@ -106,6 +106,34 @@ TEST(Rotation, OrthogonalComplement)
   EXPECT_LT((chi * chi.transpose() - Eigen::Matrix4d::Identity()).norm(), 1e-14);
 }
 
+// One column (a revolute or prismatic joint's P) takes the closed form of
+// QR's one reflector: it must be the QR's complement, here formed by Eigen's
+// HouseholderQR itself, for general columns and for those whose reflector
+// degenerates (tail zero: tau = 0; first entry zero or negative).
+TEST(Rotation, OrthogonalComplementOfOneColumnIsTheQrOne)
+{
+  std::vector<Vec6> columns = {randomVec6(7), randomVec6(8), -randomVec6(9)};
+  Vec6 e;
+  for (int i : {0, 3, 5}) {
+    e.setZero();
+    e[i] = 1.0;
+    columns.push_back(e);
+    columns.push_back(-2.5 * e);
+  }
+  e << 0.0, 0.0, 1.0, 0.3, -0.2, 0.0;  // an axis along z with an offset, first entry zero
+  columns.push_back(e);
+  for (const Vec6& a : columns) {
+    const Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> A = a;
+    const auto chi = orthogonalComplement(A);
+    ASSERT_EQ(chi.rows(), 5);
+    EXPECT_LT((chi * A).norm(), 1e-15 * (1.0 + a.norm()));
+    EXPECT_LT((chi * chi.transpose() - Eigen::Matrix<double, 5, 5>::Identity()).norm(), 1e-15);
+    Eigen::HouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(A);
+    const Mat6 Q = qr.householderQ();
+    EXPECT_LT((chi - Q.rightCols(5).transpose()).norm(), 1e-15) << a.transpose();
+  }
+}
+
 // Many sines at once: within 2 ulp of the scalar ones, and the same for an
 // angle wherever it sits in the batch (so a joint's sine does not depend on
 // how the system is cut).
