@@ -45,17 +45,22 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
     }
     const int base = cuts_.subchains()[s].baseCut;
     if (base >= 0 && cuts_.cuts()[base].proximal >= 0 && !plan_.isOwned[cuts_.cuts()[base].proximal]) {
+      // what needs no parent first, as the proximal process forms the state
+      if (!data_[s].sinesFormed) formJointSines(model_, q, data_[s]);
       double state[kBaseStateSize];
       exchange_->receiveParentState(s, state);
       kin_.setState(cuts_.cuts()[base].parentBody, state);
       phaseEnds(phaseTimes_.baseStateNs);
     }
-    if (!plan_.prefix)
+    if (!plan_.prefix && !remoteDistal_[s].empty()) {
+      // the joints' sines once, for the paths and the sweep
+      if (!data_[s].sinesFormed) formJointSines(model_, q, data_[s]);
       for (RemoteDistal& r : remoteDistal_[s]) {
-        r.path.compute(q, v, kin_);
+        r.path.compute(q, v, kin_, data_[s]);
         kin_.getState(r.path.body(), r.state);
         exchange_->sendParentState(cuts_.cuts()[r.cut].distal, r.state);
       }
+    }
     computeKinematics(model_, q, v, data_[s], kin_, kAllKinematics);
   }
   // the distal bases from the parents' states sent, which round differently
@@ -83,6 +88,8 @@ void HybridDynamics::distributedKinematics(const double* q, const double* v)
     exchange_->receiveBodyState(body, state);
     kin_.setState(body, state);
   }
+  // sines formed ahead are of this q only (each sweep above took its own)
+  for (int s : plan_.owned) data_[s].sinesFormed = false;
   kinComplete_ = true;  // kinematics() is of the own bodies alone
   phaseEnds(phaseTimes_.kinematicsNs);
 }
@@ -95,7 +102,10 @@ void HybridDynamics::prefixParentStates(const double* q, const double* v)
   for (int s : plan_.owned)
     for (RemoteDistal& r : remoteDistal_[s]) {
       if (r.path.from() >= 0) prefixKin_.setState(r.path.from(), kIdentity);
-      r.path.compute(q, v, prefixKin_);
+      // the joints' sines once, for the paths and the sweep (a subchain
+      // swept in its base's frame has formed its poses already)
+      if (!plan_.relativePoses[s] && !data_[s].sinesFormed) formJointSines(model_, q, data_[s]);
+      r.path.compute(q, v, prefixKin_, data_[s]);
       prefixKin_.getState(r.path.body(), partial_.data() + r.cut * kBaseStateSize);
     }
   phaseEnds(phaseTimes_.kinematicsNs);

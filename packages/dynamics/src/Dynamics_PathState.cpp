@@ -55,18 +55,48 @@ BodyPathState::BodyPathState(const Model& m, int body, int from) : model_(m), bo
   cos_.resize(n);
 }
 
+void BodyPathState::fillRevoluteLanes(const double* v)
+{
+  const int n = static_cast<int>(path_.size());
+  for (int p = 0; p < n; ++p) {
+    const int slot = (p % steps_) * kL + p / steps_;
+    c_[slot] = cos_[p];
+    s_[slot] = sin_[p];
+    rate_[slot] = v[model_.vAdr(path_[p])];
+  }
+}
+
+void BodyPathState::compute(const double* q, const double* v, BodyKinematics& kin, const SubchainData& formed)
+{
+  if (!allRevolute_ || !formed.sinesFormed) return compute(q, v, kin);
+  if (placesOf_ != &formed) {
+    placesOf_ = &formed;
+    placeIn_.assign(path_.size(), -1);
+    for (std::size_t p = 0; p < path_.size(); ++p) {
+      const auto it = std::find(formed.body.begin(), formed.body.end(), path_[p]);
+      if (it == formed.body.end()) {
+        placeIn_.clear();
+        break;
+      }
+      placeIn_[p] = static_cast<int>(it - formed.body.begin());
+    }
+  }
+  if (placeIn_.empty()) return compute(q, v, kin);
+  for (std::size_t p = 0; p < path_.size(); ++p) {
+    sin_[p] = formed.sinq[placeIn_[p]];
+    cos_[p] = formed.cosq[placeIn_[p]];
+  }
+  fillRevoluteLanes(v);
+  scan<true>(kin);
+}
+
 void BodyPathState::compute(const double* q, const double* v, BodyKinematics& kin)
 {
   const int n = static_cast<int>(path_.size());
   if (allRevolute_) {
     for (int p = 0; p < n; ++p) angle_[p] = q[model_.qAdr(path_[p])];
     spatial::sinCos(angle_.data(), n, sin_.data(), cos_.data());
-    for (int p = 0; p < n; ++p) {
-      const int slot = (p % steps_) * kL + p / steps_;
-      c_[slot] = cos_[p];
-      s_[slot] = sin_[p];
-      rate_[slot] = v[model_.vAdr(path_[p])];
-    }
+    fillRevoluteLanes(v);
     scan<true>(kin);
     return;
   }

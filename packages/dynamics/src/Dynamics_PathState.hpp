@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "Dynamics_BodyKinematics.hpp"
+#include "Dynamics_SubchainData.hpp"
 
 namespace catena::dynamics {
 
@@ -25,6 +26,11 @@ public:
   /// nothing else of kin is read or written, and of q and v only the
   /// coordinates and speeds of the path's joints are read.
   void compute(const double* q, const double* v, BodyKinematics& kin);
+  /// The same with the revolute joints' sines and cosines of q taken from
+  /// `formed` (formJointSines(), Dynamics_Recursive.hpp) where it has every
+  /// joint of the path (spatial::sinCos gives an angle the same bits
+  /// wherever it sits in a batch: so do both ways), else formed here.
+  void compute(const double* q, const double* v, BodyKinematics& kin, const SubchainData& formed);
 
   static constexpr int kLanes = 8;
 
@@ -43,6 +49,12 @@ private:
   /// or every joint's relative pose and twist in the parent's frame (R by
   /// rows, p, w, v) where the path has other joints
   std::vector<double> angle_, sin_, cos_, c_, s_, rate_, local_;
+  /// each path joint's place in the subchain data last given to compute()
+  /// (empty: not every joint is there), and which data that was
+  std::vector<int> placeIn_;
+  const SubchainData* placesOf_ = nullptr;
+  /// the lanes from the path's sines, cosines and rates
+  void fillRevoluteLanes(const double* v);
 };
 
 /// A body's world state from that of a frame F and its state relative to F,

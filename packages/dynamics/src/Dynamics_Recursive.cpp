@@ -177,6 +177,14 @@ inline void bodyStep(const Model& m, SubchainData& d, int j, const ParentState& 
   }
 }
 
+/// The sines and cosines of joints [first, nb) of d
+/// (a joint without coordinates, a weld last in q, has qAdr == nq: not read)
+void formSines(const Model& m, const double* q, SubchainData& d, int first, int nb)
+{
+  for (int j = first; j < nb; ++j) d.angle[j] = m.qNum(d.body[j]) > 0 ? q[m.qAdr(d.body[j])] : 0.0;
+  if (nb > first) spatial::sinCos(d.angle.data() + first, nb - first, d.sinq.data() + first, d.cosq.data() + first);
+}
+
 /// The kinematics sweep of bodies [first, bodies), its kParts only: a
 /// joint step and a body step per body, base to tip.
 template <unsigned kParts>
@@ -189,10 +197,10 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
   static const Vec3 kZero3 = Vec3::Zero();
   static const Vec6 kZero6 = Vec6::Zero();
   if constexpr ((kParts & kFormPoses) != 0) {
-    // the revolute joints' sines and cosines, all at once (the others' are unused)
-    // (a joint without coordinates, a weld last in q, has qAdr == nq: not read)
-    for (int j = first; j < nb; ++j) d.angle[j] = m.qNum(d.body[j]) > 0 ? q[m.qAdr(d.body[j])] : 0.0;
-    if (nb > first) spatial::sinCos(d.angle.data() + first, nb - first, d.sinq.data() + first, d.cosq.data() + first);
+    // the revolute joints' sines and cosines, all at once (the others' are
+    // unused), unless formJointSines() formed them for this sweep
+    if (!d.sinesFormed) formSines(m, q, d, first, nb);
+    d.sinesFormed = false;
   }
   model::JointKinematics jk;
   for (int j = first; j < nb; ++j) {
@@ -205,6 +213,12 @@ CATENA_FLATTEN void kinematicsSweep(const Model& m, const double* q, const doubl
 }
 
 }  // namespace
+
+void formJointSines(const Model& m, const double* q, SubchainData& d)
+{
+  formSines(m, q, d, 0, d.nbody);
+  d.sinesFormed = true;
+}
 
 void computeKinematics(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
                        unsigned parts, int bodies, int first)

@@ -45,6 +45,13 @@ constexpr unsigned kAllKinematics = kFormPoses | kTwists | kGeometry | kMotion;
 void computeKinematics(const Model& m, const double* q, const double* v, SubchainData& d, BodyKinematics& kin,
                        unsigned parts = kAllKinematics, int bodies = -1, int first = 0);
 
+/// The sines and cosines of d's joints at q (d.sinq, d.cosq), the part of
+/// the kinematics that needs no parent's state: a process forms them while
+/// it waits for its base's. The next computeKinematics() on d that forms
+/// poses takes them instead of forming them again (it must be of the same
+/// q), and forms its own from then on.
+void formJointSines(const Model& m, const double* q, SubchainData& d);
+
 /// Adds the applied loads to F (eq. 10), then forms the composite inertia and
 /// force of every body and the triangularization of eq. (22), tip to base.
 /// \pre computeKinematics() for this state, and no

@@ -50,6 +50,9 @@ struct SubchainData {
   /// the first coordinate of each joint, its sine and cosine (what a
   /// revolute joint turns by), formed for all joints at once     (nbody)
   std::vector<double> angle, sinq, cosq;
+  /// sinq and cosq are of the q of the next sweep that forms poses, which
+  /// then uses them (formJointSines(); Dynamics_Recursive.hpp)
+  bool sinesFormed = false;
 
   /// Joint j's slices: its columns of P and U (6 x nu), its M_kk^-1 (nu x
   /// nu, column-major) and its rows of u and eta.

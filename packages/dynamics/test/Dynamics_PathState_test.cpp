@@ -133,3 +133,45 @@ TEST(BodyPathState, RelativeStatesCompose)
     EXPECT_NEAR(right[i], world[i], 1e-13 * (1.0 + std::abs(world[i]))) << "entry " << i;
   }
 }
+
+// The sines and cosines formed ahead of the kinematics (formJointSines(), what
+// a process does while it waits for its base's state), taken by the path
+// states and by the sweep: the same bits as each forming its own, on a
+// revolute chain and on a tree with every joint type (whose paths form their
+// own); and a sweep after them forms its own again.
+TEST(BodyPathState, SinesFormedAheadGiveTheSameBits)
+{
+  for (bool revolute : {true, false}) {
+    test::RandomTreeOptions o;
+    o.nbody = 70;
+    o.seed = revolute ? 31 : 32;
+    if (revolute) o.types = {model::JointType::Revolute};
+    o.newRoot = 0.0;
+    const model::Model m = test::randomTree(o);
+    std::vector<double> q, v;
+    test::randomState(m, 5, q, v);
+    ASSERT_FALSE(m.subchains().empty());
+    SubchainData own(m, m.subchains()[0]), ahead(m, m.subchains()[0]);
+    const int tip = own.body.back();
+    BodyPathState mine(m, tip), shared(m, tip);
+    BodyKinematics a(m.nbody()), b(m.nbody());
+    mine.compute(q.data(), v.data(), a);
+    computeKinematics(m, q.data(), v.data(), own, a);
+    formJointSines(m, q.data(), ahead);
+    shared.compute(q.data(), v.data(), b, ahead);
+    EXPECT_TRUE(ahead.sinesFormed);
+    computeKinematics(m, q.data(), v.data(), ahead, b);
+    EXPECT_FALSE(ahead.sinesFormed);
+    for (int j = 0; j < own.nbody; ++j) {
+      const int k = own.body[j];
+      EXPECT_EQ(a.R[k], b.R[k]) << "body " << k;
+      EXPECT_EQ(a.V[k], b.V[k]) << "body " << k;
+      EXPECT_EQ(own.At[j], ahead.At[j]) << "body " << k;
+    }
+    // the next sweep, at other coordinates, forms its own sines
+    for (double& x : q) x += 0.25;
+    computeKinematics(m, q.data(), v.data(), own, a);
+    computeKinematics(m, q.data(), v.data(), ahead, b);
+    for (int j = 0; j < own.nbody; ++j) EXPECT_EQ(a.R[own.body[j]], b.R[own.body[j]]) << "body " << own.body[j];
+  }
+}
