@@ -19,6 +19,8 @@ std::vector<int> HybridDynamics::ownedBodies() const
 
 void HybridDynamics::distributedKinematics(const double* q, const double* v)
 {
+  // no sines formed ahead from an evaluation that did not finish (one that threw)
+  for (int s : plan_.owned) data_[s].sinesFormed = false;
   // the owned bases' cut joints' state first, to the processes of their
   // parents, which form the cuts' geometry too (they need it only after
   // their own sweep)
