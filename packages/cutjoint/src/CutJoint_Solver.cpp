@@ -79,6 +79,11 @@ void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynami
         offset += cuts.cuts()[c].rows * cuts.cuts()[d2].rows;
       }
     flat.assign(offset + cuts.rowCount(), 0.0);
+    diagonalSlot.assign(cuts.cuts().size(), -1);
+    for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+      const auto it = slotOf.find({static_cast<int>(c), static_cast<int>(c)});
+      if (it != slotOf.end()) diagonalSlot[c] = it->second;
+    }
   }
 
   // the graph of Gamma from the pattern of the blocks (eq. 34: a cut couples

@@ -7,15 +7,92 @@
 
 namespace catena::cutjoint {
 
+namespace {
+
+using CutBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;  // as Impl's
+
+/// Orthonormalizes column `col` of Q against the columns `done` before it
+/// (Gram-Schmidt, twice: the columns may start nearly parallel); false when
+/// nothing is left of it.
+bool orthonormalize(CutBlock& Q, const int* places, int col, double scale)
+{
+  auto q = Q.col(places[col]);
+  for (int pass = 0; pass < 2; ++pass)
+    for (int k = 0; k < col; ++k) q -= Q.col(places[k]) * Q.col(places[k]).dot(q);
+  const double n = q.norm();
+  if (!(n > 1e-300 * scale)) return false;
+  q /= n;
+  return true;
+}
+
+}  // namespace
+
+void TrilinosCutSolver::Impl::rangeBasis(const CutBlock& g, int kept, const int* places, CutBlock& Q)
+{
+  // the columns of g by Gram-Schmidt with pivoting (the largest remainder
+  // next): a basis of its range where its rank is `kept`; then one power
+  // step (g Q, orthonormalized) toward its dominant subspace, which is the
+  // range itself up to rounding where the rank is exactly `kept`
+  const int n = static_cast<int>(g.rows());
+  CutBlock w = g;
+  const double scale = std::max(g.cwiseAbs().maxCoeff(), 1e-300);
+  bool used[6] = {false, false, false, false, false, false};
+  for (int s = 0; s < kept; ++s) {
+    int best = -1;
+    double bestNorm = -1.0;
+    for (int j = 0; j < n; ++j)
+      if (!used[j] && w.col(j).squaredNorm() > bestNorm) {
+        best = j;
+        bestNorm = w.col(j).squaredNorm();
+      }
+    used[best] = true;
+    Q.col(places[s]) = g.col(best);
+    if (!orthonormalize(Q, places, s, scale)) {
+      // g has less rank than kept rows (not at a detection's choice): a unit
+      // vector orthogonal to the others stands in
+      for (int e = 0; e < n; ++e) {
+        Q.col(places[s]).setZero();
+        Q(e, places[s]) = 1.0;
+        if (orthonormalize(Q, places, s, 1.0)) break;
+      }
+    }
+    const auto q = Q.col(places[s]);
+    for (int j = 0; j < n; ++j)
+      if (!used[j]) w.col(j) -= q * q.dot(w.col(j));
+  }
+  CutBlock power(n, n);
+  power.setZero();
+  for (int s = 0; s < kept; ++s) power.col(places[s]) = g * Q.col(places[s]);
+  for (int s = 0; s < kept; ++s) {
+    const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> keep = Q.col(places[s]);
+    Q.col(places[s]) = power.col(places[s]);
+    if (!orthonormalize(Q, places, s, scale)) Q.col(places[s]) = keep;  // g Q lost it: keep the column's own
+  }
+}
+
 void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
                                              bool turn)
 {
+  // the subchains give the same blocks in the same order at every
+  // evaluation: each block's place in `flat` is looked up once
+  bool sameBlocks = blockOffset.size() == values.gamma.size();
+  for (std::size_t k = 0; sameBlocks && k < values.gamma.size(); ++k)
+    sameBlocks = blockKey[k].first == values.gamma[k].rowCut && blockKey[k].second == values.gamma[k].colCut;
+  if (!sameBlocks) {
+    blockOffset.clear();
+    blockKey.clear();
+    for (const auto& b : values.gamma) {
+      blockOffset.push_back(slots[slotOf.at({b.rowCut, b.colCut})].offset);
+      blockKey.emplace_back(b.rowCut, b.colCut);
+    }
+  }
   std::fill(flat.begin(), flat.end(), 0.0);
-  for (const auto& b : values.gamma) {
-    const BlockSlot& sl = slots[slotOf.at({b.rowCut, b.colCut})];
+  for (std::size_t k = 0; k < values.gamma.size(); ++k) {
+    const auto& b = values.gamma[k];
     const int rr = cuts.cuts()[b.rowCut].rows, rc = cuts.cuts()[b.colCut].rows;
+    double* to = flat.data() + blockOffset[k];
     for (int i = 0; i < rr; ++i)
-      for (int j = 0; j < rc; ++j) flat[sl.offset + i * rc + j] += b.value(i, j);
+      for (int j = 0; j < rc; ++j) to[i * rc + j] += b.value(i, j);
   }
   double* psiFlat = flat.data() + flat.size() - cuts.rowCount();
   for (const auto& p : values.psi)
@@ -25,39 +102,67 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
     Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, static_cast<int>(flat.size()), mine.data(), flat.data());
   }
   if (turn && turned.size() == cuts.cuts().size()) {
-    // Q_c from the eigenvectors of Gamma_cc: the largest on the kept rows'
-    // places (in increasing order), the others on the dropped rows' places;
-    // then Gamma_ab -> Q_a^T Gamma_ab Q_b and Psi_c -> Q_c^T Psi_c
+    // Q_c: on the kept rows' places an orthonormal basis of the range of
+    // Gamma_cc (whose rank is their number: chooseTurned()), zero on the
+    // dropped rows' places (decouple() zeroes their loads); then
+    // Gamma_ab -> Q_a^T Gamma_ab Q_b and Psi_c -> Q_c^T Psi_c. The loads
+    // depend on the range only, not on the basis chosen in it. A cut has
+    // at most 6 rows: every matrix here is on the stack.
+    using RowBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, 6, 6>;
     for (std::size_t c = 0; c < turned.size(); ++c) {
       if (!turned[c]) continue;
       const model::CutJoint& cut = cuts.cuts()[c];
-      const BlockSlot& sl = slots[slotOf.at({static_cast<int>(c), static_cast<int>(c)})];
-      const Eigen::MatrixXd g = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          flat.data() + sl.offset, cut.rows, cut.rows);
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g);
-      Eigen::MatrixXd& Q = basis[c];
-      Q.resize(cut.rows, cut.rows);
-      int small = 0, large = cut.rows - 1;
-      std::vector<int> keptPlaces, droppedPlaces;
-      for (int i = 0; i < cut.rows; ++i) (droppedIndex[cut.rowAdr + i] < 0 ? keptPlaces : droppedPlaces).push_back(i);
-      for (int k = static_cast<int>(keptPlaces.size()) - 1; k >= 0; --k) Q.col(keptPlaces[k]) = eig.eigenvectors().col(large--);
-      for (int place : droppedPlaces) Q.col(place) = eig.eigenvectors().col(small++);
+      const CutBlock g = Eigen::Map<const RowBlock>(flat.data() + slots[diagonalSlot[c]].offset, cut.rows, cut.rows);
+      const int* places = keptPlaces.data() + keptPlaceAdr[c];
+      const int kept = keptPlaceAdr[c + 1] - keptPlaceAdr[c];
+      CutBlock& Q = basis[c];
+      Q.setZero(cut.rows, cut.rows);
+      rangeBasis(g, kept, places, Q);
     }
+    // only the kept rows' places are turned: decouple() zeroes a dropped
+    // row's and column's entries (and Psi's) after this
     for (const BlockSlot& sl : slots) {
       const bool ta = turned[sl.rowCut], tb = turned[sl.colCut];
       if (!ta && !tb) continue;
-      const int rr = cuts.cuts()[sl.rowCut].rows, rc = cuts.cuts()[sl.colCut].rows;
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> B(flat.data() + sl.offset, rr, rc);
-      Eigen::MatrixXd turnedB = B;
-      if (ta) turnedB = basis[sl.rowCut].transpose() * turnedB;
-      if (tb) turnedB = turnedB * basis[sl.colCut];
-      B = turnedB;
+      const model::CutJoint &a = cuts.cuts()[sl.rowCut], &b = cuts.cuts()[sl.colCut];
+      Eigen::Map<RowBlock> B(flat.data() + sl.offset, a.rows, b.rows);
+      const int* ka = keptPlaces.data() + keptPlaceAdr[sl.rowCut];
+      const int* kb = keptPlaces.data() + keptPlaceAdr[sl.colCut];
+      const int na = ta ? keptPlaceAdr[sl.rowCut + 1] - keptPlaceAdr[sl.rowCut] : a.rows;
+      const int nb = tb ? keptPlaceAdr[sl.colCut + 1] - keptPlaceAdr[sl.colCut] : b.rows;
+      // Q_a^T B on the kept places of a, then times Q_b on the kept places
+      // of b (plain loops: at most 6 x 6, and mostly 2 of 5 places kept)
+      double left[6][6], both[6][6];
+      for (int i = 0; i < na; ++i)
+        for (int j = 0; j < b.rows; ++j) {
+          if (!ta) {
+            left[i][j] = B(i, j);
+            continue;
+          }
+          double sum = 0.0;
+          for (int r = 0; r < a.rows; ++r) sum += basis[sl.rowCut](r, ka[i]) * B(r, j);
+          left[i][j] = sum;
+        }
+      for (int i = 0; i < na; ++i)
+        for (int j = 0; j < nb; ++j) {
+          if (!tb) {
+            both[i][j] = left[i][j];
+            continue;
+          }
+          double sum = 0.0;
+          for (int r = 0; r < b.rows; ++r) sum += left[i][r] * basis[sl.colCut](r, kb[j]);
+          both[i][j] = sum;
+        }
+      B.setZero();
+      for (int i = 0; i < na; ++i)
+        for (int j = 0; j < nb; ++j) B(ta ? ka[i] : i, tb ? kb[j] : j) = both[i][j];
     }
     for (std::size_t c = 0; c < turned.size(); ++c) {
       if (!turned[c]) continue;
       const model::CutJoint& cut = cuts.cuts()[c];
       Eigen::Map<Eigen::VectorXd> p(psiFlat + cut.rowAdr, cut.rows);
-      p = (basis[c].transpose() * p).eval();
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> turnedP = basis[c].transpose() * p;
+      p = turnedP;
     }
   }
   if (flatOfValue.empty()) {
@@ -197,7 +302,15 @@ void TrilinosCutSolver::Impl::chooseTurned(const model::CutSet& cuts)
   // kRedundancyTolerance of its largest) is the number of its kept rows:
   // its dropped rows depend on its own kept rows only
   turned.assign(cuts.cuts().size(), 0);
-  basis.assign(cuts.cuts().size(), Eigen::MatrixXd());
+  basis.assign(cuts.cuts().size(), CutBlock());
+  keptPlaces.clear();
+  keptPlaceAdr.assign(1, 0);
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts.cuts()[c];
+    for (int i = 0; i < cut.rows; ++i)
+      if (droppedIndex[cut.rowAdr + i] < 0) keptPlaces.push_back(i);
+    keptPlaceAdr.push_back(static_cast<int>(keptPlaces.size()));
+  }
   for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
     const model::CutJoint& cut = cuts.cuts()[c];
     int kept = 0;
