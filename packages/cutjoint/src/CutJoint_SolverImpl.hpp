@@ -99,7 +99,12 @@ struct TrilinosCutSolver::Impl {
   std::vector<int> diagonalSlot;                ///< (cuts) its diagonal block's slot
   Eigen::SparseMatrix<double> sparse;
   std::vector<int> flatOfValue;  ///< (sparse's stored entries) place in `flat`
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  /// the kept rows' LDL^T: of P Gamma P^T (P: AMD's order of the pattern),
+  /// its upper triangle `permuted`, written from `sparse` at every solve
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm, permInv;
+  Eigen::SparseMatrix<double> permuted;
+  std::vector<int> permutedFrom;  ///< (permuted's stored entries) place in sparse's values
   bool ldltAnalyzed = false;
   bool singular = false;  ///< the last iterative solve found Gamma singular
 

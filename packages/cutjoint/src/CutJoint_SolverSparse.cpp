@@ -190,9 +190,32 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
 
 bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
 {
-  if (!ldltAnalyzed) ldlt.analyzePattern(sparse);
-  ldltAnalyzed = true;
-  ldlt.factorize(sparse);
+  if (!ldltAnalyzed) {
+    // the fill-reducing (AMD) order of Gamma's fixed pattern, once; then
+    // P Gamma P^T's upper triangle is written in place from Gamma's lower
+    // one at every solve and factored as it stands (Eigen would permute a
+    // copy of the matrix at every factorization)
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> amd;
+    amd.analyzePattern(sparse);
+    perm = amd.permutationP();
+    permInv = amd.permutationPinv();
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int j = 0; j < sparse.outerSize(); ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, j); it; ++it)
+        if (it.row() >= it.col()) {
+          const int pi = perm.indices()[it.row()], pj = perm.indices()[it.col()];
+          const auto from = &it.valueRef() - sparse.valuePtr();
+          entries.emplace_back(std::min(pi, pj), std::max(pi, pj), static_cast<double>(from) + 1.0);
+        }
+    permuted.resize(sparse.rows(), sparse.cols());
+    permuted.setFromTriplets(entries.begin(), entries.end());
+    permutedFrom.resize(permuted.nonZeros());
+    for (Eigen::Index q = 0; q < permuted.nonZeros(); ++q) permutedFrom[q] = static_cast<int>(permuted.valuePtr()[q]) - 1;
+    ldlt.analyzePattern(permuted);
+    ldltAnalyzed = true;
+  }
+  for (std::size_t q = 0; q < permutedFrom.size(); ++q) permuted.valuePtr()[q] = sparse.valuePtr()[permutedFrom[q]];
+  ldlt.factorize(permuted);
   // a failed factorization stops at its first zero pivot and leaves the rest
   // of D unwritten: read the pivots only after a success
   if (ldlt.info() != Eigen::Success) {
@@ -419,7 +442,14 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, 
   decouple();
   cond.rows = cond.rank = selection.kept();
   const bool regular = factorSparse(cond.pivotRatio);
-  Eigen::VectorXd x = regular ? Eigen::VectorXd(ldlt.solve(psiGlobal)) : solveSingular(cond);
+  Eigen::VectorXd x;
+  if (regular) {
+    x = perm * psiGlobal;
+    x = ldlt.solve(x);
+    x = permInv * x;
+  } else {
+    x = solveSingular(cond);
+  }
   lastSingular = !regular;
   return x;
 }
