@@ -155,6 +155,9 @@ struct TrilinosCutSolver::Impl {
   /// its end: residual, statistics, the rows every rank needs, the hold.
   void startFromHold(double t, bool discontinuity);
   void finishSolve(double t, std::vector<double>& lambda);
+  std::vector<char> watchedCuts;  ///< (cuts) 1: the cut has dropped rows (set at the detection)
+  int watchedRowCount = 0;        ///< the rows of the watched cuts
+  mutable std::vector<double> droppedAcc, droppedSum;  ///< droppedRowsMoved()'s sums, kept to spare allocations
   /// Psi_D - Gamma_D x over every rank against the mean size of the terms of the
   /// rows of the cuts with dropped rows: true when above kDroppedResidualTolerance.
   bool droppedRowsMoved(const model::CutSet& cuts, const dynamics::CutSystemValues& values,

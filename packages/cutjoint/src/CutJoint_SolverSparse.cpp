@@ -259,6 +259,14 @@ bool TrilinosCutSolver::Impl::detect(const model::CutSet& cuts, const dynamics::
   for (int i = 0; i < selection.rows(); ++i)
     if (selection.keep[i]) sum += sparse.coeff(i, i);
   decoupledDiagonal = selection.kept() > 0 && sum > 0.0 ? sum / selection.kept() : 1.0;
+  watchedCuts.assign(cuts.cuts().size(), 0);
+  watchedRowCount = 0;
+  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
+    const model::CutJoint& cut = cuts.cuts()[c];
+    for (int i = 0; i < cut.rows; ++i)
+      if (droppedIndex[cut.rowAdr + i] >= 0) watchedCuts[c] = 1;
+    if (watchedCuts[c]) watchedRowCount += cut.rows;
+  }
   chooseTurned(cuts);
   return changed;
 }
@@ -278,30 +286,31 @@ bool TrilinosCutSolver::Impl::droppedRowsMoved(const model::CutSet& cuts, const 
 {
   if (selection.dropped.empty()) return false;
   const int nd = static_cast<int>(selection.dropped.size());
-  // the cuts with dropped rows, whose rows give the scale
-  std::vector<char> watched(cuts.cuts().size(), 0);
-  int watchedRows = 0;
-  for (std::size_t c = 0; c < cuts.cuts().size(); ++c) {
-    const model::CutJoint& cut = cuts.cuts()[c];
-    for (int i = 0; i < cut.rows; ++i)
-      if (droppedIndex[cut.rowAdr + i] >= 0) watched[c] = 1;
-    if (watched[c]) watchedRows += cut.rows;
-  }
+  // the cuts with dropped rows (`watched`, set at the detection), whose rows give the scale
+  const std::vector<char>& watched = watchedCuts;
   // residuals of the dropped rows, then the sum of |terms| of the watched rows
-  std::vector<double> acc(nd + 1, 0.0), sum(nd + 1, 0.0);
+  std::vector<double>& acc = droppedAcc;
+  std::vector<double>& sum = droppedSum;
+  acc.assign(nd + 1, 0.0);
+  sum.assign(nd + 1, 0.0);
+  double scale = 0.0;
   for (const auto& b : values.gamma) {
     if (!watched[b.rowCut]) continue;
     const model::CutJoint& rc = cuts.cuts()[b.rowCut];
     const model::CutJoint& cc = cuts.cuts()[b.colCut];
+    const double* xc = x.data() + cc.rowAdr;
     for (int i = 0; i < rc.rows; ++i) {
       const int k = droppedIndex[rc.rowAdr + i];
+      double row = 0.0;
       for (int j = 0; j < cc.rows; ++j) {
-        const double term = b.value(i, j) * x[cc.rowAdr + j];
-        acc[nd] += std::abs(term);
-        if (k >= 0) acc[k] -= term;
+        const double term = b.value(i, j) * xc[j];
+        scale += std::abs(term);
+        row += term;
       }
+      if (k >= 0) acc[k] -= row;
     }
   }
+  acc[nd] = scale;
   for (const auto& p : values.psi) {
     if (!watched[p.cut]) continue;
     const model::CutJoint& rc = cuts.cuts()[p.cut];
@@ -315,7 +324,7 @@ bool TrilinosCutSolver::Impl::droppedRowsMoved(const model::CutSet& cuts, const 
   else sum = acc;
   double worst = 0.0;
   for (int k = 0; k < nd; ++k) worst = std::max(worst, std::abs(sum[k]));
-  const double mean = sum[nd] / std::max(watchedRows, 1);
+  const double mean = sum[nd] / std::max(watchedRowCount, 1);
   return worst > kDroppedResidualTolerance * mean && worst > 0.0;
 }
 
