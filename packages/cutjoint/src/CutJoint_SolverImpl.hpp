@@ -126,16 +126,16 @@ struct TrilinosCutSolver::Impl {
   /// Zeroes the dropped rows and columns of `sparse` (their diagonal: decoupledDiagonal) and of psiGlobal.
   void decouple();
   // cuts whose dropped rows repeat their own kept rows (a planar loop's):
-  // their rows are turned, at every solve, onto the eigenvectors of their
-  // diagonal block Gamma_cc, the largest on the kept rows' places, so that
-  // the kept rows are the best conditioned basis of the cut's constraints
+  // their kept rows are turned, at every solve, onto an orthonormal basis
+  // of the range of their diagonal block Gamma_cc (rangeBasis()), so that
+  // the kept rows are a well conditioned basis of the cut's constraints
   // there (the rows kept at the detection can turn nearly parallel near a
   // singular position, though the cut's constraints are as well posed as
   // before: its rows are then a poor basis, not a dependent one)
   std::vector<char> turned;            ///< (cuts) 1: the cut's rows are turned
   /// a cut's square block (at most 6 rows), on the stack
   using CutBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-  std::vector<CutBlock> basis;  ///< (cuts) Q_c: rows x rows, orthogonal; column i is row rowAdr+i's
+  std::vector<CutBlock> basis;  ///< (cuts) Q_c: rows x rows, orthonormal columns on the kept places (column i is row rowAdr+i's), zero on the dropped ones
   std::vector<int> keptPlaces;    ///< per cut in turn, its kept rows' places (0 .. rows-1)
   std::vector<int> keptPlaceAdr;  ///< (cuts + 1) where a cut's places start in keptPlaces
   /// Q's columns on `places` (kept of them): an orthonormal basis of the
