@@ -48,8 +48,8 @@ SOLVERS = {"dense": ("before: Dense (dense minimum-norm)", "Dense", None),
            "cg-rank-ldlt": ("after: Pseudo Block CG + RANK LDLT", "Pseudo Block CG", "RANK LDLT")}
 
 
-def write_deck(path, n, final_time, solver, prec, loops=True, tolerance=1e-10):
-    text = ladder.deck(n, final_time=final_time, solver=solver, tolerance=tolerance)
+def write_deck(path, n, final_time, solver, prec, loops=True, tolerance=1e-10, baumgarte=50.0):
+    text = ladder.deck(n, final_time=final_time, solver=solver, tolerance=tolerance, baumgarte=baumgarte)
     if prec:
         text = text.replace('</ParameterList>\n</ParameterList>\n',
                             f'</ParameterList>\n  <ParameterList name="Preconditioner">\n'
@@ -58,6 +58,7 @@ def write_deck(path, n, final_time, solver, prec, loops=True, tolerance=1e-10):
     if not loops:
         text = re.sub(r'<ParameterList name="Loop Joints">.*?\n    </ParameterList>\n', '', text, flags=re.S)
         text = re.sub(r'<ParameterList name="Linear Solver">.*?</ParameterList>\n', '', text, flags=re.S)
+        text = re.sub(r'<ParameterList name="Constraint Stabilization">.*?</ParameterList>\n', '', text, flags=re.S)
     with open(path, "w") as f:
         f.write(text)
 
@@ -115,6 +116,7 @@ def main():
     ap.add_argument("--timeout", type=float, default=300.0)
     ap.add_argument("--solvers", default=",".join(SOLVERS), help="of " + ", ".join(SOLVERS))
     ap.add_argument("--tolerances", default="1e-10", help="Dormand-Prince tolerances of the whole runs")
+    ap.add_argument("--baumgarte", type=float, default=50.0, help="Baumgarte's alpha and beta of the ladder [1/s]")
     ap.add_argument("--out", default=os.path.join(HERE, "results", "four-bar-ladder.csv"))
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="catena-ladder-bench-")
@@ -130,7 +132,7 @@ def main():
             write_deck(deck, n, a.final_time, solver, prec)
             before, after = gamma_rows(a.catena, deck)
             med, mn = accel_ns(a.catena, deck, max(20, a.repeat // (n if solver == "Dense" else 1)))
-            row = {"N": n, "bodies": 2 * n + 1, "solver": label, "gamma_rows": before, "gamma_rows_kept": after,
+            row = {"N": n, "bodies": 2 * n + 1, "solver": label, "baumgarte": a.baumgarte, "gamma_rows": before, "gamma_rows_kept": after,
                    "eval_median_us": med / 1e3, "eval_min_us": mn / 1e3, "tree_sweep_us": tree_med / 1e3,
                    "eval_over_tree": med / tree_med}
             if not ((solver != "Dense" and n in after_runs) or (solver == "Dense" and n in before_runs)):
@@ -139,12 +141,12 @@ def main():
                 continue
             for tol in [float(x) for x in a.tolerances.split(",")]:
                 runDeck = deck.replace(".xml", f"-{tol:g}.xml")
-                write_deck(runDeck, n, a.final_time, solver, prec, tolerance=tol)
+                write_deck(runDeck, n, a.final_time, solver, prec, tolerance=tol, baumgarte=a.baumgarte)
                 r = dict(row, tolerance=tol)
                 r.update(run(a.catena, runDeck, n, a.timeout))
                 rows.append(r)
                 print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()), flush=True)
-    keys = ["N", "bodies", "solver", "gamma_rows", "gamma_rows_kept", "eval_median_us", "eval_min_us",
+    keys = ["N", "bodies", "solver", "baumgarte", "gamma_rows", "gamma_rows_kept", "eval_median_us", "eval_min_us",
             "tree_sweep_us", "eval_over_tree", "tolerance", "wall_s", "evaluations", "tip_error", "branch", "singular_solves",
             "simulated_s", "status"]
     os.makedirs(os.path.dirname(a.out), exist_ok=True)

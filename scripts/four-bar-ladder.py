@@ -3,6 +3,7 @@
 four-bars (2N+1 unit rods, N revolute loop joints, gravity, crank rate 1 rad/s).
 
     scripts/four-bar-ladder.py N [-o DECK.xml] [--final-time T] [--solver Direct|Dense|'Pseudo Block CG']
+                               [--tolerance TOL] [--baumgarte GAIN]
 
 Geometry (the plane is x-y, every hinge turns about z, gravity -9.81 along y):
 crank i (i = 0..N) hinges on the ground at (i, 0); coupler i (i = 0..N-1)
@@ -24,6 +25,17 @@ T = J phi'^2 / 2, V = G sin(phi) is
     J phi'' = -G cos(phi)
 
 (four_bar_ladder_reference() below; tests/four_bar_ladder_test.py).
+
+Baumgarte's gains are 50/s here (`--baumgarte`; Catena's default is 10/s).
+Near a singular position a small error e of a loop constraint is a shear of
+its parallelogram of size e / sigma, sigma the sine of the angle between its
+crank and coupler: as sigma falls at the rate phi' the shear grows like
+1/sigma, and C'' + 2 alpha C' + beta^2 C = 0 holds it only where it acts
+faster than sigma'/sigma grows. With 10/s the error the integrator leaves
+comes out of the window as a fold of some parallelograms (a switch to another
+branch) or a step-size underflow; with 30-100/s every crossing of N = 10-80
+over 20 s stays on the parallelogram branch at every tolerance from 1e-6 to
+1e-10 (bench/README.md, "20 s runs by tolerance").
 """
 import argparse
 import math
@@ -87,7 +99,7 @@ def hinge(name, child, parent=None, at=(0.0, 0.0), q0=None, v0=None, child_at=No
     return '\n'.join(lines) + '\n'
 
 
-def deck(n, final_time=5.0, solver="Direct", output_interval=0.05, tolerance=1e-10):
+def deck(n, final_time=5.0, solver="Direct", output_interval=0.05, tolerance=1e-10, baumgarte=50.0):
     phi0 = math.pi / 2
     bodies = ''.join(rod(f"crank{i}") for i in range(n + 1)) + ''.join(rod(f"coupler{i}") for i in range(n))
     joints = ''
@@ -111,6 +123,10 @@ def deck(n, final_time=5.0, solver="Direct", output_interval=0.05, tolerance=1e-
 {joints}    </ParameterList>
     <ParameterList name="Loop Joints">
 {loops}    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Constraint Stabilization">
+    <Parameter name="Baumgarte Alpha" type="double" value="{baumgarte:.17g}"/>
+    <Parameter name="Baumgarte Beta" type="double" value="{baumgarte:.17g}"/>
   </ParameterList>
   <ParameterList name="Time Integration">
     <Parameter name="Final Time" type="double" value="{final_time:.17g}"/>
@@ -136,10 +152,11 @@ def main():
     ap.add_argument("--output-interval", type=float, default=0.05)
     ap.add_argument("--tolerance", type=float, default=1e-10)
     ap.add_argument("--solver", default="Direct")
+    ap.add_argument("--baumgarte", type=float, default=50.0, help="Baumgarte's alpha and beta [1/s]")
     a = ap.parse_args()
     if a.n < 1:
         sys.exit("four-bar-ladder.py: N must be at least 1")
-    text = deck(a.n, a.final_time, a.solver, a.output_interval, a.tolerance)
+    text = deck(a.n, a.final_time, a.solver, a.output_interval, a.tolerance, a.baumgarte)
     if a.output:
         with open(a.output, "w") as f:
             f.write(text)

@@ -119,9 +119,9 @@ for n in 15 63 255 1023; do
 done
 
 echo "   ($SECONDS s so far)"
-echo "== the N four-bar ladder (issue 12): cost per evaluation, 20 s runs at four tolerances"
+echo "== the N four-bar ladder (issue 12): cost per evaluation, 20 s runs at three tolerances"
 /usr/bin/python3 bench/four_bar_ladder.py "${BUILD_DIR:-build}/src/catena" --n 10,20,40,80 --before-runs "" \
-  --runs 10,20,40,80 --solvers direct,cg-cut-blocks --tolerances 1e-6,1e-7,1e-8,1e-10 --timeout 60 \
+  --runs 10,20,40,80 --solvers direct,cg-cut-blocks --tolerances 1e-6,1e-8,1e-10 --timeout 30 \
   --out "$out/four-bar-ladder.csv"
 
 /usr/bin/python3 bench/plot_bench.py "$out"
