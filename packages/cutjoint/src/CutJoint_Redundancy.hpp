@@ -52,6 +52,15 @@ constexpr double kDroppedResidualTolerance = 1e-6;
 /// positions; 1e-11 (the dense solve's) switches branch at N = 5.
 constexpr double kSuspectTolerance = 1e-6;
 constexpr double kSingularCutoff = 1e-8;
+/// The sparse LDL^T's pivot ratio (least over largest) down to which its
+/// solve is taken; below it the singular-position solve decides. Measured
+/// on the N four-bar ladder with Baumgarte's gains at 50/s (bench/README.md,
+/// "Singular positions crossed"): 1e-10 rather than the dense solve's 1e-8
+/// takes N = 40 over 20 s at a tolerance of 1e-10 from 9.7 s to 2.9 s
+/// (fewer steps where q'' jumps at the edge of the singular solve's window)
+/// with the tip error 6.0e-7 -> 3.8e-7; 1e-12 and below make it worse
+/// (9.3e-5: the regular solve's error grows as the pivots fall).
+constexpr double kSparseRegularPivotRatio = 1e-10;
 
 /// Which rows of Gamma a solve uses.
 struct RowSelection {

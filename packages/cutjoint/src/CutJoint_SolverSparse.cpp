@@ -222,11 +222,11 @@ bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
     pivotRatio = 0.0;
     return false;
   }
-  // below kIllConditionedPivotRatio (or with a pivot not positive) the
+  // below kSparseRegularPivotRatio (or with a pivot not positive) the
   // rank-revealing solve decides
   const Eigen::VectorXd raw = ldlt.vectorD(), d = raw.cwiseAbs();
   pivotRatio = d.size() > 0 && d.maxCoeff() > 0.0 ? d.minCoeff() / d.maxCoeff() : 1.0;
-  return (raw.size() == 0 || raw.minCoeff() > 0.0) && pivotRatio >= dynamics::kIllConditionedPivotRatio;
+  return (raw.size() == 0 || raw.minCoeff() > 0.0) && pivotRatio >= kSparseRegularPivotRatio;
 }
 
 Eigen::VectorXd TrilinosCutSolver::Impl::solveMinimumNorm(const model::CutSet& cuts,
