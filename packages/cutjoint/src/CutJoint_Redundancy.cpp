@@ -1,6 +1,7 @@
 #include "CutJoint_Redundancy.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/Core>
 
@@ -55,6 +56,67 @@ RowSelection findRedundantRows(const Eigen::SparseMatrix<double>& gamma, double 
     }
   }
   return s;
+}
+
+namespace {
+
+/// Orthonormalizes column places[col] of Q against those on places[0 .. col)
+/// (Gram-Schmidt, twice: the columns may start nearly parallel); false when
+/// nothing is left of it.
+bool orthonormalize(CutBlock& Q, const int* places, int col, double scale)
+{
+  auto q = Q.col(places[col]);
+  for (int pass = 0; pass < 2; ++pass)
+    for (int k = 0; k < col; ++k) q -= Q.col(places[k]) * Q.col(places[k]).dot(q);
+  const double n = q.norm();
+  if (!(n > 1e-300 * scale)) return false;
+  q /= n;
+  return true;
+}
+
+}  // namespace
+
+void rangeBasis(const CutBlock& g, int kept, const int* places, CutBlock& Q)
+{
+  // the columns of g by Gram-Schmidt with pivoting (the largest remainder
+  // next): a basis of its range where its rank is `kept`; then one power
+  // step (g Q, orthonormalized) toward its dominant subspace, which is the
+  // range itself up to rounding where the rank is exactly `kept`
+  const int n = static_cast<int>(g.rows());
+  CutBlock w = g;
+  const double scale = std::max(g.cwiseAbs().maxCoeff(), 1e-300);
+  bool used[6] = {false, false, false, false, false, false};
+  for (int s = 0; s < kept; ++s) {
+    int best = -1;
+    double bestNorm = -1.0;
+    for (int j = 0; j < n; ++j)
+      if (!used[j] && w.col(j).squaredNorm() > bestNorm) {
+        best = j;
+        bestNorm = w.col(j).squaredNorm();
+      }
+    used[best] = true;
+    Q.col(places[s]) = g.col(best);
+    if (!orthonormalize(Q, places, s, scale)) {
+      // g has less rank than kept rows (not at a detection's choice): a unit
+      // vector orthogonal to the others stands in
+      for (int e = 0; e < n; ++e) {
+        Q.col(places[s]).setZero();
+        Q(e, places[s]) = 1.0;
+        if (orthonormalize(Q, places, s, 1.0)) break;
+      }
+    }
+    const auto q = Q.col(places[s]);
+    for (int j = 0; j < n; ++j)
+      if (!used[j]) w.col(j) -= q * q.dot(w.col(j));
+  }
+  CutBlock power(n, n);
+  power.setZero();
+  for (int s = 0; s < kept; ++s) power.col(places[s]) = g * Q.col(places[s]);
+  for (int s = 0; s < kept; ++s) {
+    const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> keep = Q.col(places[s]);
+    Q.col(places[s]) = power.col(places[s]);
+    if (!orthonormalize(Q, places, s, scale)) Q.col(places[s]) = keep;  // g Q lost it: keep the column's own
+  }
 }
 
 }  // namespace catena::cutjoint

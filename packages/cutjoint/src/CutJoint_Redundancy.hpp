@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include "Model_CutSet.hpp"
@@ -75,5 +76,18 @@ struct RowSelection {
 /// Pivot-skipping LDL^T of the symmetric positive semidefinite `gamma` (both
 /// triangles stored) in its row order, as above.
 RowSelection findRedundantRows(const Eigen::SparseMatrix<double>& gamma, double tolerance = kRedundancyTolerance);
+
+/// A cut's square block of Gamma (at most 6 rows), on the stack.
+using CutBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+
+/// Q's columns on `places` (`kept` of them, distinct, each < g.rows()): an
+/// orthonormal basis of the range of g, a symmetric positive semidefinite
+/// block of rank `kept` (a planar loop's diagonal block of Gamma, whose
+/// dropped rows repeat its kept ones); Q's other columns are left as they
+/// are. Gram-Schmidt of g's columns with pivoting (the largest remainder
+/// next), then one power step (g Q, orthonormalized) toward g's dominant
+/// subspace, the range itself up to rounding where the rank is `kept`.
+/// Where g has less rank, unit vectors complete the basis.
+void rangeBasis(const CutBlock& g, int kept, const int* places, CutBlock& Q);
 
 }  // namespace catena::cutjoint

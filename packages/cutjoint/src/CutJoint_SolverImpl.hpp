@@ -133,15 +133,9 @@ struct TrilinosCutSolver::Impl {
   // singular position, though the cut's constraints are as well posed as
   // before: its rows are then a poor basis, not a dependent one)
   std::vector<char> turned;            ///< (cuts) 1: the cut's rows are turned
-  /// a cut's square block (at most 6 rows), on the stack
-  using CutBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
   std::vector<CutBlock> basis;  ///< (cuts) Q_c: rows x rows, orthonormal columns on the kept places (column i is row rowAdr+i's), zero on the dropped ones
   std::vector<int> keptPlaces;    ///< per cut in turn, its kept rows' places (0 .. rows-1)
   std::vector<int> keptPlaceAdr;  ///< (cuts + 1) where a cut's places start in keptPlaces
-  /// Q's columns on `places` (kept of them): an orthonormal basis of the
-  /// range of g (a cut's diagonal block, of rank `kept`); Q's other columns
-  /// are left as they are.
-  static void rangeBasis(const CutBlock& g, int kept, const int* places, CutBlock& Q);
   /// Sets `turned` (and the kept places) after a detection, from the unturned `sparse`.
   void chooseTurned(const model::CutSet& cuts);
   /// x in the turned rows to x in the cut joints' own: x_c = Q_c x'_c.

@@ -6,8 +6,11 @@
 // Each rank runs these alone (a serial communicator).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <Teuchos_DefaultSerialComm.hpp>
@@ -376,4 +379,54 @@ TEST(Redundancy, RowsFoundAtASingularPositionAreFoundAgainWhenTheRankComesBack)
     ASSERT_FALSE(warnings.empty());
     EXPECT_NE(warnings.back().find("rank of Gamma changed"), std::string::npos) << warnings.back();
   }
+}
+
+// rangeBasis() (a planar loop's kept rows turned onto its diagonal block's
+// range): against the eigenvectors of the block's nonzero eigenvalues, on
+// blocks A A^T of known rank with A random, some with nearly parallel columns
+TEST(RangeBasis, SpansTheRangeOfARankDeficientBlock)
+{
+  std::srand(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 5, rank = 1 + trial % (n - 1 > 0 ? n - 1 : 1);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, rank);
+    if (trial % 3 == 0 && rank > 1) A.col(1) = A.col(0) + 1e-4 * A.col(1);  // nearly parallel columns
+    const cutjoint::CutBlock g = A * A.transpose();
+    std::vector<int> places(n);  // the kept rows' places: `rank` of the n, shuffled, increasing
+    for (int i = 0; i < n; ++i) places[i] = i;
+    for (int i = n - 1; i > 0; --i) std::swap(places[i], places[std::rand() % (i + 1)]);
+    places.resize(rank);
+    std::sort(places.begin(), places.end());
+    cutjoint::CutBlock Q = cutjoint::CutBlock::Constant(n, n, 42.0);
+    cutjoint::rangeBasis(g, rank, places.data(), Q);
+    Eigen::MatrixXd U(n, rank);
+    for (int s = 0; s < rank; ++s) U.col(s) = Q.col(places[s]);
+    EXPECT_LT((U.transpose() * U - Eigen::MatrixXd::Identity(rank, rank)).norm(), 1e-13) << trial;
+    // the same projector as the eigenvectors of g's `rank` largest eigenvalues
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(g)};
+    const Eigen::MatrixXd E = eig.eigenvectors().rightCols(rank);
+    const double gap = eig.eigenvalues()[n - rank] / eig.eigenvalues()[n - 1];  // least kept over largest
+    EXPECT_LT((U * U.transpose() - E * E.transpose()).norm(), 1e-15 / gap + 1e-13) << trial << " gap " << gap;
+    // Q's other columns are left alone
+    for (int c = 0; c < n; ++c) {
+      if (std::find(places.begin(), places.end(), c) == places.end()) {
+        EXPECT_EQ(Q(0, c), 42.0) << trial;
+      }
+    }
+  }
+}
+
+TEST(RangeBasis, CompletesTheBasisWhereTheBlockHasLessRank)
+{
+  // a rank-1 block with two kept places: the second column is a unit vector
+  // orthogonal to the first, and the first spans g's range
+  Eigen::VectorXd a(5);
+  a << 1.0, -2.0, 0.5, 0.0, 3.0;
+  const cutjoint::CutBlock g = a * a.transpose();
+  const int places[2] = {1, 3};
+  cutjoint::CutBlock Q = cutjoint::CutBlock::Zero(5, 5);
+  cutjoint::rangeBasis(g, 2, places, Q);
+  EXPECT_NEAR(std::abs(Q.col(1).dot(a.normalized())), 1.0, 1e-14);
+  EXPECT_NEAR(Q.col(3).norm(), 1.0, 1e-14);
+  EXPECT_NEAR(Q.col(1).dot(Q.col(3)), 0.0, 1e-14);
 }
