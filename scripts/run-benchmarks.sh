@@ -121,7 +121,7 @@ done
 echo "   ($SECONDS s so far)"
 echo "== the N four-bar ladder (issue 12): cost per evaluation, 20 s runs at three tolerances"
 /usr/bin/python3 bench/four_bar_ladder.py "${BUILD_DIR:-build}/src/catena" --n 10,20,40,80 --before-runs "" \
-  --runs 10,20,40,80 --solvers direct,cg-cut-blocks --tolerances 1e-6,1e-8,1e-10 --timeout 30 \
+  --runs 10,20,40,80 --solvers direct,cg-cut-blocks,cg-rank-ldlt --tolerances 1e-6,1e-8,1e-10 --timeout 30 \
   --out "$out/four-bar-ladder.csv"
 
 /usr/bin/python3 bench/plot_bench.py "$out"
