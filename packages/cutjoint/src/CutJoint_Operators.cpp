@@ -165,8 +165,9 @@ RankLdlt::RankLdlt(Teuchos::RCP<const crs_type> gamma) : CutPreconditioner(std::
     const int w = band_ + 1;
     bandPlaces_.assign(static_cast<std::size_t>(n_) * w, -1);
     factor_.assign(bandPlaces_.size(), 0.0);
+    invDiagonal_.assign(n_, 0.0);
     for (const auto& e : entries)
-      if (e.col() <= e.row()) bandPlaces_[e.row() * w + (e.col() - e.row() + band_)] = static_cast<long long>(e.value()) - 1;
+      if (e.col() <= e.row()) bandPlaces_[e.col() * w + (e.row() - e.col())] = static_cast<long long>(e.value()) - 1;
     return;
   }
   rows_.resize(n_, n_);
@@ -191,25 +192,28 @@ void RankLdlt::compute()
   if (n_ == 0) return;
   if (band_ >= 0) {
     const int w = band_ + 1;
+    const long long* place = bandPlaces_.data();
+    double* f = factor_.data();
+    for (std::size_t k = 0; k < bandPlaces_.size(); ++k) f[k] = place[k] < 0 ? 0.0 : value(place[k]);
     double largest = 0.0;
-    for (Eigen::Index i = 0; i < n_; ++i) {
-      const long long p = bandPlaces_[i * w + band_];
-      largest = std::max(largest, p < 0 ? 0.0 : value(p));
-    }
-    for (Eigen::Index i = 0; i < n_; ++i) {
-      double* li = factor_.data() + i * w;  // li[k] = L(i, i - band_ + k)
-      const Eigen::Index first = std::max<Eigen::Index>(0, i - band_);
-      for (Eigen::Index j = first; j <= i; ++j) {
-        const long long p = bandPlaces_[i * w + (j - i + band_)];
-        double s = p < 0 ? 0.0 : value(p);
-        const double* lj = factor_.data() + j * w;
-        for (Eigen::Index k = first; k < j; ++k) s -= li[k - i + band_] * lj[k - j + band_];
-        if (j < i) {
-          li[j - i + band_] = s / lj[band_];
-        } else {
-          if (!(largest > 0.0) || !(s > 1e-14 * largest)) singular(s, largest);
-          li[band_] = std::sqrt(s);
-        }
+    for (Eigen::Index i = 0; i < n_; ++i) largest = std::max(largest, f[i * w]);
+    // right-looking, column by column: column j scaled by 1 / L(j, j), then
+    // its outer product off the columns after it within the band; the updates
+    // are independent of one another (a left-looking dot product per entry
+    // was one chain of dependent subtractions)
+    for (Eigen::Index j = 0; j < n_; ++j) {
+      double* cj = f + j * w;  // cj[t] = L(j + t, j)
+      const double s = cj[0];
+      if (!(largest > 0.0) || !(s > 1e-14 * largest)) singular(s, largest);
+      const double ljj = std::sqrt(s), inv = 1.0 / ljj;
+      cj[0] = ljj;
+      invDiagonal_[j] = inv;
+      const int m = static_cast<int>(std::min<Eigen::Index>(band_, n_ - 1 - j));
+      for (int t = 1; t <= m; ++t) cj[t] *= inv;
+      for (int t = 1; t <= m; ++t) {
+        double* ct = f + (j + t) * w;  // ct[u - t] = A(j + u, j + t)
+        const double l = cj[t];
+        for (int u = t; u <= m; ++u) ct[u - t] -= cj[u] * l;
       }
     }
     return;
@@ -228,22 +232,26 @@ void RankLdlt::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, S
   const auto y = Y.getLocalViewHost(Tpetra::Access::ReadWrite);
   const int w = band_ + 1;
   for (std::size_t k = 0; k < y.extent(1); ++k) {
-    for (Eigen::Index i = 0; i < n_; ++i) in_[i] = x(i, k);
     if (band_ >= 0) {
-      // L z = x, then L^T out = z
-      for (Eigen::Index i = 0; i < n_; ++i) {
-        const double* li = factor_.data() + i * w;
-        double s = in_[i];
-        for (Eigen::Index j = std::max<Eigen::Index>(0, i - band_); j < i; ++j) s -= li[j - i + band_] * out_[j];
-        out_[i] = s / li[band_];
+      // L z = x by columns (each z_j taken off the rows below it), then
+      // L^T out = z by rows of L^T, which are L's columns
+      for (Eigen::Index i = 0; i < n_; ++i) out_[i] = x(i, k);
+      for (Eigen::Index j = 0; j < n_; ++j) {
+        const double* cj = factor_.data() + j * w;
+        const double z = out_[j] * invDiagonal_[j];
+        out_[j] = z;
+        const int m = static_cast<int>(std::min<Eigen::Index>(band_, n_ - 1 - j));
+        for (int t = 1; t <= m; ++t) out_[j + t] -= cj[t] * z;
       }
       for (Eigen::Index i = n_ - 1; i >= 0; --i) {
+        const double* ci = factor_.data() + i * w;
+        const int m = static_cast<int>(std::min<Eigen::Index>(band_, n_ - 1 - i));
         double s = out_[i];
-        for (Eigen::Index r = i + 1; r <= std::min<Eigen::Index>(n_ - 1, i + band_); ++r)
-          s -= factor_[r * w + (i - r + band_)] * out_[r];
-        out_[i] = s / factor_[i * w + band_];
+        for (int t = 1; t <= m; ++t) s -= ci[t] * out_[i + t];
+        out_[i] = s * invDiagonal_[i];
       }
     } else {
+      for (Eigen::Index i = 0; i < n_; ++i) in_[i] = x(i, k);
       out_ = ldlt_.solve(in_);
     }
     for (Eigen::Index i = 0; i < n_; ++i) scaleInto(y(i, k), out_[i], alpha, beta);

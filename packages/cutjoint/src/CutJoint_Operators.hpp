@@ -93,9 +93,10 @@ private:
   [[noreturn]] void singular(double pivot, double largest) const;
   Eigen::Index n_ = 0;
   int band_ = -1;
-  // banded: L row by row, L(i, i - band_ + k) at factor_[i * (band_ + 1) + k]
+  // banded: L column by column, L(j + t, j) at factor_[j * (band_ + 1) + t]
   std::vector<long long> bandPlaces_;  ///< (factor_) place in Gamma's values of the lower band, -1: none
   std::vector<double> factor_;
+  std::vector<double> invDiagonal_;  ///< 1 / L(i, i)
   // sparse
   Eigen::SparseMatrix<double> rows_;   ///< owned rows x owned columns
   std::vector<long long> places_;      ///< (rows_'s stored entries) place in Gamma's values

@@ -166,10 +166,23 @@ void TrilinosCutSolver::Impl::layoutEntries(const model::CutSet& cuts, const dyn
   if (comm->getSize() == 1) {
     // one rank adds every entry itself: straight into Gamma
     sourceOfEntry.resize(ownedIds.size());
+    std::vector<int> entryOfSummed(summedIds.size(), -1);
     for (std::size_t p = 0; p < ownedIds.size(); ++p) {
       const auto it = summedIndex.find(ownedIds[p]);
       sourceOfEntry[p] = it == summedIndex.end() ? -1 : it->second;
+      if (it != summedIndex.end()) entryOfSummed[it->second] = static_cast<int>(p);
     }
+    // each block entry's own place in Gamma's value array, where every one has one
+    blockValuePlaces.clear();
+    bool everyOne = true;
+    for (const std::vector<int>& places : blockEntries)
+      for (int q : places) {
+        blockValuePlaces.push_back(entryOfSummed[q]);
+        everyOne = everyOne && entryOfSummed[q] >= 0;
+      }
+    if (!everyOne) blockValuePlaces.clear();
+    localOfRow.resize(cuts.rowCount());
+    for (GO r = 0; r < static_cast<GO>(localOfRow.size()); ++r) localOfRow[r] = ownedMap->getLocalElement(r);
     return;
   }
   const GO invalid = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
@@ -188,6 +201,42 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
   // the subchains give the same blocks in the same order at every evaluation
   if (values.gamma.size() != blockEntries.size())
     throw std::logic_error("TrilinosCutSolver: Gamma's blocks changed between solves");
+  const bool oneRank = comm->getSize() == 1;
+  if (oneRank && selection.dropped.empty() && !blockValuePlaces.empty()) {
+    // each block entry added straight into its place in Gamma's values
+    const auto gv = gamma->getLocalMatrixHost().values;
+    for (std::size_t p = 0; p < gv.extent(0); ++p) gv(p) = 0.0;
+    const int* place = blockValuePlaces.data();
+    for (const auto& b : values.gamma) {
+      const int rows = cuts.cuts()[b.rowCut].rows, cols = cuts.cuts()[b.colCut].rows;
+      for (int i = 0; i < rows; ++i)
+        for (int j = 0; j < cols; ++j) gv(*place++) += b.value(i, j);
+    }
+  } else {
+    fillSummed(cuts, values);
+  }
+  if (oneRank) {
+    psi->putScalar(0.0);
+    auto pv = psi->getDataNonConst(0);
+    for (const auto& p : values.psi) {
+      const model::CutJoint& rc = cuts.cuts()[p.cut];
+      for (int i = 0; i < rc.rows; ++i)
+        if (droppedIndex[rc.rowAdr + i] < 0) pv[localOfRow[rc.rowAdr + i]] += p.value[i];
+    }
+    return;
+  }
+  psiOverlap->putScalar(0.0);
+  for (const auto& p : values.psi) {
+    const model::CutJoint& rc = cuts.cuts()[p.cut];
+    for (int i = 0; i < rc.rows; ++i)
+      if (droppedIndex[rc.rowAdr + i] < 0) psiOverlap->sumIntoGlobalValue(rc.rowAdr + i, 0, p.value[i]);
+  }
+  psi->putScalar(0.0);
+  psi->doExport(*psiOverlap, *exporter, Tpetra::ADD);
+}
+
+void TrilinosCutSolver::Impl::fillSummed(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
+{
   std::fill(summedValues.begin(), summedValues.end(), 0.0);
   for (std::size_t k = 0; k < values.gamma.size(); ++k) {
     const auto& b = values.gamma[k];
@@ -220,25 +269,6 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
     const auto ov = ownedEntries->getData(0);
     for (std::size_t p = 0; p < entries; ++p) gv(p) = entryValue(p, ov[p]);
   }
-
-  if (comm->getSize() == 1) {
-    psi->putScalar(0.0);
-    auto pv = psi->getDataNonConst(0);
-    for (const auto& p : values.psi) {
-      const model::CutJoint& rc = cuts.cuts()[p.cut];
-      for (int i = 0; i < rc.rows; ++i)
-        if (droppedIndex[rc.rowAdr + i] < 0) pv[ownedMap->getLocalElement(rc.rowAdr + i)] += p.value[i];
-    }
-    return;
-  }
-  psiOverlap->putScalar(0.0);
-  for (const auto& p : values.psi) {
-    const model::CutJoint& rc = cuts.cuts()[p.cut];
-    for (int i = 0; i < rc.rows; ++i)
-      if (droppedIndex[rc.rowAdr + i] < 0) psiOverlap->sumIntoGlobalValue(rc.rowAdr + i, 0, p.value[i]);
-  }
-  psi->putScalar(0.0);
-  psi->doExport(*psiOverlap, *exporter, Tpetra::ADD);
 }
 
 void TrilinosCutSolver::solve(const model::CutSet& cuts, const dynamics::CutSystemValues& values, double t,

@@ -223,6 +223,13 @@ struct TrilinosCutSolver::Impl {
   std::vector<double> summedValues;
   std::vector<GO> entryRow, entryCol;
   std::vector<int> sourceOfEntry;
+  /// one rank: every block entry's place in Gamma's value array, in the
+  /// blocks' order (empty: through summedValues), and each row's local index
+  std::vector<int> blockValuePlaces;
+  std::vector<LO> localOfRow;
+  /// the blocks summed into summedValues, then onto Gamma's values (several
+  /// ranks, or dropped rows)
+  void fillSummed(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
   Teuchos::RCP<Tpetra::Export<>> entryExporter;
   Teuchos::RCP<mv_type> summed, ownedEntries;
   void layoutEntries(const model::CutSet& cuts, const dynamics::CutSystemValues& values);

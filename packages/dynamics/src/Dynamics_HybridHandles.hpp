@@ -52,7 +52,7 @@ struct SubchainHandles {
     Vec8 A0;
   };
   std::vector<Walk> walk;
-  std::vector<Mat6> blocks;  ///< addSubchainBlocks()' G_a^T Lambda_ab G_b, [a * touches + b]
+  std::vector<Mat6> blocks;  ///< addSubchainBlocks()' Lambda_ab G_b for handle a and touch b, [a * touches + b]
   int nv = 0;  ///< the subchain's speeds
   int nh() const { return static_cast<int>(body.size()); }
   /// V^h_k of handle i from local speed a on

@@ -104,28 +104,37 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
     }
   }
   const int nh = h.nh(), nt = static_cast<int>(h.touch.size());
-  // G_a^T Lambda_ab G_b for a <= b; below the diagonal its transpose (Gamma
-  // is symmetric: Lambda_ba = Lambda_ab^T), in the order of the touches
-  h.blocks.resize(static_cast<std::size_t>(nt) * nt);
+  // Lambda_ab G_b once for each handle a and touch b, then G_a^T of it for
+  // a <= b; below the diagonal its transpose (Gamma is symmetric: Lambda_ba =
+  // Lambda_ab^T), in the order of the touches, written in place in `values`
+  h.blocks.resize(static_cast<std::size_t>(nh) * nt);
+  for (int i = 0; i < nh; ++i)
+    for (int y = 0; y < nt; ++y) {
+      const SubchainHandles::Touch& b = h.touch[y];
+      // G's columns past a cut's rows are zero: the fixed-size 6 x 6 product
+      // (no temporaries on the heap) leaves zeros past them too
+      h.blocks[i * nt + y].noalias() = h.Lambda[i * nh + b.handle] * b.G;
+    }
+  const std::size_t first = values.gamma.size();
+  values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
+  CutSystemValues::Block* out = values.gamma.data() + first;
   for (int x = 0; x < nt; ++x)
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
-      // G's columns past a cut's rows are zero: the fixed-size 6 x 6 product
-      // (no temporaries on the heap) leaves zeros past them too
-      Mat6& g = h.blocks[x * nt + y];
-      g.noalias() = a.G.transpose() * (h.Lambda[a.handle * nh + b.handle] * b.G);
-      if (y > x) h.blocks[y * nt + x] = g.transpose();
+      CutSystemValues::Block& g = out[x * nt + y];
+      g.rowCut = a.cut;
+      g.colCut = b.cut;
+      g.value.noalias() = a.G.transpose() * h.blocks[a.handle * nt + y];
+      if (y > x) {
+        CutSystemValues::Block& gt = out[y * nt + x];
+        gt.rowCut = b.cut;
+        gt.colCut = a.cut;
+        gt.value = g.value.transpose();
+      }
     }
   for (int x = 0; x < nt; ++x) {
     const SubchainHandles::Touch& a = h.touch[x];
     const int ra = cutKin[a.cut].rows;
-    for (int y = 0; y < nt; ++y) {
-      CutSystemValues::Block blk;
-      blk.rowCut = a.cut;
-      blk.colCut = h.touch[y].cut;
-      blk.value = h.blocks[x * nt + y];
-      values.gamma.push_back(blk);
-    }
     // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33);
     // a loop joint asks for C'' = -2 alpha C' - beta^2 C instead of C'' = 0
     CutSystemValues::Rhs rhs;

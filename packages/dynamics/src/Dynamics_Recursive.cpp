@@ -13,11 +13,6 @@ namespace catena::dynamics {
 
 namespace {
 
-using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
-using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-
-
 /// The state of body k's parent that its step reads: pose and motion
 /// (ground: at rest at the origin), and A_t (left out for a parent outside
 /// the subchain).
@@ -285,14 +280,16 @@ CATENA_FLATTEN void solveBaseToTip(const Model& m, double t, SubchainData& d)
       }
       for (int i = 0; i < nu; ++i) d.drive[a + i] = d.U[a + i].dot(etaBar) - d.u[a + i];
     } else if (nu > 1) {
-      Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
-      Eigen::Map<const Mat6x> U(d.U[a].data(), 6, nu);
-      Eigen::Map<const MatX> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
-      Eigen::Map<const VecX> u(d.u.data() + a, nu);
-      Eigen::Map<VecX> eta(d.eta.data() + a, nu);
-      const Vec6 Ain = etaBar;
-      eta.noalias() = Dinv * (u - U.transpose() * Ain);
-      etaBar.noalias() += P * eta;
+      // eta = M_kk^-1 (u - U^T A-bar), fixed-size columns (no dynamic-size products)
+      const double* Dinv = d.Dinv.data() + d.dAdr[j];
+      double w[6];
+      for (int i = 0; i < nu; ++i) w[i] = d.u[a + i] - d.U[a + i].dot(etaBar);
+      for (int i = 0; i < nu; ++i) {
+        double e = 0.0;
+        for (int i2 = 0; i2 < nu; ++i2) e += Dinv[i + nu * i2] * w[i2];
+        d.eta[a + i] = e;
+      }
+      for (int i = 0; i < nu; ++i) etaBar += d.P[a + i] * d.eta[a + i];
       for (int i = 0; i < nu; ++i) d.drive[a + i] = 0.0;
     }
   }

@@ -7,6 +7,8 @@
 /// of following it in a pass of its own.
 /// Included by the translation units that run sweeps; callers mark the
 /// function that calls it CATENA_FLATTEN.
+#include <cmath>
+
 #include "Dynamics_BodyKinematics.hpp"
 #include "Dynamics_SubchainData.hpp"
 
@@ -19,6 +21,46 @@ namespace catena::dynamics {
 /// is not yet known runs the inertia half meanwhile (Dynamics_RelativePoses.hpp).
 enum TriangularHalf : unsigned { kInertiaHalf = 1, kForceHalf = 2, kBothHalves = 3 };
 
+namespace detail {
+
+/// The inverse of a symmetric positive definite n x n matrix, n <= 6, by
+/// Cholesky: D's lower half column-major with stride 6 in, the whole
+/// inverse column-major with stride n out. False (out untouched) where a
+/// pivot is not positive.
+inline bool invertSymmetricPositive(const double* D, int n, double* out)
+{
+  double L[36], Li[36];  // L L^T = D and L^-1, lower halves, stride 6
+  for (int c = 0; c < n; ++c) {
+    double s = D[c + 6 * c];
+    for (int k = 0; k < c; ++k) s -= L[c + 6 * k] * L[c + 6 * k];
+    if (!(s > 0.0)) return false;
+    const double lc = std::sqrt(s), inv = 1.0 / lc;
+    L[c + 6 * c] = lc;
+    Li[c + 6 * c] = inv;
+    for (int r = c + 1; r < n; ++r) {
+      double x = D[r + 6 * c];
+      for (int k = 0; k < c; ++k) x -= L[r + 6 * k] * L[c + 6 * k];
+      L[r + 6 * c] = x * inv;
+    }
+  }
+  for (int c = 0; c < n; ++c)
+    for (int r = c + 1; r < n; ++r) {
+      double x = 0.0;
+      for (int k = c; k < r; ++k) x += L[r + 6 * k] * Li[k + 6 * c];
+      Li[r + 6 * c] = -x * Li[r + 6 * r];
+    }
+  // D^-1 = L^-T L^-1
+  for (int c = 0; c < n; ++c)
+    for (int r = c; r < n; ++r) {
+      double x = 0.0;
+      for (int k = r; k < n; ++k) x += Li[k + 6 * r] * Li[k + 6 * c];
+      out[r + n * c] = out[c + n * r] = x;
+    }
+  return true;
+}
+
+}  // namespace detail
+
 /// triangularizeTipToBase() (Dynamics_Recursive.hpp) calling after(j): of
 /// the inertia half, after U and M_kk^-1; of the force half, after u.
 template <unsigned kHalves = kBothHalves, class AfterBody>
@@ -26,9 +68,7 @@ inline void triangularizeTipToBase(const Model& m, double t, const Vec6* R, cons
                                    AfterBody&& after)
 {
   constexpr bool kInertia = kHalves & kInertiaHalf, kForce = kHalves & kForceHalf;
-  using Mat6x = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
   using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-  using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
   for (int j = d.nbody - 1; j >= 0; --j) {
     const int k = d.body[j];
     const int nu = d.vNum[j], a = d.vAdr[j];
@@ -83,24 +123,47 @@ inline void triangularizeTipToBase(const Model& m, double t, const Vec6* R, cons
       if constexpr (kForce) d.Fhat[jp] += S.shiftForce(F - (Dinv * u) * U);
       continue;
     } else if (nu > 1) {
-      Eigen::Map<const Mat6x> P(d.P[a].data(), 6, nu);
-      Eigen::Map<Mat6x> U(d.U[a].data(), 6, nu);
-      Eigen::Map<MatX> Dinv(d.Dinv.data() + d.dAdr[j], nu, nu);
+      // nu columns of fixed size 6 (at most 6 of them): a dynamic-size
+      // product or inverse here went through Eigen's blocked kernels, whose
+      // packing cost more than the arithmetic (a floating body: 8 000
+      // instructions a body, most of the full descriptor's sweep)
+      const Vec6* P = &d.P[a];
+      Vec6* U = &d.U[a];
+      double* Dinv = d.Dinv.data() + d.dAdr[j];  // nu x nu, column-major
       if constexpr (kInertia) {
-        U.noalias() = I * P;
-        const MatX D = P.transpose() * U;  // M_kk
-        Dinv = D.inverse();
+        double D[36];  // M_kk = P^T I-hat P, lower half, column-major with stride 6
+        for (int r = 0; r < nu; ++r) {
+          const Vec6& Pr = P[r];
+          U[r] = (I.col(0) * Pr[0] + I.col(1) * Pr[1]) + (I.col(2) * Pr[2] + I.col(3) * Pr[3]) +
+                 (I.col(4) * Pr[4] + I.col(5) * Pr[5]);
+          for (int r2 = 0; r2 <= r; ++r2) D[r + 6 * r2] = P[r2].dot(U[r]);
+        }
+        if (!detail::invertSymmetricPositive(D, nu, Dinv)) {
+          // not positive definite (a massless body): the general inverse, as before
+          MatX full(nu, nu);
+          for (int c = 0; c < nu; ++c)
+            for (int r = c; r < nu; ++r) full(r, c) = full(c, r) = D[r + 6 * c];
+          Eigen::Map<MatX>(Dinv, nu, nu) = full.inverse();
+        }
       }
-      Eigen::Map<VecX> u(d.u.data() + a, nu);
-      if constexpr (kForce) {
-        u = P.transpose() * F;
-        for (int i = 0; i < nu; ++i) u[i] += tau[i];
-      }
+      if constexpr (kForce)
+        for (int r = 0; r < nu; ++r) d.u[a + r] = tau[r] + P[r].dot(F);
       after(j);
       if (jp < 0) continue;
-      const Mat6x UD = U * Dinv;
-      if constexpr (kInertia) Ia.noalias() = I - UD * U.transpose();
-      if constexpr (kForce) Fa.noalias() = F - UD * u;
+      // U M_kk^-1, column by column
+      Vec6 UD[6];
+      for (int r = 0; r < nu; ++r) {
+        UD[r] = U[0] * Dinv[nu * r];
+        for (int r2 = 1; r2 < nu; ++r2) UD[r] += U[r2] * Dinv[r2 + nu * r];
+      }
+      if constexpr (kInertia) {
+        Ia = I;
+        for (int r = 0; r < nu; ++r) Ia.noalias() -= UD[r] * U[r].transpose();
+      }
+      if constexpr (kForce) {
+        Fa = F;
+        for (int r = 0; r < nu; ++r) Fa -= UD[r] * d.u[a + r];
+      }
     } else {  // weld: nothing to eliminate
       Ia = I;
       Fa = F;
