@@ -1,11 +1,12 @@
 // The sequential results of the paper's section III, reproduced.
 //
-//   catena-bench-paper fig4 [--max-bodies N] [--out FILE]
+//   catena-bench-paper fig4 [--min-bodies N] [--max-bodies N] [--descriptor jacobi,cut-blocks,rank-ldlt,eigen-cg]
+//                      [--hybrid-cuts 4,16|none] [--out FILE]
 //       Fig. 4: one evaluation along an RK4 trajectory for the chain of N = 2 ... 4096
 //       bodies: state-space O(n), full descriptor (CG, zero-order hold, 1e-8;
 //       Catena's Trilinos solver with point Jacobi, CUT BLOCKS and RANK LDLT, and a
-//       lean Eigen Jacobi-CG), and the hybrid with 4 and 16 cuts (sparse direct and
-//       Trilinos Jacobi-CG).
+//       lean Eigen Jacobi-CG: --descriptor picks among them, default all), and the
+//       hybrid with 4 and 16 cuts (--hybrid-cuts; sparse direct and Trilinos Jacobi-CG).
 //   catena-bench-paper iterations --bodies N [--steps S] [--speed W] [--holds 0,1,2]
 //                      [--preconditioners jacobi,sgs,...] [--out FILE]
 //       CG iterations per solve over S RK4 steps (default 10), full descriptor and 16
@@ -52,7 +53,9 @@ constexpr double kSegmentSeconds = 10e-3;
 constexpr int kMaxSegmentSteps = 16;
 
 struct Options {
-  int bodies = 1024, maxBodies = 4096, steps = 10;
+  int bodies = 1024, minBodies = 2, maxBodies = 4096, steps = 10;
+  std::vector<std::string> descriptor = {"jacobi", "cut-blocks", "rank-ldlt", "eigen-cg"};
+  std::vector<int> hybridCuts = {4, 16};
   double speed = bench::kReleasedFromRest;
   std::string out, system = "tree", pattern;
   std::vector<int> holds = {0, 1, 2};
@@ -63,7 +66,7 @@ struct Options {
 /// solver's iterations per solve over the timed segments.
 struct Measured {
   bench::Timing t;
-  double iterationsPerSolve = 0.0;
+  double iterationsPerSolve = 0.0, solveNs = 0.0;  ///< mean ns of a solve of Gamma F_c = Psi alone
   long long evaluations = 0;
 };
 
@@ -80,7 +83,10 @@ Measured measure(const decks::Deck& d, dynamics::DynamicsEvaluator& e, bench::Re
   Measured m;
   m.t = run.timeSegments(slow ? 3 : kSegments, steps);
   m.evaluations = run.evaluations() - e0;
-  if (solver) m.iterationsPerSolve = solver->meanIterations();
+  if (solver) {
+    m.iterationsPerSolve = solver->meanIterations();
+    m.solveNs = solver->meanSolveNs();
+  }
   return m;
 }
 
@@ -113,17 +119,21 @@ std::vector<int> evenCuts(int n, int k)
 void fig4(const Options& o)
 {
   FILE* csv = bench::openCsv(o.out, "bodies,method,cuts,rows,solver,ns_per_eval_median,ns_per_eval_min,evaluations,iterations_per_solve");
-  std::printf("%6s %-12s %5s %6s %-13s %14s %10s\n", "bodies", "method", "cuts", "rows", "solver", "ns/eval", "iter/solve");
+  std::printf("%6s %-12s %5s %6s %-13s %14s %10s %12s\n", "bodies", "method", "cuts", "rows", "solver", "ns/eval", "iter/solve",
+              "solve ns");
   auto report = [&](int n, const char* method, const CutSet* cs, const char* solver, const Measured& m) {
     const int cuts = cs ? static_cast<int>(cs->cuts().size()) : 0, rows = cs ? cs->rowCount() : 0;
-    std::printf("%6d %-12s %5d %6d %-13s %14.0f %10.2f\n", n, method, cuts, rows, solver, m.t.medianNs,
-                m.iterationsPerSolve);
+    std::printf("%6d %-12s %5d %6d %-13s %14.0f %10.2f %12.0f\n", n, method, cuts, rows, solver, m.t.medianNs,
+                m.iterationsPerSolve, m.solveNs);
     std::fprintf(csv, "%d,%s,%d,%d,%s,%.0f,%.0f,%lld,%.3f\n", n, method, cuts, rows, solver, m.t.medianNs, m.t.minNs,
                  m.evaluations, m.iterationsPerSolve);
     std::fflush(stdout);
     std::fflush(csv);
   };
-  for (int n = 2; n <= o.maxBodies; n *= 2) {
+  const auto wanted = [&o](const std::string& solver) {
+    return std::find(o.descriptor.begin(), o.descriptor.end(), solver) != o.descriptor.end();
+  };
+  for (int n = o.minBodies; n <= o.maxBodies; n *= 2) {
     const decks::Deck d = bench::fig4Chain(n, bench::kReleasedFromRest);
     {
       dynamics::RecursiveDynamics rec(d.model);
@@ -133,17 +143,20 @@ void fig4(const Options& o)
       const CutSet cs = CutSet::all(d.model);
       // the paper's Jacobi-CG, then Catena's block Jacobi and rank LDL^T preconditioners
       for (const char* prec : {"jacobi", "cut-blocks", "rank-ldlt"}) {
+        if (!wanted(prec)) continue;
         bench::TimedCutSolver solver(cs, std::vector<int>(cs.cuts().size(), 0),
                                      bench::solverLists("Pseudo Block CG", 0, 1e-8, prec));
         dynamics::HybridDynamics hyb(d.model, cs, solver);
         const std::string label = std::string("cg") + (prec[0] == 'j' ? "" : std::string("-") + prec);
         report(n, "descriptor", &cs, label.c_str(), measure(d, hyb, &solver));
       }
-      bench::EigenCgSolver lean;
-      dynamics::HybridDynamics leanHyb(d.model, cs, lean);
-      report(n, "descriptor", &cs, "eigen-cg", measure(d, leanHyb, &lean));
+      if (wanted("eigen-cg")) {
+        bench::EigenCgSolver lean;
+        dynamics::HybridDynamics leanHyb(d.model, cs, lean);
+        report(n, "descriptor", &cs, "eigen-cg", measure(d, leanHyb, &lean));
+      }
     }
-    for (int k : {4, 16}) {
+    for (int k : o.hybridCuts) {
       if (k >= n) continue;
       const CutSet cs = CutSet::joints(d.model, evenCuts(n, k));
       for (const char* type : {"Direct", "Pseudo Block CG"}) {
@@ -324,7 +337,7 @@ std::vector<T> listOf(const std::string& s)
 int main(int argc, char** argv)
 {
   cutjoint::ParallelSession session(&argc, &argv);
-  const char* usage = "usage: %s fig4|iterations|branched|solve [--bodies N] [--max-bodies N] [--steps S] [--speed W] [--holds 0,1,2] "
+  const char* usage = "usage: %s fig4|iterations|branched|solve [--bodies N] [--min-bodies N] [--max-bodies N] [--descriptor jacobi,...] [--hybrid-cuts 4,16|none] [--steps S] [--speed W] [--holds 0,1,2] "
                       "[--preconditioners jacobi,...] [--system star|tree] [--pattern FILE] [--out FILE]\n";
   if (argc < 2) {
     std::fprintf(stderr, usage, argv[0]);
@@ -336,7 +349,10 @@ int main(int argc, char** argv)
   if (mode == "solve") o.bodies = 32;
   const bool ok = bench::parseOptions(argc, argv, usage, [&o](const std::string& key, const std::string& value) {
     if (key == "--bodies") o.bodies = std::atoi(value.c_str());
+    else if (key == "--min-bodies") o.minBodies = std::atoi(value.c_str());
     else if (key == "--max-bodies") o.maxBodies = std::atoi(value.c_str());
+    else if (key == "--descriptor") o.descriptor = listOf<std::string>(value);
+    else if (key == "--hybrid-cuts") o.hybridCuts = value == "none" ? std::vector<int>{} : listOf<int>(value);
     else if (key == "--steps") o.steps = std::atoi(value.c_str());
     else if (key == "--speed") o.speed = std::atof(value.c_str());
     else if (key == "--holds") o.holds = listOf<int>(value);

@@ -41,9 +41,16 @@ void GammaOperator::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp mode, S
   const LO rows = static_cast<LO>(y.extent(0));
   for (std::size_t k = 0; k < y.extent(1); ++k)
     for (LO r = 0; r < rows; ++r) {
-      double s = 0.0;
-      for (auto p = start(r); p < start(r + 1); ++p) s += value(p) * x(column(p), k);
-      scaleInto(y(r, k), s, alpha, beta);
+      // two sums, alternating: a row's entries are not one chain of dependent additions
+      double s0 = 0.0, s1 = 0.0;
+      auto p = start(r);
+      const auto end = start(r + 1);
+      for (; p + 1 < end; p += 2) {
+        s0 += value(p) * x(column(p), k);
+        s1 += value(p + 1) * x(column(p + 1), k);
+      }
+      if (p < end) s0 += value(p) * x(column(p), k);
+      scaleInto(y(r, k), s0 + s1, alpha, beta);
     }
 }
 
@@ -168,6 +175,16 @@ RankLdlt::RankLdlt(Teuchos::RCP<const crs_type> gamma) : CutPreconditioner(std::
     invDiagonal_.assign(n_, 0.0);
     for (const auto& e : entries)
       if (e.col() <= e.row()) bandPlaces_[e.col() * w + (e.row() - e.col())] = static_cast<long long>(e.value()) - 1;
+    // each column's reach below the diagonal: its last stored row, made
+    // nondecreasing from column to column (the fill of L stays inside), so
+    // that a cut's first rows, which reach less far, are not swept to the band
+    reach_.assign(n_, 0);
+    for (const auto& e : entries)
+      if (e.col() < e.row()) reach_[e.col()] = std::max(reach_[e.col()], static_cast<int>(e.row()));
+    for (Eigen::Index j = 0, last = 0; j < n_; ++j) {
+      last = std::max<Eigen::Index>({last, j, reach_[j]});
+      reach_[j] = static_cast<int>(last - j);
+    }
     return;
   }
   rows_.resize(n_, n_);
@@ -208,7 +225,7 @@ void RankLdlt::compute()
       const double ljj = std::sqrt(s), inv = 1.0 / ljj;
       cj[0] = ljj;
       invDiagonal_[j] = inv;
-      const int m = static_cast<int>(std::min<Eigen::Index>(band_, n_ - 1 - j));
+      const int m = reach_[j];
       for (int t = 1; t <= m; ++t) cj[t] *= inv;
       for (int t = 1; t <= m; ++t) {
         double* ct = f + (j + t) * w;  // ct[u - t] = A(j + u, j + t)
@@ -240,15 +257,20 @@ void RankLdlt::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, S
         const double* cj = factor_.data() + j * w;
         const double z = out_[j] * invDiagonal_[j];
         out_[j] = z;
-        const int m = static_cast<int>(std::min<Eigen::Index>(band_, n_ - 1 - j));
+        const int m = reach_[j];
         for (int t = 1; t <= m; ++t) out_[j + t] -= cj[t] * z;
       }
       for (Eigen::Index i = n_ - 1; i >= 0; --i) {
         const double* ci = factor_.data() + i * w;
-        const int m = static_cast<int>(std::min<Eigen::Index>(band_, n_ - 1 - i));
-        double s = out_[i];
-        for (int t = 1; t <= m; ++t) s -= ci[t] * out_[i + t];
-        out_[i] = s * invDiagonal_[i];
+        const int m = reach_[i];
+        double s0 = out_[i], s1 = 0.0;
+        int t = 1;
+        for (; t + 1 <= m; t += 2) {
+          s0 -= ci[t] * out_[i + t];
+          s1 -= ci[t + 1] * out_[i + t + 1];
+        }
+        if (t <= m) s0 -= ci[t] * out_[i + t];
+        out_[i] = (s0 + s1) * invDiagonal_[i];
       }
     } else {
       for (Eigen::Index i = 0; i < n_; ++i) in_[i] = x(i, k);

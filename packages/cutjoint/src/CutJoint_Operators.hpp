@@ -97,6 +97,7 @@ private:
   std::vector<long long> bandPlaces_;  ///< (factor_) place in Gamma's values of the lower band, -1: none
   std::vector<double> factor_;
   std::vector<double> invDiagonal_;  ///< 1 / L(i, i)
+  std::vector<int> reach_;           ///< column j of L: rows j + 1 ... j + reach_[j] stored
   // sparse
   Eigen::SparseMatrix<double> rows_;   ///< owned rows x owned columns
   std::vector<long long> places_;      ///< (rows_'s stored entries) place in Gamma's values

@@ -66,6 +66,10 @@ void TrilinosCutSolver::Impl::initialize(const model::CutSet& cuts, const dynami
     for (int r = 0; r < cuts.cuts()[c].rows; ++r) overlapRows.push_back(cuts.cuts()[c].rowAdr + r);
   ownedMap = Teuchos::rcp(new map_type(invalid, Teuchos::ArrayView<const GO>(ownedRows), 0, comm));
   overlapMap = Teuchos::rcp(new map_type(invalid, Teuchos::ArrayView<const GO>(overlapRows), 0, comm));
+  ownedGlobal.resize(ownedMap->getNodeNumElements());
+  for (LO i = 0; i < static_cast<LO>(ownedGlobal.size()); ++i) ownedGlobal[i] = ownedMap->getGlobalElement(i);
+  overlapGlobal.resize(overlapMap->getNodeNumElements());
+  for (LO i = 0; i < static_cast<LO>(overlapGlobal.size()); ++i) overlapGlobal[i] = overlapMap->getGlobalElement(i);
   if (static_cast<int>(ownedMap->getGlobalNumElements()) != cuts.rowCount())
     throw std::logic_error("TrilinosCutSolver: the owners do not cover every cut row once");
   {
@@ -357,8 +361,8 @@ void TrilinosCutSolver::Impl::startFromHold(double t, bool discontinuity)
   if (discontinuity) hold.reset();
   hold.predict(t, guess);
   auto xv = x->getDataNonConst(0);
-  for (LO i = 0; i < static_cast<LO>(ownedMap->getNodeNumElements()); ++i) {
-    const GO row = ownedMap->getGlobalElement(i);
+  for (std::size_t i = 0; i < ownedGlobal.size(); ++i) {
+    const GO row = ownedGlobal[i];
     xv[i] = droppedIndex[row] >= 0 ? 0.0 : guess[row];
   }
 }
@@ -378,9 +382,9 @@ void TrilinosCutSolver::Impl::finishSolve(double t, std::vector<double>& lambda)
   const bool oneRank = comm->getSize() == 1;
   if (!oneRank) xOverlap->doImport(*x, *importer, Tpetra::INSERT);
   const mv_type& from = oneRank ? *x : *xOverlap;
-  const map_type& rows = oneRank ? *ownedMap : *overlapMap;
+  const std::vector<GO>& rows = oneRank ? ownedGlobal : overlapGlobal;
   auto xo = from.getData(0);
-  for (LO i = 0; i < static_cast<LO>(rows.getNodeNumElements()); ++i) lambda[rows.getGlobalElement(i)] = xo[i];
+  for (std::size_t i = 0; i < rows.size(); ++i) lambda[rows[i]] = xo[i];
   if (lastSingular) {
     // loads at a singular position predict nothing (they are not unique, and
     // near it they are large): the next solve starts from zero
@@ -389,7 +393,7 @@ void TrilinosCutSolver::Impl::finishSolve(double t, std::vector<double>& lambda)
     return;
   }
   auto xv = x->getData(0);
-  for (LO i = 0; i < static_cast<LO>(ownedMap->getNodeNumElements()); ++i) guess[ownedMap->getGlobalElement(i)] = xv[i];
+  for (std::size_t i = 0; i < ownedGlobal.size(); ++i) guess[ownedGlobal[i]] = xv[i];
   hold.record(t, guess);
 }
 

@@ -83,6 +83,7 @@ struct TrilinosCutSolver::Impl {
   /// One solve by `cg` from x; true when it converged (else `breakdown` may say why).
   bool solveKeptCg(std::string& breakdown);
   Teuchos::RCP<mv_type> residual;  ///< Psi - Gamma x, kept for residualNorms()
+  std::vector<GO> ownedGlobal, overlapGlobal;  ///< the global row of each local one, owned and overlap maps
   Teuchos::RCP<amesos_type> direct;
   std::vector<double> guess;
 
@@ -174,13 +175,25 @@ struct TrilinosCutSolver::Impl {
   /// |Psi - Gamma x| and |Psi| of the Trilinos system (collective).
   std::pair<double, double> residualNorms() const
   {
+    // the difference and both sums of squares in one pass over the local
+    // rows, one sum over the ranks (Tpetra's update and two norm2 cost more
+    // in views and checks than the arithmetic of a few hundred rows)
     mv_type& r = *residual;
     gammaOp->apply(*x, r);
-    r.update(1.0, *psi, -1.0);
-    Teuchos::Array<SC> rn(1), bn(1);
-    r.norm2(rn());
-    psi->norm2(bn());
-    return {rn[0], bn[0]};
+    double sums[2] = {0.0, 0.0}, global[2] = {0.0, 0.0};
+    {
+      const auto rv = r.getLocalViewHost(Tpetra::Access::ReadWrite);
+      const auto pv = psi->getLocalViewHost(Tpetra::Access::ReadOnly);
+      for (std::size_t i = 0; i < rv.extent(0); ++i) {
+        const double b = pv(i, 0), e = b - rv(i, 0);
+        rv(i, 0) = e;
+        sums[0] += e * e;
+        sums[1] += b * b;
+      }
+    }
+    if (comm->getSize() > 1) Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, 2, sums, global);
+    else std::copy(sums, sums + 2, global);
+    return {std::sqrt(global[0]), std::sqrt(global[1])};
   }
   /// residualNorms() of this solve where solveKrylov() measured them already.
   std::optional<std::pair<double, double>> measuredResidual;

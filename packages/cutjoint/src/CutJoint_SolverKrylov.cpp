@@ -160,7 +160,12 @@ bool TrilinosCutSolver::Impl::solveKeptCg(std::string& breakdown)
     cgProblemSet = true;
   }
   gammaOp->apply(*x, *residual);
-  residual->update(1.0, *psi, -1.0);
+  {
+    // Psi - Gamma x in place, on the local rows (Tpetra's update costs more in views than a few hundred rows)
+    const auto rv = residual->getLocalViewHost(Tpetra::Access::ReadWrite);
+    const auto pv = psi->getLocalViewHost(Tpetra::Access::ReadOnly);
+    for (std::size_t i = 0; i < rv.extent(0); ++i) rv(i, 0) = pv(i, 0) - rv(i, 0);
+  }
   cgStop->reset();
   cg->resetNumIters();
   Belos::CGIterationState<SC, mv_type> start;
@@ -187,7 +192,7 @@ void TrilinosCutSolver::sparseSolveIntoSolution(const model::CutSet& cuts, const
   reportConditioning(cuts, t, cond);
   d.unturn(cuts, x);
   auto xv = d.x->getDataNonConst(0);
-  for (LO i = 0; i < static_cast<LO>(d.ownedMap->getNodeNumElements()); ++i) xv[i] = x[d.ownedMap->getGlobalElement(i)];
+  for (std::size_t i = 0; i < d.ownedGlobal.size(); ++i) xv[i] = x[d.ownedGlobal[i]];
   d.stats.iterations = 0;
 }
 

@@ -28,6 +28,7 @@ using spatial::Vec6;
 /// blocks with the same (row, column) cut add up.
 struct CutSystemValues {
   struct Block {
+    Block() {}  // not value-initialized: resize() would zero 300 bytes a block before they are written
     int rowCut = 0, colCut = 0;
     Mat6 value;  ///< rows(rowCut) x rows(colCut) used
   };

@@ -141,11 +141,18 @@ void handleStep(const Model& m, double t, const SubchainData& d, SubchainHandles
       }
     }
     Vec8* V = h.Vat(i, a);
+    // at the handle's own body Y is the identity: V = P; and a floating
+    // base's P is the identity too (V, below, the unit vectors)
+    const bool atHandle = j == h.body[i], unitV = atHandle && j == 0 && d.floatingBase;
     // V = Y P with the columns summed in pairs: the pass is one long chain
     // of dependent updates of Y, so its latency is what counts
     if constexpr (kInertia)
       for (int r = 0; r < nu; ++r) {
         const Vec6& P = d.P[a + r];
+        if (atHandle) {
+          V[r] << P, 0.0, 0.0;
+          continue;
+        }
         V[r] = (Y.col(0) * P[0] + Y.col(1) * P[1]) + (Y.col(2) * P[2] + Y.col(3) * P[3]) +
                (Y.col(4) * P[4] + Y.col(5) * P[5]);
       }
@@ -163,6 +170,16 @@ void handleStep(const Model& m, double t, const SubchainData& d, SubchainHandles
         // T (eq. 22) applied to W: W - U M_kk^-1 V^T, i.e. Y - V (M_kk^-1 U)^T
         if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
       }
+    } else if (unitV) {
+      // V = I: V M_kk^-1 is M_kk^-1, and Lambda += M_kk^-1
+      Vec8 VD[6];
+      for (int r = 0; r < nu; ++r) {
+        VD[r] << Dinv.col(r), 0.0, 0.0;
+        if constexpr (kForce) A0 += VD[r] * d.u[a + r];
+        if constexpr (kInertia) L.col(r) += VD[r];
+      }
+      if (kInertia && jp >= 0)
+        for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
     } else {
       Vec8 VD[6];
       for (int r = 0; r < nu; ++r) {

@@ -97,23 +97,32 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
   // G: load on the handle per unit lambda_c: chi^T on the child, -S chi^T on the parent
   for (SubchainHandles::Touch& tc : h.touch) {
     const CutKinematics& ck = cutKin[tc.cut];
-    tc.G.setZero();
-    for (int r = 0; r < ck.rows; ++r) {
+    // column by column, the zeros past the rows too (a setZero() of the
+    // whole was a string store, slow on 288 bytes)
+    for (int r = 0; r < 6; ++r) {
+      if (r >= ck.rows) {
+        tc.G.col(r) = Vec6::Zero();
+        continue;
+      }
       const Vec6 col = ck.chi.row(r).transpose();
       tc.G.col(r) = tc.child ? col : Vec6(-ck.S.shiftForce(col));
     }
   }
   const int nh = h.nh(), nt = static_cast<int>(h.touch.size());
-  // Lambda_ab G_b once for each handle a and touch b, then G_a^T of it for
-  // a <= b; below the diagonal its transpose (Gamma is symmetric: Lambda_ba =
-  // Lambda_ab^T), in the order of the touches, written in place in `values`
+  // Lambda_ab G_b once for each handle a and touch b, column by column over
+  // the cut's rows, then G_a^T of it for a <= b, entry by entry over the rows
+  // used (a diagonal block's upper half, mirrored); below the diagonal its
+  // transpose (Gamma is symmetric: Lambda_ba = Lambda_ab^T), in the order of
+  // the touches, written in place in `values`. Only each block's
+  // rows(rowCut) x rows(colCut) corner is formed, the rest is not read
+  // (a fixed-size 6 x 6 product formed the zeros too, at twice the work).
   h.blocks.resize(static_cast<std::size_t>(nh) * nt);
   for (int i = 0; i < nh; ++i)
     for (int y = 0; y < nt; ++y) {
       const SubchainHandles::Touch& b = h.touch[y];
-      // G's columns past a cut's rows are zero: the fixed-size 6 x 6 product
-      // (no temporaries on the heap) leaves zeros past them too
-      h.blocks[i * nt + y].noalias() = h.Lambda[i * nh + b.handle] * b.G;
+      const Mat6& L = h.Lambda[i * nh + b.handle];
+      Mat6& LG = h.blocks[i * nt + y];
+      for (int c = 0, rb = cutKin[b.cut].rows; c < rb; ++c) LG.col(c).noalias() = L * b.G.col(c);
     }
   const std::size_t first = values.gamma.size();
   values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
@@ -121,15 +130,22 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
   for (int x = 0; x < nt; ++x)
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
+      const int ra = cutKin[a.cut].rows, rb = cutKin[b.cut].rows;
+      const Mat6& LG = h.blocks[a.handle * nt + y];
       CutSystemValues::Block& g = out[x * nt + y];
       g.rowCut = a.cut;
       g.colCut = b.cut;
-      g.value.noalias() = a.G.transpose() * h.blocks[a.handle * nt + y];
-      if (y > x) {
+      if (y == x) {
+        for (int c = 0; c < rb; ++c)
+          for (int r = 0; r <= c; ++r) g.value(r, c) = g.value(c, r) = a.G.col(r).dot(LG.col(c));
+      } else {
+        for (int c = 0; c < rb; ++c)
+          for (int r = 0; r < ra; ++r) g.value(r, c) = a.G.col(r).dot(LG.col(c));
         CutSystemValues::Block& gt = out[y * nt + x];
         gt.rowCut = b.cut;
         gt.colCut = a.cut;
-        gt.value = g.value.transpose();
+        for (int c = 0; c < ra; ++c)
+          for (int r = 0; r < rb; ++r) gt.value(r, c) = g.value(c, r);
       }
     }
   for (int x = 0; x < nt; ++x) {

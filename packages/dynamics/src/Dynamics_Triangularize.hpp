@@ -59,6 +59,45 @@ inline bool invertSymmetricPositive(const double* D, int n, double* out)
   return true;
 }
 
+/// The inverse of a symmetric positive definite 3 x 3 matrix (its lower
+/// half read), by cofactors: false where it is not positive definite by
+/// its leading minors.
+inline bool invertSymmetricPositive3(const Mat3& A, Mat3& out)
+{
+  const double a = A(0, 0), b = A(1, 0), c = A(2, 0), e = A(1, 1), f = A(2, 1), i = A(2, 2);
+  const double c00 = e * i - f * f, c01 = c * f - b * i, c02 = b * f - c * e;
+  const double det = a * c00 + b * c01 + c * c02;
+  if (!(a > 0.0) || !(a * e - b * b > 0.0) || !(det > 0.0)) return false;
+  const double inv = 1.0 / det;
+  out(0, 0) = c00 * inv;
+  out(1, 0) = out(0, 1) = c01 * inv;
+  out(2, 0) = out(0, 2) = c02 * inv;
+  out(1, 1) = (a * i - c * c) * inv;
+  out(2, 1) = out(1, 2) = (b * c - a * f) * inv;
+  out(2, 2) = (a * e - b * b) * inv;
+  return true;
+}
+
+/// M_kk^-1 of a floating base whose I-hat has no coupling of turning and
+/// moving (a body alone: its rotational inertia and its mass), the two 3 x 3
+/// halves inverted apart; false where I-hat couples them or a half is not
+/// positive definite.
+inline bool invertUncoupledInertia(const Mat6& I, double* out)
+{
+  for (int c = 0; c < 3; ++c)
+    for (int r = 3; r < 6; ++r)
+      if (I(r, c) != 0.0) return false;
+  Mat3 Ai, Bi;
+  if (!invertSymmetricPositive3(I.topLeftCorner<3, 3>(), Ai) ||
+      !invertSymmetricPositive3(I.bottomRightCorner<3, 3>(), Bi))
+    return false;
+  Eigen::Map<Mat6> D(out);
+  D.setZero();
+  D.topLeftCorner<3, 3>() = Ai;
+  D.bottomRightCorner<3, 3>() = Bi;
+  return true;
+}
+
 }  // namespace detail
 
 /// triangularizeTipToBase() (Dynamics_Recursive.hpp) calling after(j): of
@@ -130,24 +169,36 @@ inline void triangularizeTipToBase(const Model& m, double t, const Vec6* R, cons
       const Vec6* P = &d.P[a];
       Vec6* U = &d.U[a];
       double* Dinv = d.Dinv.data() + d.dAdr[j];  // nu x nu, column-major
+      // a floating base's P is the identity: U = I-hat and M_kk = I-hat
+      const bool unitP = j == 0 && d.floatingBase;
       if constexpr (kInertia) {
-        double D[36];  // M_kk = P^T I-hat P, lower half, column-major with stride 6
-        for (int r = 0; r < nu; ++r) {
-          const Vec6& Pr = P[r];
-          U[r] = (I.col(0) * Pr[0] + I.col(1) * Pr[1]) + (I.col(2) * Pr[2] + I.col(3) * Pr[3]) +
-                 (I.col(4) * Pr[4] + I.col(5) * Pr[5]);
-          for (int r2 = 0; r2 <= r; ++r2) D[r + 6 * r2] = P[r2].dot(U[r]);
-        }
-        if (!detail::invertSymmetricPositive(D, nu, Dinv)) {
-          // not positive definite (a massless body): the general inverse, as before
-          MatX full(nu, nu);
-          for (int c = 0; c < nu; ++c)
-            for (int r = c; r < nu; ++r) full(r, c) = full(c, r) = D[r + 6 * c];
-          Eigen::Map<MatX>(Dinv, nu, nu) = full.inverse();
+        if (unitP && nu == 6 && detail::invertUncoupledInertia(I, Dinv)) {
+          // a body alone: its inertia's two halves inverted apart
+          for (int r = 0; r < 6; ++r) U[r] = I.col(r);
+        } else {
+          double D[36];  // M_kk = P^T I-hat P, lower half, column-major with stride 6
+          for (int r = 0; r < nu; ++r) {
+            if (unitP) {
+              U[r] = I.col(r);
+              for (int r2 = 0; r2 <= r; ++r2) D[r + 6 * r2] = I(r2, r);
+              continue;
+            }
+            const Vec6& Pr = P[r];
+            U[r] = (I.col(0) * Pr[0] + I.col(1) * Pr[1]) + (I.col(2) * Pr[2] + I.col(3) * Pr[3]) +
+                   (I.col(4) * Pr[4] + I.col(5) * Pr[5]);
+            for (int r2 = 0; r2 <= r; ++r2) D[r + 6 * r2] = P[r2].dot(U[r]);
+          }
+          if (!detail::invertSymmetricPositive(D, nu, Dinv)) {
+            // not positive definite (a massless body): the general inverse, as before
+            MatX full(nu, nu);
+            for (int c = 0; c < nu; ++c)
+              for (int r = c; r < nu; ++r) full(r, c) = full(c, r) = D[r + 6 * c];
+            Eigen::Map<MatX>(Dinv, nu, nu) = full.inverse();
+          }
         }
       }
       if constexpr (kForce)
-        for (int r = 0; r < nu; ++r) d.u[a + r] = tau[r] + P[r].dot(F);
+        for (int r = 0; r < nu; ++r) d.u[a + r] = tau[r] + (unitP ? F[r] : P[r].dot(F));
       after(j);
       if (jp < 0) continue;
       // U M_kk^-1, column by column
