@@ -214,24 +214,25 @@ void RankLdlt::compute()
     for (std::size_t k = 0; k < bandPlaces_.size(); ++k) f[k] = place[k] < 0 ? 0.0 : value(place[k]);
     double largest = 0.0;
     for (Eigen::Index i = 0; i < n_; ++i) largest = std::max(largest, f[i * w]);
-    // right-looking, column by column: column j scaled by 1 / L(j, j), then
-    // its outer product off the columns after it within the band; the updates
-    // are independent of one another (a left-looking dot product per entry
-    // was one chain of dependent subtractions)
+    // L D L^T, right-looking, column by column: column j's outer product
+    // over its pivot taken off the columns after it within its reach, then
+    // the column divided by the pivot. The updates are independent of one
+    // another (a left-looking dot product per entry was one chain of
+    // dependent subtractions), and no square root lies on the chain from
+    // one pivot to the next
     for (Eigen::Index j = 0; j < n_; ++j) {
-      double* cj = f + j * w;  // cj[t] = L(j + t, j)
-      const double s = cj[0];
-      if (!(largest > 0.0) || !(s > 1e-14 * largest)) singular(s, largest);
-      const double ljj = std::sqrt(s), inv = 1.0 / ljj;
-      cj[0] = ljj;
+      double* cj = f + j * w;  // cj[0] = D(j), cj[t] = L(j + t, j) once done
+      const double pivot = cj[0];
+      if (!(largest > 0.0) || !(pivot > 1e-14 * largest)) singular(pivot, largest);
+      const double inv = 1.0 / pivot;
       invDiagonal_[j] = inv;
       const int m = reach_[j];
-      for (int t = 1; t <= m; ++t) cj[t] *= inv;
       for (int t = 1; t <= m; ++t) {
         double* ct = f + (j + t) * w;  // ct[u - t] = A(j + u, j + t)
-        const double l = cj[t];
+        const double l = cj[t] * inv;
         for (int u = t; u <= m; ++u) ct[u - t] -= cj[u] * l;
       }
+      for (int t = 1; t <= m; ++t) cj[t] *= inv;
     }
     return;
   }
@@ -250,13 +251,13 @@ void RankLdlt::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, S
   const int w = band_ + 1;
   for (std::size_t k = 0; k < y.extent(1); ++k) {
     if (band_ >= 0) {
-      // L z = x by columns (each z_j taken off the rows below it), then
-      // L^T out = z by rows of L^T, which are L's columns
+      // L z = x by columns (each z_j taken off the rows below it) and D^-1
+      // on the way, then L^T out = D^-1 z by rows of L^T, which are L's columns
       for (Eigen::Index i = 0; i < n_; ++i) out_[i] = x(i, k);
       for (Eigen::Index j = 0; j < n_; ++j) {
         const double* cj = factor_.data() + j * w;
-        const double z = out_[j] * invDiagonal_[j];
-        out_[j] = z;
+        const double z = out_[j];
+        out_[j] = z * invDiagonal_[j];
         const int m = reach_[j];
         for (int t = 1; t <= m; ++t) out_[j + t] -= cj[t] * z;
       }
@@ -270,7 +271,7 @@ void RankLdlt::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, S
           s1 -= ci[t + 1] * out_[i + t + 1];
         }
         if (t <= m) s0 -= ci[t] * out_[i + t];
-        out_[i] = (s0 + s1) * invDiagonal_[i];
+        out_[i] = s0 + s1;
       }
     } else {
       for (Eigen::Index i = 0; i < n_; ++i) in_[i] = x(i, k);

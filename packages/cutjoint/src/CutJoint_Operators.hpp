@@ -77,7 +77,7 @@ private:
 /// at every solve: Gamma's exact inverse on one rank, block Jacobi by ranks
 /// (additive Schwarz without overlap) on several. A band of at most
 /// kBandLimit sub-diagonals (a chain's Gamma has 2(6 - nu) - 1; a tree's
-/// after Reverse Cuthill-McKee, often few) is factored by banded Cholesky;
+/// after Reverse Cuthill-McKee, often few) is factored by banded L D L^T (no square roots);
 /// a wider one by sparse LDL^T, its pattern analysed once.
 class RankLdlt final : public CutPreconditioner {
 public:
@@ -93,10 +93,10 @@ private:
   [[noreturn]] void singular(double pivot, double largest) const;
   Eigen::Index n_ = 0;
   int band_ = -1;
-  // banded: L column by column, L(j + t, j) at factor_[j * (band_ + 1) + t]
+  // banded L D L^T: column by column, D(j) at factor_[j * (band_ + 1)], L(j + t, j) at factor_[j * (band_ + 1) + t]
   std::vector<long long> bandPlaces_;  ///< (factor_) place in Gamma's values of the lower band, -1: none
   std::vector<double> factor_;
-  std::vector<double> invDiagonal_;  ///< 1 / L(i, i)
+  std::vector<double> invDiagonal_;  ///< 1 / D(i)
   std::vector<int> reach_;           ///< column j of L: rows j + 1 ... j + reach_[j] stored
   // sparse
   Eigen::SparseMatrix<double> rows_;   ///< owned rows x owned columns

@@ -104,8 +104,15 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
         tc.G.col(r) = Vec6::Zero();
         continue;
       }
-      const Vec6 col = ck.chi.row(r).transpose();
-      tc.G.col(r) = tc.child ? col : Vec6(-ck.S.shiftForce(col));
+      if (tc.child) {
+        tc.G.col(r) = ck.chi.row(r).transpose();
+        continue;
+      }
+      // -S chi^T: the moment about the parent's mass center, by halves (a
+      // whole Vec6 read back right after its halves were written stalls)
+      const Vec3 n = ck.chi.row(r).head<3>().transpose(), f = ck.chi.row(r).tail<3>().transpose();
+      tc.G.col(r).head<3>() = -(n + ck.S.r().cross(f));
+      tc.G.col(r).tail<3>() = -f;
     }
   }
   const int nh = h.nh(), nt = static_cast<int>(h.touch.size());
