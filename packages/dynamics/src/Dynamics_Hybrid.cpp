@@ -142,7 +142,8 @@ void HybridDynamics::formCutKinematics()
 {
   for (int c : plan_.formedCuts) {
     const model::CutJoint& cut = cuts_.cuts()[c];
-    cutKin_[c] = cut.isLoop() ? evaluateLoopJoint(model_, cut.loop, kin_) : treeCutKinematics(cut, data_[cut.distal], kin_);
+    if (cut.isLoop()) cutKin_[c] = evaluateLoopJoint(model_, cut.loop, kin_);
+    else treeCutKinematics(cut, data_[cut.distal], kin_, cutKin_[c]);
   }
 }
 

@@ -96,8 +96,10 @@ void backSubstituteWithHandles(const Model& m, double t, const CutSet& cuts, con
 
 /// Tree cut c's geometry from its distal subchain's data (P and kappa of the
 /// cut joint) and the world kinematics of its bodies: chi spanning the
-/// complement of P (eq. 32) and the shift from the parent's mass center.
-CutKinematics treeCutKinematics(const model::CutJoint& cut, const SubchainData& distal, const BodyKinematics& kin);
+/// complement of P (eq. 32) and the shift from the parent's mass center,
+/// written over `ck`.
+void treeCutKinematics(const model::CutJoint& cut, const SubchainData& distal, const BodyKinematics& kin,
+                       CutKinematics& ck);
 
 /// A cut joint's own spring, damper and forces as an equal and opposite pair
 /// of loads along its free directions: F = P (P^T P)^-1 tau on the child.

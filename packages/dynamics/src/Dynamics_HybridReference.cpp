@@ -23,7 +23,8 @@ void hybridAccelerations(const Model& m, const model::CutSet& cuts, CutSystemSol
   std::vector<CutKinematics> cutKin(nc);
   for (int c = 0; c < nc; ++c) {
     const model::CutJoint& cut = cuts.cuts()[c];
-    cutKin[c] = cut.isLoop() ? evaluateLoopJoint(m, cut.loop, kin) : treeCutKinematics(cut, data[cut.distal], kin);
+    if (cut.isLoop()) cutKin[c] = evaluateLoopJoint(m, cut.loop, kin);
+    else treeCutKinematics(cut, data[cut.distal], kin, cutKin[c]);
     if (!cut.isLoop() && cutKin[c].nu > 0 && m.jointLoads()[cut.joint].active()) addCutJointLoad(m, cut, cutKin[c], loads);
   }
   // tip to base: triangularization with the handles' pass (eqs. 14-22, 27-30), the blocks of Gamma and Psi (eq. 33)

@@ -198,19 +198,24 @@ void backSubstituteWithHandles(const Model& m, double t, const CutSet& cuts, con
   solveBaseToTip(m, t, d);
 }
 
-CutKinematics treeCutKinematics(const model::CutJoint& cut, const SubchainData& distal, const BodyKinematics& kin)
+void treeCutKinematics(const model::CutJoint& cut, const SubchainData& distal, const BodyKinematics& kin,
+                       CutKinematics& ck)
 {
-  CutKinematics ck;
   ck.nu = distal.nuCut;
   ck.rows = cut.rows;
   ck.P = distal.Pcut;
   ck.kappa = distal.kappa;
+  ck.positionError.setZero();
+  ck.velocityError.setZero();
   // chi: orthonormal rows spanning the complement of P in world, mass-center terms (eq. 32)
-  ck.chi.setZero();
-  ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(Mat6x(distal.Pcut.leftCols(ck.nu)));
+  if (ck.nu == 1) {
+    spatial::orthogonalComplementOfOne(distal.Pcut.col(0), ck.chi);
+  } else {
+    ck.chi.setZero();
+    ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(Mat6x(distal.Pcut.leftCols(ck.nu)));
+  }
   const Vec3 cp = cut.parentBody >= 0 ? kin.com[cut.parentBody] : Vec3::Zero();
   ck.S = Shift(kin.com[cut.joint] - cp);
-  return ck;
 }
 
 void addCutJointLoad(const Model& m, const model::CutJoint& cut, const CutKinematics& ck, AppliedLoads& loads)

@@ -81,6 +81,25 @@ inline Mat3 rotationFromWxyz(const double* wxyz)
   return Quat(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).normalized().toRotationMatrix();
 }
 
+/// orthogonalComplement() of one column a (a revolute or prismatic joint's
+/// chi), written into the first five rows of chi, its sixth row zero: one
+/// reflector, H = I - tau w w^T with w = (1, e); QR's Q is H, and its last
+/// five columns are (H symmetric) its last five rows, formed here without
+/// the QR's general machinery, column by column.
+inline void orthogonalComplementOfOne(const Eigen::Matrix<double, 6, 1>& a, Mat6& chi)
+{
+  Eigen::Matrix<double, 5, 1> e;
+  double tau = 0.0, beta = 0.0;
+  a.makeHouseholder(e, tau, beta);
+  const Eigen::Matrix<double, 5, 1> te = -tau * e;
+  chi.col(0).head<5>() = te;  // w_0 = 1
+  for (int c = 1; c < 6; ++c) {
+    chi.col(c).head<5>() = te * e[c - 1];
+    chi(c - 1, c) += 1.0;
+  }
+  chi.row(5).setZero();
+}
+
 /// Rows spanning the orthogonal complement of the columns of A (6 x n, full
 /// column rank): a (6-n) x 6 matrix chi with chi * A = 0 and chi chi^T = U
 /// (the chi of eq. 32).
@@ -90,18 +109,9 @@ orthogonalComplement(const Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>& A)
   const int n = static_cast<int>(A.cols());
   if (n == 0) return Mat6::Identity();
   if (n == 1) {
-    // one reflector, H = I - tau w w^T with w = (1, e): QR's Q is H, and its
-    // last five columns are (H symmetric) its last five rows, formed here
-    // without the QR's general machinery (a revolute or prismatic joint's chi)
-    const Eigen::Matrix<double, 6, 1> a = A.col(0);
-    Eigen::Matrix<double, 5, 1> e;
-    double tau = 0.0, beta = 0.0;
-    a.makeHouseholder(e, tau, beta);
-    Eigen::Matrix<double, 6, 1> w;
-    w << 1.0, e;
-    Eigen::Matrix<double, 5, 6> chi = (-tau * e) * w.transpose();
-    chi.rightCols<5>().diagonal().array() += 1.0;
-    return chi;
+    Mat6 chi;
+    orthogonalComplementOfOne(A.col(0), chi);
+    return chi.topRows<5>();
   }
   Eigen::HouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(A);
   const Mat6 Q = qr.householderQ();
