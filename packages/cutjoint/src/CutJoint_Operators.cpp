@@ -99,6 +99,7 @@ void CutBlocks::compute()
       }
     double largest = 0.0;
     for (int i = 0; i < n; ++i) largest = std::max(largest, g[i][i]);
+    double rl[6];  // 1 / L(j, j): no division on the chains below but these
     for (int j = 0; j < n; ++j) {
       double pivot = g[j][j];
       for (int k = 0; k < j; ++k) pivot -= l[j][k] * l[j][k];
@@ -109,29 +110,31 @@ void CutBlocks::compute()
                                  std::to_string(gamma_->getRowMap()->getGlobalElement(blocks_[b].first)) +
                                  " is singular");
       l[j][j] = std::sqrt(pivot);
+      rl[j] = 1.0 / l[j][j];
       for (int i = j + 1; i < n; ++i) {
         double s = g[i][j];
         for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-        l[i][j] = s / l[j][j];
+        l[i][j] = s * rl[j];
       }
     }
-    // inverse = L^-T L^-1, a column of the identity at a time
+    // L^-1 (lower), then the inverse L^-T L^-1, its upper half mirrored
+    double li[6][6] = {};
+    for (int c = 0; c < n; ++c) {
+      li[c][c] = rl[c];
+      for (int i = c + 1; i < n; ++i) {
+        double s = 0.0;
+        for (int k = c; k < i; ++k) s -= l[i][k] * li[k][c];
+        li[i][c] = s * rl[i];
+      }
+    }
     Block& inv = inverse_[b];
     inv.resize(n, n);
-    for (int c = 0; c < n; ++c) {
-      double y[6];
-      for (int i = 0; i < n; ++i) {
-        double s = i == c ? 1.0 : 0.0;
-        for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
-        y[i] = s / l[i][i];
+    for (int c = 0; c < n; ++c)
+      for (int r = c; r < n; ++r) {
+        double s = 0.0;
+        for (int k = r; k < n; ++k) s += li[k][r] * li[k][c];
+        inv(r, c) = inv(c, r) = s;
       }
-      for (int i = n - 1; i >= 0; --i) {
-        double s = y[i];
-        for (int k = i + 1; k < n; ++k) s -= l[k][i] * y[k];
-        y[i] = s / l[i][i];
-      }
-      for (int i = 0; i < n; ++i) inv(i, c) = y[i];
-    }
   }
 }
 

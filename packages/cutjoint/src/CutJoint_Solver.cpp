@@ -178,6 +178,8 @@ void TrilinosCutSolver::Impl::layoutEntries(const model::CutSet& cuts, const dyn
     }
     // each block entry's own place in Gamma's value array, where every one has one
     blockValuePlaces.clear();
+    droppedEntries.clear();
+    droppedEntriesOf.clear();
     bool everyOne = true;
     for (const std::vector<int>& places : blockEntries)
       for (int q : places) {
@@ -206,7 +208,7 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
   if (values.gamma.size() != blockEntries.size())
     throw std::logic_error("TrilinosCutSolver: Gamma's blocks changed between solves");
   const bool oneRank = comm->getSize() == 1;
-  if (oneRank && selection.dropped.empty() && !blockValuePlaces.empty()) {
+  if (oneRank && !blockValuePlaces.empty()) {
     // each block entry added straight into its place in Gamma's values
     const auto gv = gamma->getLocalMatrixHost().values;
     for (std::size_t p = 0; p < gv.extent(0); ++p) gv(p) = 0.0;
@@ -215,6 +217,17 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
       const int rows = cuts.cuts()[b.rowCut].rows, cols = cuts.cuts()[b.colCut].rows;
       for (int i = 0; i < rows; ++i)
         for (int j = 0; j < cols; ++j) gv(*place++) += b.value(i, j);
+    }
+    if (!selection.dropped.empty()) {
+      // dropped rows and columns decoupled: zero, and decoupledDiagonal on
+      // their diagonal; their entries listed again only when the rows change
+      if (droppedEntriesOf != selection.dropped) {
+        droppedEntries.clear();
+        for (std::size_t p = 0; p < entryRow.size(); ++p)
+          if (droppedIndex[entryRow[p]] >= 0 || droppedIndex[entryCol[p]] >= 0) droppedEntries.push_back(p);
+        droppedEntriesOf = selection.dropped;
+      }
+      for (std::size_t p : droppedEntries) gv(p) = entryRow[p] == entryCol[p] ? decoupledDiagonal : 0.0;
     }
   } else {
     fillSummed(cuts, values);

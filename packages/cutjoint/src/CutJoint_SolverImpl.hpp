@@ -240,6 +240,9 @@ struct TrilinosCutSolver::Impl {
   /// blocks' order (empty: through summedValues), and each row's local index
   std::vector<int> blockValuePlaces;
   std::vector<LO> localOfRow;
+  /// one rank: the entries of Gamma in dropped rows or columns, for the rows `droppedEntriesOf`
+  std::vector<std::size_t> droppedEntries;
+  std::vector<int> droppedEntriesOf;
   /// the blocks summed into summedValues, then onto Gamma's values (several
   /// ranks, or dropped rows)
   void fillSummed(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
