@@ -131,6 +131,11 @@ TEST(Rotation, OrthogonalComplementOfOneColumnIsTheQrOne)
     Eigen::HouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(A);
     const Mat6 Q = qr.householderQ();
     EXPECT_LT((chi - Q.rightCols(5).transpose()).norm(), 1e-15) << a.transpose();
+    // written in place (a tree cut's chi): the same rows, every entry of the sixth zeroed
+    Mat6 into = Mat6::Constant(7.0);
+    orthogonalComplementOfOne(a, into);
+    EXPECT_TRUE(into.topRows<5>() == chi) << a.transpose();
+    EXPECT_TRUE(into.row(5).isZero(0.0));
   }
 }
 
