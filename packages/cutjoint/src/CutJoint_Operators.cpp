@@ -172,22 +172,10 @@ RankLdlt::RankLdlt(Teuchos::RCP<const crs_type> gamma) : CutPreconditioner(std::
   out_.resize(n_);
   if (band <= kBandLimit) {
     band_ = band;
-    const int w = band_ + 1;
-    bandPlaces_.assign(static_cast<std::size_t>(n_) * w, -1);
-    factor_.assign(bandPlaces_.size(), 0.0);
-    invDiagonal_.assign(n_, 0.0);
+    std::vector<BandLdlt::Entry> lower;
     for (const auto& e : entries)
-      if (e.col() <= e.row()) bandPlaces_[e.col() * w + (e.row() - e.col())] = static_cast<long long>(e.value()) - 1;
-    // each column's reach below the diagonal: its last stored row, made
-    // nondecreasing from column to column (the fill of L stays inside), so
-    // that a cut's first rows, which reach less far, are not swept to the band
-    reach_.assign(n_, 0);
-    for (const auto& e : entries)
-      if (e.col() < e.row()) reach_[e.col()] = std::max(reach_[e.col()], static_cast<int>(e.row()));
-    for (Eigen::Index j = 0, last = 0; j < n_; ++j) {
-      last = std::max<Eigen::Index>({last, j, reach_[j]});
-      reach_[j] = static_cast<int>(last - j);
-    }
+      if (e.col() <= e.row()) lower.push_back({e.row(), e.col(), static_cast<long long>(e.value()) - 1});
+    banded_.analyze(static_cast<int>(n_), lower);
     return;
   }
   rows_.resize(n_, n_);
@@ -211,32 +199,10 @@ void RankLdlt::compute()
   const auto& value = local_.values;
   if (n_ == 0) return;
   if (band_ >= 0) {
-    const int w = band_ + 1;
-    const long long* place = bandPlaces_.data();
-    double* f = factor_.data();
-    for (std::size_t k = 0; k < bandPlaces_.size(); ++k) f[k] = place[k] < 0 ? 0.0 : value(place[k]);
-    double largest = 0.0;
-    for (Eigen::Index i = 0; i < n_; ++i) largest = std::max(largest, f[i * w]);
-    // L D L^T, right-looking, column by column: column j's outer product
-    // over its pivot taken off the columns after it within its reach, then
-    // the column divided by the pivot. The updates are independent of one
-    // another (a left-looking dot product per entry was one chain of
-    // dependent subtractions), and no square root lies on the chain from
-    // one pivot to the next
-    for (Eigen::Index j = 0; j < n_; ++j) {
-      double* cj = f + j * w;  // cj[0] = D(j), cj[t] = L(j + t, j) once done
-      const double pivot = cj[0];
+    banded_.factor(value, [this](double pivot, double largest) {
       if (!(largest > 0.0) || !(pivot > 1e-14 * largest)) singular(pivot, largest);
-      const double inv = 1.0 / pivot;
-      invDiagonal_[j] = inv;
-      const int m = reach_[j];
-      for (int t = 1; t <= m; ++t) {
-        double* ct = f + (j + t) * w;  // ct[u - t] = A(j + u, j + t)
-        const double l = cj[t] * inv;
-        for (int u = t; u <= m; ++u) ct[u - t] -= cj[u] * l;
-      }
-      for (int t = 1; t <= m; ++t) cj[t] *= inv;
-    }
+      return true;
+    });
     return;
   }
   for (Eigen::Index k = 0; k < rows_.nonZeros(); ++k) rows_.valuePtr()[k] = value(places_[k]);
@@ -251,31 +217,10 @@ void RankLdlt::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, S
 {
   const auto x = X.getLocalViewHost(Tpetra::Access::ReadOnly);
   const auto y = Y.getLocalViewHost(Tpetra::Access::ReadWrite);
-  const int w = band_ + 1;
   for (std::size_t k = 0; k < y.extent(1); ++k) {
     if (band_ >= 0) {
-      // L z = x by columns (each z_j taken off the rows below it) and D^-1
-      // on the way, then L^T out = D^-1 z by rows of L^T, which are L's columns
       for (Eigen::Index i = 0; i < n_; ++i) out_[i] = x(i, k);
-      for (Eigen::Index j = 0; j < n_; ++j) {
-        const double* cj = factor_.data() + j * w;
-        const double z = out_[j];
-        out_[j] = z * invDiagonal_[j];
-        const int m = reach_[j];
-        for (int t = 1; t <= m; ++t) out_[j + t] -= cj[t] * z;
-      }
-      for (Eigen::Index i = n_ - 1; i >= 0; --i) {
-        const double* ci = factor_.data() + i * w;
-        const int m = reach_[i];
-        double s0 = out_[i], s1 = 0.0;
-        int t = 1;
-        for (; t + 1 <= m; t += 2) {
-          s0 -= ci[t] * out_[i + t];
-          s1 -= ci[t + 1] * out_[i + t + 1];
-        }
-        if (t <= m) s0 -= ci[t] * out_[i + t];
-        out_[i] = s0 + s1;
-      }
+      banded_.solveInPlace(out_.data());
     } else {
       for (Eigen::Index i = 0; i < n_; ++i) in_[i] = x(i, k);
       out_ = ldlt_.solve(in_);

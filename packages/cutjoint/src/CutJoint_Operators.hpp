@@ -13,6 +13,8 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
+
+#include "CutJoint_Band.hpp"
 #include <Tpetra_Import.hpp>
 
 #include "CutJoint_SolverTypes.hpp"
@@ -81,7 +83,7 @@ private:
 /// a wider one by sparse LDL^T, its pattern analysed once.
 class RankLdlt final : public CutPreconditioner {
 public:
-  static constexpr int kBandLimit = 48;
+  static constexpr int kBandLimit = BandLdlt::kBandLimit;
   explicit RankLdlt(Teuchos::RCP<const crs_type> gamma);
   void compute() override;
   void apply(const mv_type& X, mv_type& Y, Teuchos::ETransp mode = Teuchos::NO_TRANS, SC alpha = 1.0,
@@ -93,11 +95,7 @@ private:
   [[noreturn]] void singular(double pivot, double largest) const;
   Eigen::Index n_ = 0;
   int band_ = -1;
-  // banded L D L^T: column by column, D(j) at factor_[j * (band_ + 1)], L(j + t, j) at factor_[j * (band_ + 1) + t]
-  std::vector<long long> bandPlaces_;  ///< (factor_) place in Gamma's values of the lower band, -1: none
-  std::vector<double> factor_;
-  std::vector<double> invDiagonal_;  ///< 1 / D(i)
-  std::vector<int> reach_;           ///< column j of L: rows j + 1 ... j + reach_[j] stored
+  BandLdlt banded_;  ///< where band_ >= 0
   // sparse
   Eigen::SparseMatrix<double> rows_;   ///< owned rows x owned columns
   std::vector<long long> places_;      ///< (rows_'s stored entries) place in Gamma's values

@@ -8,6 +8,8 @@
 
 #include "CutJoint_Solver.hpp"
 
+#include "CutJoint_Band.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -107,6 +109,10 @@ struct TrilinosCutSolver::Impl {
   Eigen::SparseMatrix<double> permuted;
   std::vector<int> permutedFrom;  ///< (permuted's stored entries) place in sparse's values
   bool ldltAnalyzed = false;
+  /// Gamma without loops and of a narrow band (a chain, a tree after RCM):
+  /// factored as it stands by the banded L D L^T instead (`ldlt` unused)
+  bool bandedDirect = false;
+  BandLdlt bandDirect;
   bool singular = false;  ///< the last iterative solve found Gamma singular
 
   // the rows of Gamma that repeat others (CutJoint_Redundancy.hpp): found at

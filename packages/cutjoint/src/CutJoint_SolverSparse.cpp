@@ -1,7 +1,8 @@
 /// \file CutJoint_SolverSparse.cpp
 /// TrilinosCutSolver's sparse path on Gamma's kept rows: Gamma assembled
 /// whole, the redundant rows detected and decoupled, the turned rows of
-/// planar loops, the sparse LDL^T, the minimum-norm and singular-position
+/// planar loops, the sparse LDL^T (or, without loops and within a band of
+/// BandLdlt::kBandLimit, the banded one), the minimum-norm and singular-position
 /// solves (CutJoint_Redundancy.hpp has the tolerances).
 #include "CutJoint_SolverImpl.hpp"
 
@@ -127,6 +128,42 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
 
 bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
 {
+  if (!ldltAnalyzed) {
+    // no loops (Gamma positive definite but where the model degenerates)
+    // and a narrow band: the banded L D L^T in Gamma's own order, without
+    // the sparse one's indexing (a chain's descriptor: a third of the cost)
+    std::vector<BandLdlt::Entry> lower;
+    for (int j = 0; j < sparse.outerSize(); ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, j); it; ++it)
+        if (it.row() >= it.col())
+          lower.push_back({static_cast<int>(it.row()), static_cast<int>(it.col()), &it.valueRef() - sparse.valuePtr()});
+    const bool loops = std::any_of(cutsSeen.begin(), cutsSeen.end(), [](const model::CutJoint& c) { return c.isLoop(); });
+    bandedDirect = !loops && BandLdlt::bandOf(lower) <= BandLdlt::kBandLimit;
+    if (bandedDirect) bandDirect.analyze(static_cast<int>(sparse.rows()), lower);
+  }
+  if (bandedDirect) {
+    ldltAnalyzed = true;
+    // as the sparse LDL^T's test below: every pivot positive and their
+    // ratio at least kSparseRegularPivotRatio; a zero pivot ends it
+    const double* v = sparse.valuePtr();
+    double smallest = 0.0, largest = 0.0;
+    bool positive = true, first = true;
+    const bool done = bandDirect.factor([v](long long p) { return v[p]; }, [&](double pivot, double) {
+      if (pivot == 0.0 || !std::isfinite(pivot)) return false;
+      const double d = std::abs(pivot);
+      smallest = first ? d : std::min(smallest, d);
+      largest = first ? d : std::max(largest, d);
+      first = false;
+      positive = positive && pivot > 0.0;
+      return true;
+    });
+    if (!done) {
+      pivotRatio = 0.0;
+      return false;
+    }
+    pivotRatio = largest > 0.0 ? smallest / largest : 1.0;
+    return positive && pivotRatio >= kSparseRegularPivotRatio;
+  }
   if (!ldltAnalyzed) {
     // the fill-reducing (AMD) order of Gamma's fixed pattern, once; then
     // P Gamma P^T's upper triangle is written in place from Gamma's lower
@@ -389,7 +426,10 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, 
   cond.rows = cond.rank = selection.kept();
   const bool regular = factorSparse(cond.pivotRatio);
   Eigen::VectorXd x;
-  if (regular) {
+  if (regular && bandedDirect) {
+    x = psiGlobal;
+    bandDirect.solveInPlace(x.data());
+  } else if (regular) {
     x = perm * psiGlobal;
     x = ldlt.solve(x);
     x = permInv * x;

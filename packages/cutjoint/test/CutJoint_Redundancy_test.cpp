@@ -16,6 +16,7 @@
 #include <Teuchos_DefaultSerialComm.hpp>
 #include <Teuchos_ParameterList.hpp>
 
+#include "CutJoint_Band.hpp"
 #include "CutJoint_Redundancy.hpp"
 #include "CutJoint_Solver.hpp"
 #include "Dynamics_Hybrid.hpp"
@@ -429,4 +430,70 @@ TEST(RangeBasis, CompletesTheBasisWhereTheBlockHasLessRank)
   EXPECT_NEAR(std::abs(Q.col(1).dot(a.normalized())), 1.0, 1e-14);
   EXPECT_NEAR(Q.col(3).norm(), 1.0, 1e-14);
   EXPECT_NEAR(Q.col(1).dot(Q.col(3)), 0.0, 1e-14);
+}
+
+// The banded L D L^T (CutJoint_Band.hpp, RANK LDLT's and the loop-free
+// direct solve's factorization) against a dense LU solve: random symmetric
+// positive definite matrices whose rows reach back by different amounts (a
+// chain of cuts of 5, 3 and 1 rows: the envelope is not the band), a band
+// of one, and no band at all; its pivots are those of the dense L D L^T;
+// and it stops at the first pivot refused.
+TEST(BandLdlt, SolvesAsTheDenseFactorizationWithinItsEnvelope)
+{
+  std::srand(23);
+  const std::vector<std::vector<int>> shapes = {{5, 5, 5, 5}, {5, 3, 1, 5, 2}, {1, 1, 1}, {6}};
+  for (const std::vector<int>& cutRows : shapes) {
+    // a chain of cuts: each couples its neighbours' rows only
+    std::vector<int> first;
+    int n = 0;
+    for (int r : cutRows) {
+      first.push_back(n);
+      n += r;
+    }
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t c = 0; c < cutRows.size(); ++c) {
+      const int lo = c > 0 ? first[c - 1] : first[c], hi = first[c] + cutRows[c];
+      for (int i = first[c]; i < hi; ++i)
+        for (int j = lo; j <= i; ++j) A(i, j) = A(j, i) = Eigen::internal::random<double>(-1.0, 1.0);
+    }
+    A += (A.cwiseAbs().rowwise().sum().maxCoeff() + 1.0) * Eigen::MatrixXd::Identity(n, n);  // diagonally dominant
+    std::vector<cutjoint::BandLdlt::Entry> lower;
+    std::vector<double> values;
+    for (int j = 0; j < n; ++j)
+      for (int i = j; i < n; ++i)
+        if (A(i, j) != 0.0) {
+          lower.push_back({i, j, static_cast<long long>(values.size())});
+          values.push_back(A(i, j));
+        }
+    cutjoint::BandLdlt f;
+    f.analyze(n, lower);
+    const bool ok = f.factor([&](long long p) { return values[p]; }, [](double pivot, double) { return pivot > 0.0; });
+    ASSERT_TRUE(ok);
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+    Eigen::VectorXd x = b;
+    f.solveInPlace(x.data());
+    const Eigen::VectorXd ref = A.partialPivLu().solve(b);
+    EXPECT_LT((x - ref).norm(), 1e-13 * ref.norm()) << n;
+    // the pivots are those of the dense L D L^T without pivoting: D(j) is
+    // the ratio of the leading principal minors of orders j + 1 and j
+    double previous = 1.0;
+    for (int j = 0; j < n; ++j) {
+      const double minor = A.topLeftCorner(j + 1, j + 1).determinant();
+      EXPECT_NEAR(f.pivot(j), minor / previous, 1e-12 * std::abs(minor / previous)) << n << " " << j;
+      previous = minor;
+    }
+  }
+  // a pivot refused: factor() stops there
+  std::vector<cutjoint::BandLdlt::Entry> lower = {{0, 0, 0}, {1, 0, 1}, {1, 1, 2}};
+  std::vector<double> values = {1.0, 2.0, 1.0};  // [[1, 2], [2, 1]]: the second pivot is -3
+  cutjoint::BandLdlt f;
+  f.analyze(2, lower);
+  int seen = 0;
+  EXPECT_FALSE(f.factor([&](long long p) { return values[p]; }, [&](double pivot, double largest) {
+    ++seen;
+    EXPECT_EQ(largest, 1.0);
+    return pivot > 0.0;
+  }));
+  EXPECT_EQ(seen, 2);
+  EXPECT_EQ(cutjoint::BandLdlt::bandOf(lower), 1);
 }
