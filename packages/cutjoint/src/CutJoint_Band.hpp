@@ -9,7 +9,8 @@
 /// the columns after it, updates independent of one another, with no
 /// square root and one division on the chain from pivot to pivot. Used by
 /// RANK LDLT (CutJoint_Operators) and by the direct solve of a Gamma
-/// without loops (CutJoint_SolverSparse). Eigen only: no Trilinos here.
+/// without loops (CutJoint_SolverSparse). The standard library only: no
+/// Trilinos or Eigen here.
 #include <algorithm>
 #include <vector>
 
