@@ -3,13 +3,13 @@
 /// L D L^T of a symmetric matrix whose lower entries lie within a band of a
 /// few sub-diagonals (a chain's Gamma has 2(6 - nu) - 1; a tree's after
 /// Reverse Cuthill-McKee, often few), without pivoting: for Gamma where it
-/// is positive definite. Each column is swept to its envelope only (the
+/// is positive definite (its pivots tell where it is not). Each column is swept to its envelope only (the
 /// last row stored below it, made nondecreasing so that the fill stays
 /// inside), right-looking: its outer product over its pivot is taken off
 /// the columns after it, updates independent of one another, with no
 /// square root and one division on the chain from pivot to pivot. Used by
-/// RANK LDLT (CutJoint_Operators) and by the direct solve of a Gamma
-/// without loops (CutJoint_SolverSparse). The standard library only: no
+/// RANK LDLT (CutJoint_Operators) and by the sparse direct solve
+/// (CutJoint_SolverSparse). The standard library only: no
 /// Trilinos or Eigen here.
 #include <algorithm>
 #include <vector>

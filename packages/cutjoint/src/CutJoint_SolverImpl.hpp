@@ -109,7 +109,7 @@ struct TrilinosCutSolver::Impl {
   Eigen::SparseMatrix<double> permuted;
   std::vector<int> permutedFrom;  ///< (permuted's stored entries) place in sparse's values
   bool ldltAnalyzed = false;
-  /// Gamma without loops and of a narrow band (a chain, a tree after RCM):
+  /// Gamma of a narrow band (a chain, a tree after RCM, a ladder of loops):
   /// factored as it stands by the banded L D L^T instead (`ldlt` unused)
   bool bandedDirect = false;
   BandLdlt bandDirect;

@@ -1,8 +1,8 @@
 /// \file CutJoint_SolverSparse.cpp
 /// TrilinosCutSolver's sparse path on Gamma's kept rows: Gamma assembled
 /// whole, the redundant rows detected and decoupled, the turned rows of
-/// planar loops, the sparse LDL^T (or, without loops and within a band of
-/// BandLdlt::kBandLimit, the banded one), the minimum-norm and singular-position
+/// planar loops, the sparse LDL^T (or, within a band of BandLdlt::kBandLimit,
+/// the banded one), the minimum-norm and singular-position
 /// solves (CutJoint_Redundancy.hpp has the tolerances).
 #include "CutJoint_SolverImpl.hpp"
 
@@ -129,16 +129,16 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
 bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
 {
   if (!ldltAnalyzed) {
-    // no loops (Gamma positive definite but where the model degenerates)
-    // and a narrow band: the banded L D L^T in Gamma's own order, without
-    // the sparse one's indexing (a chain's descriptor: a third of the cost)
+    // a narrow band (a chain, a tree after RCM, a ladder of loops, its
+    // dropped rows decoupled): the banded L D L^T in Gamma's own order,
+    // without the sparse one's indexing (a chain's descriptor: a third of
+    // the cost); the same pivot test decides a singular position
     std::vector<BandLdlt::Entry> lower;
     for (int j = 0; j < sparse.outerSize(); ++j)
       for (Eigen::SparseMatrix<double>::InnerIterator it(sparse, j); it; ++it)
         if (it.row() >= it.col())
           lower.push_back({static_cast<int>(it.row()), static_cast<int>(it.col()), &it.valueRef() - sparse.valuePtr()});
-    const bool loops = std::any_of(cutsSeen.begin(), cutsSeen.end(), [](const model::CutJoint& c) { return c.isLoop(); });
-    bandedDirect = !loops && BandLdlt::bandOf(lower) <= BandLdlt::kBandLimit;
+    bandedDirect = BandLdlt::bandOf(lower) <= BandLdlt::kBandLimit;
     if (bandedDirect) bandDirect.analyze(static_cast<int>(sparse.rows()), lower);
   }
   if (bandedDirect) {
