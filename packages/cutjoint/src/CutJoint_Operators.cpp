@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "Spatial_SmallInverse.hpp"
+
 namespace catena::cutjoint::detail {
 
 namespace {
@@ -86,55 +88,25 @@ CutBlocks::CutBlocks(Teuchos::RCP<const crs_type> gamma, std::vector<std::pair<L
 
 void CutBlocks::compute()
 {
-  // each block's Cholesky factor L and then its inverse, in plain loops
-  // (at most 6 x 6: Eigen's dynamic-size LLT costs more than the arithmetic)
+  // each block's inverse by its Cholesky factor (spatial::invertSymmetricPositive)
   const auto& value = local_.values;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const int n = blocks_[b].second;
-    double g[6][6], l[6][6] = {};
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        const long long p = places_[b][i * n + j];
-        g[i][j] = p < 0 ? 0.0 : value(p);
-      }
+    double g[36], inv[36];  // the block's lower half, column-major with stride 6; its inverse
     double largest = 0.0;
-    for (int i = 0; i < n; ++i) largest = std::max(largest, g[i][i]);
-    double rl[6];  // 1 / L(j, j): no division on the chains below but these
-    for (int j = 0; j < n; ++j) {
-      double pivot = g[j][j];
-      for (int k = 0; k < j; ++k) pivot -= l[j][k] * l[j][k];
-      // a cut's block is singular where its rows are dependent (a singular
-      // position of a loop, or a joint's rows that repeat each other)
-      if (!(largest > 0.0) || !(pivot > 1e-14 * largest))
-        throw std::runtime_error("CUT BLOCKS: the diagonal block of the cut joint at row " +
-                                 std::to_string(gamma_->getRowMap()->getGlobalElement(blocks_[b].first)) +
-                                 " is singular");
-      l[j][j] = std::sqrt(pivot);
-      rl[j] = 1.0 / l[j][j];
-      for (int i = j + 1; i < n; ++i) {
-        double s = g[i][j];
-        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-        l[i][j] = s * rl[j];
-      }
-    }
-    // L^-1 (lower), then the inverse L^-T L^-1, its upper half mirrored
-    double li[6][6] = {};
-    for (int c = 0; c < n; ++c) {
-      li[c][c] = rl[c];
-      for (int i = c + 1; i < n; ++i) {
-        double s = 0.0;
-        for (int k = c; k < i; ++k) s -= l[i][k] * li[k][c];
-        li[i][c] = s * rl[i];
-      }
-    }
-    Block& inv = inverse_[b];
-    inv.resize(n, n);
     for (int c = 0; c < n; ++c)
       for (int r = c; r < n; ++r) {
-        double s = 0.0;
-        for (int k = r; k < n; ++k) s += li[k][r] * li[k][c];
-        inv(r, c) = inv(c, r) = s;
+        const long long p = places_[b][r * n + c];
+        g[r + 6 * c] = p < 0 ? 0.0 : value(p);
       }
+    for (int i = 0; i < n; ++i) largest = std::max(largest, g[i + 6 * i]);
+    // a cut's block is singular where its rows are dependent (a singular
+    // position of a loop, or a joint's rows that repeat each other)
+    if (!(largest > 0.0) || !spatial::invertSymmetricPositive(g, n, inv, 1e-14 * largest))
+      throw std::runtime_error("CUT BLOCKS: the diagonal block of the cut joint at row " +
+                               std::to_string(gamma_->getRowMap()->getGlobalElement(blocks_[b].first)) +
+                               " is singular");
+    inverse_[b] = Eigen::Map<const Block>(inv, n, n);
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include "Dynamics_BodyKinematics.hpp"
 #include "Dynamics_SubchainData.hpp"
+#include "Spatial_SmallInverse.hpp"
 
 namespace catena::dynamics {
 
@@ -22,42 +23,6 @@ namespace catena::dynamics {
 enum TriangularHalf : unsigned { kInertiaHalf = 1, kForceHalf = 2, kBothHalves = 3 };
 
 namespace detail {
-
-/// The inverse of a symmetric positive definite n x n matrix, n <= 6, by
-/// Cholesky: D's lower half column-major with stride 6 in, the whole
-/// inverse column-major with stride n out. False (out untouched) where a
-/// pivot is not positive.
-inline bool invertSymmetricPositive(const double* D, int n, double* out)
-{
-  double L[36], Li[36];  // L L^T = D and L^-1, lower halves, stride 6
-  for (int c = 0; c < n; ++c) {
-    double s = D[c + 6 * c];
-    for (int k = 0; k < c; ++k) s -= L[c + 6 * k] * L[c + 6 * k];
-    if (!(s > 0.0)) return false;
-    const double lc = std::sqrt(s), inv = 1.0 / lc;
-    L[c + 6 * c] = lc;
-    Li[c + 6 * c] = inv;
-    for (int r = c + 1; r < n; ++r) {
-      double x = D[r + 6 * c];
-      for (int k = 0; k < c; ++k) x -= L[r + 6 * k] * L[c + 6 * k];
-      L[r + 6 * c] = x * inv;
-    }
-  }
-  for (int c = 0; c < n; ++c)
-    for (int r = c + 1; r < n; ++r) {
-      double x = 0.0;
-      for (int k = c; k < r; ++k) x += L[r + 6 * k] * Li[k + 6 * c];
-      Li[r + 6 * c] = -x * Li[r + 6 * r];
-    }
-  // D^-1 = L^-T L^-1
-  for (int c = 0; c < n; ++c)
-    for (int r = c; r < n; ++r) {
-      double x = 0.0;
-      for (int k = r; k < n; ++k) x += Li[k + 6 * r] * Li[k + 6 * c];
-      out[r + n * c] = out[c + n * r] = x;
-    }
-  return true;
-}
 
 /// The inverse of a symmetric positive definite 3 x 3 matrix (its lower
 /// half read), by cofactors: false where it is not positive definite by
@@ -188,7 +153,7 @@ inline void triangularizeTipToBase(const Model& m, double t, const Vec6* R, cons
                    (I.col(4) * Pr[4] + I.col(5) * Pr[5]);
             for (int r2 = 0; r2 <= r; ++r2) D[r + 6 * r2] = P[r2].dot(U[r]);
           }
-          if (!detail::invertSymmetricPositive(D, nu, Dinv)) {
+          if (!spatial::invertSymmetricPositive(D, nu, Dinv)) {
             // not positive definite (a massless body): the general inverse, as before
             MatX full(nu, nu);
             for (int c = 0; c < nu; ++c)

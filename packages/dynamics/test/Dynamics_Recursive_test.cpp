@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
-
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
 #include "Dynamics_Triangularize.hpp"
@@ -36,39 +34,12 @@ model::Body pointLikeBody(const std::string& name, double mass, const Vec3& com,
 
 }  // namespace
 
-// M_kk^-1 of a joint with several speeds is formed by a small Cholesky (and,
-// for a body alone, by its two 3 x 3 halves): against Eigen's LU inverse on
-// random symmetric positive definite matrices of every size 1-6, with
-// condition numbers up to 1e6, and refused where a pivot is not positive.
-TEST(Triangularize, SmallSymmetricInversesMatchTheLuInverse)
+// M_kk^-1 of a floating body alone (no coupling of turning and moving) is
+// formed by its two 3 x 3 halves: against Eigen's inverse, and refused where
+// the halves couple or one is not positive definite. (The general small
+// inverse, spatial::invertSymmetricPositive, is tested in Spatial_test.cpp.)
+TEST(Triangularize, ABodyAlonesInverseByItsHalves)
 {
-  std::srand(11);
-  for (int n = 1; n <= 6; ++n)
-    for (int trial = 0; trial < 50; ++trial) {
-      const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
-      const double scale = std::pow(10.0, trial % 7);  // spread the eigenvalues up to 1e6
-      Eigen::MatrixXd D = B * B.transpose() + Eigen::MatrixXd::Identity(n, n) / scale;
-      double lower[36], inv[36];
-      for (int c = 0; c < n; ++c)
-        for (int r = c; r < n; ++r) lower[r + 6 * c] = D(r, c);
-      ASSERT_TRUE(detail::invertSymmetricPositive(lower, n, inv));
-      const Eigen::MatrixXd ref = D.inverse();
-      const Eigen::Map<const Eigen::MatrixXd> got(inv, n, n);
-      // both inverses are within a few cond(D) eps of the exact one
-      const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D).eigenvalues();
-      const double cond = ev.maxCoeff() / ev.minCoeff(), eps = 2.2e-16;
-      EXPECT_LT((got - ref).norm(), 20.0 * n * cond * eps * ref.norm()) << n << " " << trial << " cond " << cond;
-      EXPECT_TRUE(got == got.transpose());  // exactly symmetric
-    }
-  // not positive definite: refused, the output untouched
-  double lower[36] = {}, inv[36];
-  lower[0] = 1.0;
-  lower[1] = 2.0;  // [[1, 2], [2, 1]]: indefinite
-  lower[7] = 1.0;
-  inv[0] = 42.0;
-  EXPECT_FALSE(detail::invertSymmetricPositive(lower, 2, inv));
-  EXPECT_EQ(inv[0], 42.0);
-
   // a body alone: rotational inertia and mass, no coupling
   const Eigen::Matrix3d J = (Eigen::Matrix3d() << 2.0, 0.3, -0.1, 0.3, 1.5, 0.2, -0.1, 0.2, 1.1).finished();
   Mat6 I = Mat6::Zero();

@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
 #include "Spatial_Rotation.hpp"
+#include "Spatial_SmallInverse.hpp"
 #include "Spatial_Shift.hpp"
 #include "Spatial_SinCos.hpp"
 
@@ -137,6 +141,47 @@ TEST(Rotation, OrthogonalComplementOfOneColumnIsTheQrOne)
     EXPECT_TRUE(into.topRows<5>() == chi) << a.transpose();
     EXPECT_TRUE(into.row(5).isZero(0.0));
   }
+}
+
+// A joint's M_kk^-1 and CUT BLOCKS' inverses: by a small Cholesky, against
+// Eigen's LU inverse on random symmetric positive definite matrices of
+// every size 1-6, with condition numbers up to 1e6; refused where a pivot is
+// not positive, or not above the floor asked for.
+TEST(SmallInverse, SymmetricPositiveInversesMatchTheLuInverse)
+{
+  std::srand(11);
+  for (int n = 1; n <= 6; ++n)
+    for (int trial = 0; trial < 50; ++trial) {
+      const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+      const double scale = std::pow(10.0, trial % 7);  // spread the eigenvalues up to 1e6
+      Eigen::MatrixXd D = B * B.transpose() + Eigen::MatrixXd::Identity(n, n) / scale;
+      double lower[36], inv[36];
+      for (int c = 0; c < n; ++c)
+        for (int r = c; r < n; ++r) lower[r + 6 * c] = D(r, c);
+      ASSERT_TRUE(catena::spatial::invertSymmetricPositive(lower, n, inv));
+      const Eigen::MatrixXd ref = D.inverse();
+      const Eigen::Map<const Eigen::MatrixXd> got(inv, n, n);
+      // both inverses are within a few cond(D) eps of the exact one
+      const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D).eigenvalues();
+      const double cond = ev.maxCoeff() / ev.minCoeff(), eps = 2.2e-16;
+      EXPECT_LT((got - ref).norm(), 20.0 * n * cond * eps * ref.norm()) << n << " " << trial << " cond " << cond;
+      EXPECT_TRUE(got == got.transpose());  // exactly symmetric
+    }
+  // not positive definite: refused, the output untouched
+  double lower[36] = {}, inv[36];
+  lower[0] = 1.0;
+  lower[1] = 2.0;  // [[1, 2], [2, 1]]: indefinite
+  lower[7] = 1.0;
+  inv[0] = 42.0;
+  EXPECT_FALSE(catena::spatial::invertSymmetricPositive(lower, 2, inv));
+  EXPECT_EQ(inv[0], 42.0);
+  // positive definite, but a pivot under the floor: diag(1, 1e-15)
+  lower[1] = 0.0;
+  lower[7] = 1e-15;
+  EXPECT_TRUE(catena::spatial::invertSymmetricPositive(lower, 2, inv));
+  inv[0] = 42.0;
+  EXPECT_FALSE(catena::spatial::invertSymmetricPositive(lower, 2, inv, 1e-14));
+  EXPECT_EQ(inv[0], 42.0);
 }
 
 // Many sines at once: within 2 ulp of the scalar ones, and the same for an

@@ -1,0 +1,49 @@
+#pragma once
+/// \file Spatial_SmallInverse.hpp
+/// The inverse of a small (n <= 6) symmetric positive definite matrix by
+/// Cholesky, in plain loops: a joint's M_kk (Dynamics_Triangularize.hpp) and
+/// a cut joint's diagonal block of Gamma (CUT BLOCKS, CutJoint_Operators).
+/// Eigen's dynamic-size LLT or LU there cost more in its blocked kernels
+/// (packing, a triangular solve per column) than the arithmetic. Private to
+/// Catena's packages: not installed.
+#include <cmath>
+
+namespace catena::spatial {
+
+/// D's lower half, column-major with stride 6, in; its whole inverse,
+/// column-major with stride n, out (exactly symmetric). L L^T = D, then L^-1
+/// with the reciprocal pivots (no division on the chains but those), then
+/// L^-T L^-1. False (out untouched) at the first pivot not above
+/// `minPivot` (a pivot is D(j, j) less the squares of row j of L so far).
+inline bool invertSymmetricPositive(const double* D, int n, double* out, double minPivot = 0.0)
+{
+  double L[36], Li[36];  // L and L^-1, lower halves, stride 6
+  for (int c = 0; c < n; ++c) {
+    double s = D[c + 6 * c];
+    for (int k = 0; k < c; ++k) s -= L[c + 6 * k] * L[c + 6 * k];
+    if (!(s > minPivot)) return false;
+    const double lc = std::sqrt(s), inv = 1.0 / lc;
+    L[c + 6 * c] = lc;
+    Li[c + 6 * c] = inv;
+    for (int r = c + 1; r < n; ++r) {
+      double x = D[r + 6 * c];
+      for (int k = 0; k < c; ++k) x -= L[r + 6 * k] * L[c + 6 * k];
+      L[r + 6 * c] = x * inv;
+    }
+  }
+  for (int c = 0; c < n; ++c)
+    for (int r = c + 1; r < n; ++r) {
+      double x = 0.0;
+      for (int k = c; k < r; ++k) x += L[r + 6 * k] * Li[k + 6 * c];
+      Li[r + 6 * c] = -x * Li[r + 6 * r];
+    }
+  for (int c = 0; c < n; ++c)
+    for (int r = c; r < n; ++r) {
+      double x = 0.0;
+      for (int k = r; k < n; ++k) x += Li[k + 6 * r] * Li[k + 6 * c];
+      out[r + n * c] = out[c + n * r] = x;
+    }
+  return true;
+}
+
+}  // namespace catena::spatial
