@@ -1,7 +1,7 @@
 # Spatial algebra: 6x6 shift operator, rotations, many sines at once.
 # Header-only: Eigen, and glibc's vector math library for Spatial_SinCos.hpp.
 add_library(catena_spatial INTERFACE)
-catena_package_target(catena_spatial spatial PRIVATE_HEADERS Spatial_Assert.hpp Spatial_SmallInverse.hpp)
+catena_package_target(catena_spatial spatial PRIVATE_HEADERS Spatial_Assert.hpp)
 if(CATENA_NATIVE)
   # travels with every target that uses the 6x6 kernels, consumers' too: the
   # Eigen types' alignment must be the same on both sides of a call

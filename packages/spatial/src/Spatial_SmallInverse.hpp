@@ -4,8 +4,7 @@
 /// Cholesky, in plain loops: a joint's M_kk (Dynamics_Triangularize.hpp) and
 /// a cut joint's diagonal block of Gamma (CUT BLOCKS, CutJoint_Operators).
 /// Eigen's dynamic-size LLT or LU there cost more in its blocked kernels
-/// (packing, a triangular solve per column) than the arithmetic. Private to
-/// Catena's packages: not installed.
+/// (packing, a triangular solve per column) than the arithmetic.
 #include <cmath>
 
 namespace catena::spatial {
