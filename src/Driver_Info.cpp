@@ -80,8 +80,12 @@ int infoCommand(const CommandLine& cl, const ParallelSession& session)
     std::printf("cut joints    %s\n", names.c_str());
   }
   if (!dropped.empty()) {
-    std::printf("redundant     %zu of %d rows of Gamma dropped at the initial state (%d kept):\n", dropped.size(),
-                cuts.rowCount(), cuts.rowCount() - static_cast<int>(dropped.size()));
+    int planar = 0;
+    for (const model::LoopJoint& l : m.loopJoints()) planar += 6 - model::speedCount(l.joint.type) - l.rows;
+    const int all = cuts.rowCount() + planar, ranked = static_cast<int>(dropped.size()) - planar;
+    std::printf("redundant     %zu of %d rows of Gamma dropped (%d kept): %d out of the plane in which the tree "
+                "holds their loop joints (never formed), %d by rank tests at the initial state:\n",
+                dropped.size(), all, all - static_cast<int>(dropped.size()), planar, ranked);
     for (const std::string& row : dropped) std::printf("                %s\n", row.c_str());
   }
   std::printf("integration   %s, final time %g s, output every %g s to %s\n",

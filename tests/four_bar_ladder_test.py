@@ -9,7 +9,9 @@ tolerance of 1e-8 and the deck's Baumgarte gains (50/s); and no crank off
 the first one's angle (a fold of a parallelogram at a singular position is a
 switch to another branch). Measured: 2.4e-5 with either solver, every crank
 within 1e-8 of the first (bench/README.md, "20 s runs by tolerance"). Also:
-the 3N redundant rows of Gamma are named by `catena info` and in the results file.
+the 3N redundant rows of Gamma (the loop joints' rows out of the plane, never
+formed: Model_PlanarLoops.hpp) are named by `catena info` and in the results
+file, and Gamma has the 2N in-plane rows.
 
 usage: four_bar_ladder_test.py CATENA_EXECUTABLE SOURCE_DIR
 """
@@ -78,8 +80,9 @@ for solver in ["Direct", "Pseudo Block CG"]:
 deck, out, p = run(N, "Direct", 0.01)
 info = subprocess.run([CATENA, "info", deck], capture_output=True, text=True)
 check("catena info names the dropped rows", info.returncode == 0 and
-      f"redundant     {3 * N} of {5 * N} rows of Gamma dropped" in info.stdout and
-      "'coupler0-crank1' row" in info.stdout, info.stdout + info.stderr)
+      f"redundant     {3 * N} of {5 * N} rows of Gamma dropped ({2 * N} kept): {3 * N} out of the plane" in info.stdout
+      and "'coupler0-crank1' out-of-plane row 1 of 3" in info.stdout and f"Gamma         {2 * N} rows" in info.stdout,
+      info.stdout + info.stderr)
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

@@ -211,9 +211,18 @@ void Simulation::accelerations(double t, const std::vector<double>& q, const std
 std::vector<std::string> Simulation::droppedGammaRows()
 {
   const component::Evaluator& ev = impl_->ev;
-  if (!ev.trilinos || !ev.cuts || !ev.cuts->hasLoops()) return {};
+  // the out-of-plane rows of planar loops, never formed (Model_PlanarLoops.hpp)
+  std::vector<std::string> out;
+  for (const model::LoopJoint& l : impl_->deck.model.loopJoints()) {
+    const int dropped = 6 - model::speedCount(l.joint.type) - l.rows;
+    for (int i = 1; i <= dropped && l.planar(); ++i)
+      out.push_back("'" + l.joint.name + "' out-of-plane row " + std::to_string(i) + " of " + std::to_string(dropped));
+  }
+  if (!ev.trilinos || !ev.cuts || !ev.cuts->hasLoops()) return out;
   if (ev.trilinos->gammaRows() == 0) (void)initialAccelerations();
-  return ev.trilinos->droppedRows();
+  const std::vector<std::string> ranked = ev.trilinos->droppedRows();
+  out.insert(out.end(), ranked.begin(), ranked.end());
+  return out;
 }
 
 std::vector<double> Simulation::cutLoads()
@@ -419,9 +428,11 @@ void Simulation::openResults(const std::string& path, bool overwrite)
                                                                         d.output.poses ? &d.visualSize : nullptr));
     if (!dropped.empty())
       impl_->writer->writeLabels("cuts/dropped_rows", dropped,
-                                 "rows of Gamma dropped as repeating the constraints of the kept ones (with Direct the "
-                                 "loads in /cuts/loads are the minimum-norm ones over each cut's rows, with a Belos "
-                                 "solver the dropped rows' are zero): cut joint and load measure number from 1");
+                                 "rows of Gamma dropped as repeating the constraints of the kept ones: a planar "
+                                 "loop's rows out of its plane, never formed ('out-of-plane row i of k'; their loads "
+                                 "are zero), then those the solver drops by rank tests ('row r of R' of the cut's "
+                                 "rows in /cuts/loads; with Direct the loads are the minimum-norm ones over each "
+                                 "cut's rows, with a Belos solver the dropped rows' are zero)");
   }
   impl_->resultsPath = path;
   impl_->rowsWritten = impl_->restartRows;

@@ -105,11 +105,14 @@ public:
   /// numbers (eq. 35, cuts().rowCount(), columns as cuts()), complete on
   /// every rank. Collective.
   std::vector<double> cutLoads();
-  /// The rows of Gamma the solver drops as repeating others' constraints
-  /// ("'joint' row r of R", CutJoint_Redundancy.hpp), found at the first
-  /// solve; a model with loops that has not been evaluated yet is evaluated
-  /// at its initial state first. Empty without loops or with the 'Dense'
-  /// solver (which solves the whole Gamma in the minimum-norm sense). Collective.
+  /// The rows of Gamma dropped as repeating others' constraints: first the
+  /// out-of-plane rows of planar loops, never formed ("'joint'
+  /// out-of-plane row i of k", Model_PlanarLoops.hpp), then those the
+  /// solver drops ("'joint' row r of R", R the cut's rows in Gamma,
+  /// CutJoint_Redundancy.hpp), found at the first solve; a model with loops
+  /// that has not been evaluated yet is evaluated at its initial state
+  /// first. The solver's part is empty with the 'Dense' solver (which
+  /// solves the whole Gamma in the minimum-norm sense). Collective.
   std::vector<std::string> droppedGammaRows();
   /// Generalized forces that joints with specified motion needed in the
   /// last evaluation (model order, nv), complete on every rank. Collective.

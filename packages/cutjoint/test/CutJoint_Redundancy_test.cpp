@@ -37,10 +37,13 @@ constexpr double kPi = 3.14159265358979323846;
 
 // N parallelogram four-bars in the x-y plane (scripts/four-bar-ladder.py):
 // crank i on the ground at (i, 0), coupler i on crank i's tip, loop joint
-// from coupler i's tip to crank i+1's tip; unit rods, hinges about z.
-Model ladder(int n)
+// from coupler i's tip to crank i+1's tip; unit rods, hinges about z. Every
+// row of the loop joints kept unless planarRows (Model_PlanarLoops.hpp):
+// these tests are of the rank tests that find the repeats.
+Model ladder(int n, bool planarRows = false)
 {
   model::ModelBuilder b;
+  b.setPlanarLoopRows(planarRows);
   auto rod = [&](const std::string& name) {
     model::Body body;
     body.name = name;
@@ -286,64 +289,73 @@ TEST(Redundancy, SingularPositionsStaySparseAndMatchLagrange)
   // kept rows' Gamma loses rank N (the mechanism has N + 1 degrees of
   // freedom there); near it, it is badly conditioned. The rows are found at
   // a generic position first, as in a run. qdd (unique: M is definite)
-  // against the Lagrange solution, iterative solvers included.
+  // against the Lagrange solution, iterative solvers included. With every
+  // loop row (3N of them dropped by the rank tests at the first solve) and
+  // with the in-plane rows only (Model_PlanarLoops.hpp: none to drop; the
+  // singular positions are in the plane).
   const int n = 4;
-  const Model m = ladder(n);
-  const CutSet cuts = CutSet::none(m);
-  auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
-  // (Catena's preconditioners find the singular position in their own
-  // factorization and hand it to the sparse solve, as Ifpack2's block LU does)
-  for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
-                                   {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "CUT BLOCKS"},
-                                   {"Pseudo Block CG", "RANK LDLT"}}) {
-    cutjoint::TrilinosCutSolver solver(cuts, std::vector<int>(cuts.cuts().size(), 0), solverList(type),
-                                       preconditioner(prec), comm);
-    solver.setWarningSink({});
-    dynamics::HybridDynamics hyb(m, cuts, solver);
-    std::vector<double> q, v, qdd(m.nv());
-    parallelogram(m, 0.9, 1.0, q, v);
-    hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
-    ASSERT_EQ(solver.droppedRows().size(), static_cast<std::size_t>(3 * n));
-    double t = 0.0;
-    for (const double phi : {0.0, 1e-7, 1e-3, kPi, 0.5}) {
-      parallelogram(m, phi, 1.0, q, v);
-      // aligned the constraints lose rank and qdd is Gauss's (Lagrange,
-      // minimum-norm multipliers); so it is, to O(phi), within the band
-      // |phi| < sqrt(kRedundancyTolerance) = 3e-5 rad where the rows count
-      // as dependent (the dense solve's eigenvalue cutoff does the same);
-      // outside it the mechanism has one degree of freedom and moves as a
-      // parallelogram: every crank J phi'' = -G cos(phi) with
-      // J = (N+1)/3 + N, G = g ((N+1)/2 + N) (scripts/four-bar-ladder.py),
-      // every coupler's relative angle -phi''
-      std::vector<double> expected;
-      const bool band = std::abs(std::sin(phi)) < std::sqrt(cutjoint::kRedundancyTolerance);
-      if (band) {
-        std::vector<double> q0, v0;
-        parallelogram(m, std::round(phi / kPi) * kPi, 1.0, q0, v0);
-        expected = test::lagrangeQdd(m, q0, v0, 0.0);
-      } else {
-        const double J = (n + 1) / 3.0 + n, G = 9.81 * ((n + 1) / 2.0 + n);
-        expected.assign(m.nv(), 0.0);
-        for (int k = 0; k < m.nbody(); ++k) expected[m.vAdr(k)] = (m.parent(k) < 0 ? -1.0 : 1.0) * G / J * std::cos(phi);
+  for (const bool planar : {false, true}) {
+    const Model m = ladder(n, planar);
+    const CutSet cuts = CutSet::none(m);
+    ASSERT_EQ(cuts.rowCount(), planar ? 2 * n : 5 * n);
+    const std::size_t droppedByRank = planar ? 0 : 3 * n;
+    auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
+    // (Catena's preconditioners find the singular position in their own
+    // factorization and hand it to the sparse solve, as Ifpack2's block LU does)
+    for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
+                                     {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "CUT BLOCKS"},
+                                     {"Pseudo Block CG", "RANK LDLT"}}) {
+      cutjoint::TrilinosCutSolver solver(cuts, std::vector<int>(cuts.cuts().size(), 0), solverList(type),
+                                         preconditioner(prec), comm);
+      solver.setWarningSink({});
+      dynamics::HybridDynamics hyb(m, cuts, solver);
+      std::vector<double> q, v, qdd(m.nv());
+      parallelogram(m, 0.9, 1.0, q, v);
+      hyb.accelerations(0.0, q.data(), v.data(), qdd.data());
+      ASSERT_EQ(solver.droppedRows().size(), droppedByRank);
+      double t = 0.0;
+      for (const double phi : {0.0, 1e-7, 1e-3, kPi, 0.5}) {
+        parallelogram(m, phi, 1.0, q, v);
+        // aligned the constraints lose rank and qdd is Gauss's (Lagrange,
+        // minimum-norm multipliers); so it is, to O(phi), within the band
+        // |phi| < sqrt(kRedundancyTolerance) = 3e-5 rad where the rows count
+        // as dependent (the dense solve's eigenvalue cutoff does the same);
+        // outside it the mechanism has one degree of freedom and moves as a
+        // parallelogram: every crank J phi'' = -G cos(phi) with
+        // J = (N+1)/3 + N, G = g ((N+1)/2 + N) (scripts/four-bar-ladder.py),
+        // every coupler's relative angle -phi''
+        std::vector<double> expected;
+        const bool band = std::abs(std::sin(phi)) < std::sqrt(cutjoint::kRedundancyTolerance);
+        if (band) {
+          std::vector<double> q0, v0;
+          parallelogram(m, std::round(phi / kPi) * kPi, 1.0, q0, v0);
+          expected = test::lagrangeQdd(m, q0, v0, 0.0);
+        } else {
+          const double J = (n + 1) / 3.0 + n, G = 9.81 * ((n + 1) / 2.0 + n);
+          expected.assign(m.nv(), 0.0);
+          for (int k = 0; k < m.nbody(); ++k)
+            expected[m.vAdr(k)] = (m.parent(k) < 0 ? -1.0 : 1.0) * G / J * std::cos(phi);
+        }
+        const long long before = solver.singularSolves();
+        hyb.accelerations(t += 0.1, q.data(), v.data(), qdd.data());
+        // (measured: 8e-16 aligned, 1.3e-8 at 1e-7 rad, 2e-14 at 1e-3 rad, 9e-16 at 0.5 rad). CG
+        // exactly at pi, warm-started from the large loads of 1e-3 rad, keeps
+        // some of them in the null space and is 7% off (a known limit of the
+        // iterative path at exactly singular positions); the next position is
+        // right again
+        const bool cgExactlySingular = type != "Direct" && phi == kPi;
+        if (!cgExactlySingular) {
+          EXPECT_LT(test::relativeDifference(qdd, expected), band ? 1e-6 : 1e-9)
+              << type << " + " << prec << " at phi = " << phi << (planar ? ", in-plane rows" : "");
+        }
+        // exactly aligned, the direct solve finds the kept rows' Gamma singular
+        // (rank 2N - N) and takes the rank-revealing sparse solve
+        if (type == "Direct" && (phi == 0.0 || phi == kPi)) {
+          EXPECT_EQ(solver.singularSolves(), before + 1) << phi;
+        }
+        // the dropped rows stay dropped: no rank change among them
+        EXPECT_EQ(solver.droppedRows().size(), droppedByRank) << type << " at phi = " << phi;
       }
-      const long long before = solver.singularSolves();
-      hyb.accelerations(t += 0.1, q.data(), v.data(), qdd.data());
-      // (measured: 8e-16 aligned, 1.3e-8 at 1e-7 rad, 2e-14 at 1e-3 rad, 9e-16 at 0.5 rad). CG
-      // exactly at pi, warm-started from the large loads of 1e-3 rad, keeps
-      // some of them in the null space and is 7% off (a known limit of the
-      // iterative path at exactly singular positions); the next position is
-      // right again
-      const bool cgExactlySingular = type != "Direct" && phi == kPi;
-      if (!cgExactlySingular) {
-        EXPECT_LT(test::relativeDifference(qdd, expected), band ? 1e-6 : 1e-9) << type << " + " << prec << " at phi = " << phi;
-      }
-      // exactly aligned, the direct solve finds the kept rows' Gamma singular
-      // (rank 2N - N) and takes the rank-revealing sparse solve
-      if (type == "Direct" && (phi == 0.0 || phi == kPi)) {
-        EXPECT_EQ(solver.singularSolves(), before + 1) << phi;
-      }
-      // the dropped rows stay dropped: no rank change among them
-      EXPECT_EQ(solver.droppedRows().size(), static_cast<std::size_t>(3 * n)) << type << " at phi = " << phi;
     }
   }
 }

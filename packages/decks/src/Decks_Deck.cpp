@@ -28,6 +28,9 @@ const ParameterList& validDeck()
     v.set("Title", std::string(""), "a one-line description");
     ParameterList& m = v.sublist("Model");
     m.set("Gravity", doubles({0.0, 0.0, -9.81}), "gravitational acceleration, world frame [m/s^2]");
+    m.set("Planar Loop Rows", true,
+          "a loop joint whose two bodies the tree keeps in one plane gives Gamma only the constraint rows that act "
+          "in that plane (the others repeat the tree's joints); false: every row, the repeats found by rank tests");
     m.sublist("Bodies");
     m.sublist("Joints");
     m.sublist("Generators");
@@ -249,6 +252,7 @@ Deck parseList(ParameterList& top, const std::string& xml, const std::string& fi
   ModelInput in;
   const std::vector<double> g = getArray(m, "Gravity", 3, mp);
   in.builder.setGravity(model::Vec3(g[0], g[1], g[2]));
+  in.builder.setPlanarLoopRows(m.get<bool>("Planar Loop Rows"));
   readBodies(m.sublist("Bodies"), mp.sub("Bodies"), in);
   readGenerators(m.sublist("Generators"), mp.sub("Generators"), in);
   readJoints(m.sublist("Joints"), mp.sub("Joints"), in);

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include "Model_PlanarLoops.hpp"
 #include "Spatial_Rotation.hpp"
 
 namespace catena::dynamics {
@@ -27,7 +28,7 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   const int a = lj.joint.parent, b = lj.joint.child;
   CutKinematics ck;
   ck.nu = model::speedCount(type);
-  ck.rows = 6 - ck.nu;
+  ck.rows = lj.rows;  // 6 - nu, or a planar loop's in-plane rows (Model_PlanarLoops.hpp)
 
   // the two frames, the joint coordinates that fit them best, and what is left
   const model::Pose Jp = worldPose(a, lj.parentFrame, kin);
@@ -52,8 +53,12 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
     ck.P.col(i) << ang, lin + ang.cross(dk);
   }
   const Mat6x P = ck.P.leftCols(ck.nu);
-  ck.chi.setZero();
-  ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(P);
+  if (lj.planar()) {
+    model::planarLoopRows(lj, kin.R[b], ck.P, ck.nu, ck.chi);
+  } else {
+    ck.chi.setZero();
+    ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(P);
+  }
 
   // relative velocity at the child's mass center, and the joint speeds that fit it
   const Vec6 Va = a >= 0 ? kin.V[a] : Vec6::Zero();
@@ -62,7 +67,8 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
   if (ck.nu == 1) v[0] = P.col(0).dot(Vrel) / P.col(0).squaredNorm();
   else if (ck.nu > 0) v.head(ck.nu) = (P.transpose() * P).ldlt().solve(P.transpose() * Vrel);
-  model::evaluateJoint(type, q, v.data(), jk);
+  // c = Gdot v: zero but for these two (Model_Joint.cpp)
+  if (type == model::JointType::Universal || type == model::JointType::Free) model::evaluateJoint(type, q, v.data(), jk);
 
   // kappa: the child's acceleration relative to the parent when every qdd and
   // the parent's acceleration are zero, as in the tree sweep (eqs. 4-5)

@@ -15,7 +15,7 @@ LoopProjector::LoopProjector(const Model& m) : model_(m), kin_(m.nbody())
   // the speeds of the joints between ground and either body of a loop joint
   std::vector<bool> moves(m.nbody(), false);
   for (const model::LoopJoint& l : m.loopJoints()) {
-    rows_ += 6 - model::speedCount(l.joint.type);
+    rows_ += l.rows;  // a planar loop's in-plane rows only (Model_PlanarLoops.hpp)
     for (int b : {l.joint.parent, l.joint.child})
       for (int k = b; k >= 0; k = m.parent(k)) moves[k] = true;
   }

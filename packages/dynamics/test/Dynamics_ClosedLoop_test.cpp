@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include "Dynamics_Hybrid.hpp"
@@ -58,11 +59,6 @@ TEST(ClosedLoop, RandomTreesWithLoopsMatchLagrangeMultipliers)
       HybridDynamics hyb(m, cuts, solver);
       std::vector<double> qdd(m.nv());
       hyb.accelerations(0.2, q.data(), v.data(), qdd.data());
-      std::vector<double> freeQdd(m.nv());
-      MassMatrixDynamics mmf(m);
-      mmf.accelerations(0.2, q.data(), v.data(), freeQdd.data());
-      std::printf("DBG seed %u cuts %zu diff %.3g vs free %.3g singular %lld\n", seed, cuts.cuts().size(),
-                  test::relativeDifference(qdd, expected), test::relativeDifference(freeQdd, expected), solver.singularSolves());
       // (measured 1e-15 to 8e-12; the central differences of gamma are good to ~1e-10)
       EXPECT_LT(test::relativeDifference(qdd, expected), 1e-9)
           << "seed " << seed << ", " << cuts.cuts().size() << " cuts";
@@ -114,10 +110,13 @@ TEST(ClosedLoop, GammaOfLoopsIsCMinvCt)
 namespace {
 
 // A planar four-bar (hinges along y) closed by a spatial revolute: 3 of its 5
-// constraint rows repeat what the parallel hinges already enforce.
-Model fourBar(double closeAngle = 0.0)
+// constraint rows repeat what the parallel hinges already enforce. With
+// planarRows the model keeps only the other 2 (Model_PlanarLoops.hpp);
+// `close` is the loop joint's type, its axis along y too.
+Model fourBar(bool planarRows = true, JointType close = JointType::Revolute, const Vec3& closeAxis = Vec3::UnitY())
 {
   model::ModelBuilder b;
+  b.setPlanarLoopRows(planarRows);
   auto rod = [&](const std::string& name, double length, double mass) {
     model::Body body;
     body.name = name;
@@ -135,14 +134,17 @@ Model fourBar(double closeAngle = 0.0)
     j.child = child;
     j.inParent.p = at;
     j.inChild.p = inChild;
-    if (loop) b.addLoopJoint(j, Vec3::UnitY());
-    else b.addJoint(j, Vec3::UnitY());
+    if (loop) {
+      j.type = close;
+      b.addLoopJoint(j, closeAxis);
+    } else {
+      b.addJoint(j, Vec3::UnitY());
+    }
   };
   hinge("crank hinge", -1, crank, Vec3::Zero(), Vec3::Zero(), false);
   hinge("crank-coupler", crank, coupler, Vec3(1, 0, 0), Vec3::Zero(), false);
   hinge("rocker hinge", -1, rocker, Vec3(3, 0, 0), Vec3::Zero(), false);
   hinge("close", coupler, rocker, Vec3(3, 0, 0), Vec3(2.5, 0, 0), true);
-  (void)closeAngle;
   b.setGravity(Vec3(0, 0, -9.81));
   return b.build();
 }
@@ -151,7 +153,8 @@ Model fourBar(double closeAngle = 0.0)
 
 TEST(ClosedLoop, RedundantFourBarIsDetectedAndSolvedByMinimumNorm)
 {
-  const Model m = fourBar();
+  // every row of the loop joint kept: the solver finds the repeats
+  const Model m = fourBar(false);
   std::vector<double> q = {-1.0472, 0.4712, -1.5644}, v = {3.0, 0.0, 0.0};
   LoopProjector projector(m);
   const LoopViolation left = projector.project(q.data(), v.data(), 1e-12);
@@ -175,6 +178,65 @@ TEST(ClosedLoop, RedundantFourBarIsDetectedAndSolvedByMinimumNorm)
   hyb.accelerations(0.1, q.data(), v.data(), qdd.data());
   EXPECT_EQ(warnings.size(), 1u);
   EXPECT_EQ(solver.singularSolves(), 2);
+}
+
+TEST(ClosedLoop, PlanarLoopRowsGiveTheSameAccelerations)
+{
+  // the four-bar closed by joints of four types (a weld cannot close it): with only the in-plane rows
+  // kept (Model_PlanarLoops.hpp) Gamma is regular where every row made it
+  // singular, and the accelerations are those of every row kept and of the
+  // independent Lagrange multipliers, with no tree cuts and with every tree
+  // joint cut (where the repeats are combinations of the tree cuts' rows)
+  struct Case {
+    JointType type;
+    Vec3 axis;
+    int rows, allRows;
+  };
+  for (const Case& c : {Case{JointType::Revolute, Vec3::UnitY(), 2, 5}, Case{JointType::Spherical, Vec3::UnitY(), 2, 3},
+                        Case{JointType::Cylindrical, Vec3::UnitY(), 2, 4}, Case{JointType::Prismatic, Vec3::UnitX(), 2, 5}}) {
+    const std::string what = model::jointTypeName(c.type);
+    const Model m = fourBar(true, c.type, c.axis), full = fourBar(false, c.type, c.axis);
+    ASSERT_EQ(m.loopJoints()[0].rows, c.rows) << what;
+    ASSERT_EQ(full.loopJoints()[0].rows, c.allRows) << what;
+    std::vector<double> q = {-1.0472, 0.4712, -1.5644}, v = {3.0, -1.0, 0.5};
+    LoopProjector projector(full);
+    const LoopViolation left = projector.project(q.data(), v.data(), 1e-13);
+    ASSERT_LT(left.position, 1e-12) << what;
+    ASSERT_LT(left.velocity, 1e-12) << what;
+    const std::vector<double> expected = lagrangeQdd(m, q, v);
+    for (bool all : {false, true}) {
+      DenseCutSolver reduced, every;
+      reduced.setWarningSink({});
+      every.setWarningSink({});
+      const CutSet cm = all ? CutSet::all(m) : CutSet::none(m), cf = all ? CutSet::all(full) : CutSet::none(full);
+      EXPECT_EQ(cf.rowCount() - cm.rowCount(), c.allRows - c.rows) << what;
+      HybridDynamics hm(m, cm, reduced), hf(full, cf, every);
+      std::vector<double> qm(m.nv()), qf(m.nv());
+      hm.accelerations(0.2, q.data(), v.data(), qm.data());
+      hf.accelerations(0.2, q.data(), v.data(), qf.data());
+      // (every row: the minimum-norm solve of a singular Gamma, good to ~1e-12)
+      EXPECT_LT(test::relativeDifference(qm, qf), 1e-10) << what << (all ? ", all cut" : "");
+      EXPECT_LT(test::relativeDifference(qm, expected), 1e-8) << what << (all ? ", all cut" : "");
+      // the loop's rows are regular now (the descriptor's still repeat
+      // nothing: its out-of-plane rows hold the floating bodies in the plane)
+      EXPECT_EQ(reduced.singularSolves(), 0) << what << (all ? ", all cut" : "");
+      EXPECT_LT(hm.positionViolation(), 1e-12) << what;
+      // Gamma of the kept rows against C M^-1 C^T of the projector's rows (the same ones)
+      if (!all) {
+        Eigen::MatrixXd gamma;
+        Eigen::VectorXd psi;
+        assembleDense(cm, hm.systemValues(), gamma, psi);
+        MassMatrixDynamics mm(m);
+        mm.accelerations(0.2, q.data(), v.data(), qm.data());
+        LoopProjector kept(m);
+        const Eigen::MatrixXd C = kept.jacobian(q.data());
+        ASSERT_EQ(C.rows(), c.rows) << what;
+        const Eigen::MatrixXd brute = C * mm.massMatrix().llt().solve(C.transpose());
+        EXPECT_LT((gamma - brute).cwiseAbs().maxCoeff(), 1e-10 * brute.cwiseAbs().maxCoeff()) << what;
+        EXPECT_GT(Eigen::FullPivLU<Eigen::MatrixXd>(gamma).rank(), c.rows - 1) << what;
+      }
+    }
+  }
 }
 
 TEST(ClosedLoop, ProjectionRestoresTheConstraints)

@@ -146,7 +146,7 @@ void CutSet::build(const Model& m, const std::vector<bool>& isCut)
     c.parentBody = j.parent;
     c.distal = subchain_of_[j.child];
     c.proximal = j.parent >= 0 ? subchain_of_[j.parent] : -1;
-    c.rows = 6 - speedCount(j.type);
+    c.rows = m.loopJoints()[l].rows;  // 6 - nu, or a planar loop's in-plane rows (Model_PlanarLoops.hpp)
     c.name = j.name;
     const int index = static_cast<int>(cuts_.size());
     loop_cut_at_.push_back(index);

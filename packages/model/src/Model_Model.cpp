@@ -289,6 +289,7 @@ void ModelBuilder::addElements(Model& m, const std::vector<int>& newIndex) const
     l.joint.parent = lj.parent < 0 ? -1 : newIndex[lj.parent];
     l.parentFrame = inComputationalFrame(l.joint.parent, lj.inParent);
     l.childFrame = inComputationalFrame(l.joint.child, lj.inChild);
+    l.rows = 6 - speedCount(lj.type);
     m.loop_joints_.push_back(l);
   }
 }
@@ -306,6 +307,7 @@ Model ModelBuilder::build() const
   formConstantGeometry(m);
   checkJointLoads(m);
   addElements(m, newIndex);
+  if (planar_loop_rows_) formPlanarLoops(m);
   m.gravity_ = gravity_;
   m.subchains_.resize(1);
   m.subchains_[0].bodies.resize(nb);

@@ -47,6 +47,16 @@ struct LoopJoint {
   Joint joint;       ///< type, name, bodies (model indices) and frames in the body frames
   Pose parentFrame;  ///< Jp in the parent's computational frame (world for ground)
   Pose childFrame;   ///< Jc in the child's computational frame
+  /// The rows Gamma carries for this joint: 6 - nu, or fewer where the tree
+  /// keeps both bodies in one plane and the other rows repeat it
+  /// (Model_PlanarLoops.hpp)
+  int rows = 0;
+  /// rows < 6 - nu: the plane in the child's computational frame (column 0
+  /// its normal, columns 1-2 in it), and the plane's motions the kept rows
+  /// are formed from, in order (planarLoopRows())
+  Mat3 plane = Mat3::Identity();
+  signed char planeMotions[3] = {0, 1, 2};
+  bool planar() const { return rows < 6 - speedCount(joint.type); }
 };
 
 /// One subchain: a connected set of bodies swept by one O(n) recursion
@@ -162,6 +172,9 @@ public:
   /// Checks the topology (every body reached from ground by exactly one
   /// inboard joint, no cycles) and builds the model.
   Model build() const;
+  /// Whether build() keeps only the in-plane rows of loop joints that the
+  /// tree holds in a plane (Model_PlanarLoops.hpp; default true).
+  void setPlanarLoopRows(bool reduce) { planar_loop_rows_ = reduce; }
 
 private:
   std::vector<Body> bodies_;
@@ -177,6 +190,8 @@ private:
   static void formConstantGeometry(Model& m);
   static void checkJointLoads(const Model& m);
   void addElements(Model& m, const std::vector<int>& newIndex) const;
+  static void formPlanarLoops(Model& m);  // Model_PlanarLoops.cpp
+  bool planar_loop_rows_ = true;
   std::vector<Joint> joints_, loop_joints_;
   std::vector<JointLoad> joint_loads_;
   std::vector<BodyLoad> body_loads_;
