@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "CutJoint_Redundancy.hpp"
 #include "Spatial_SmallInverse.hpp"
 
 namespace catena::cutjoint::detail {
@@ -102,7 +103,7 @@ void CutBlocks::compute()
     for (int i = 0; i < n; ++i) largest = std::max(largest, g[i + 6 * i]);
     // a cut's block is singular where its rows are dependent (a singular
     // position of a loop, or a joint's rows that repeat each other)
-    if (!(largest > 0.0) || !spatial::invertSymmetricPositive(g, n, inv, 1e-14 * largest))
+    if (!(largest > 0.0) || !spatial::invertSymmetricPositive(g, n, inv, kSparseRegularPivotRatio * largest))
       throw std::runtime_error("CUT BLOCKS: the diagonal block of the cut joint at row " +
                                std::to_string(gamma_->getRowMap()->getGlobalElement(blocks_[b].first)) +
                                " is singular");
@@ -172,7 +173,7 @@ void RankLdlt::compute()
   if (n_ == 0) return;
   if (band_ >= 0) {
     banded_.factor(value, [this](double pivot, double largest) {
-      if (!(largest > 0.0) || !(pivot > 1e-14 * largest)) singular(pivot, largest);
+      if (!(largest > 0.0) || !(pivot >= kSparseRegularPivotRatio * largest)) singular(pivot, largest);
       return true;
     });
     return;

@@ -251,7 +251,7 @@ void TrilinosCutSolver::solveKrylov(const model::CutSet& cuts, const dynamics::C
     d.measuredResidual = d.residualNorms();
     const auto [rn, bn] = *d.measuredResidual;
     const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
-    if (rn > 1e3 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;
+    if (rn > 10.0 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;
   }
   if (ret == Belos::Converged) return;
   d.measuredResidual.reset();

@@ -1,5 +1,7 @@
 #include "Dynamics_LoopJoint.hpp"
 
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
@@ -36,10 +38,22 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   const Mat3 Rrel = Jp.R.transpose() * Jc.R;
   const Vec3 prel = Jp.R.transpose() * (Jc.p - Jp.p);
   double q[7];
-  model::fitCoordinates(type, Rrel, prel, q);
-  const double zero[6] = {0, 0, 0, 0, 0, 0};
   model::JointKinematics jk;
-  model::evaluateJoint(type, q, zero, jk);
+  if (type == model::JointType::Revolute) {
+    // fitCoordinates() and evaluateJoint() without the angle: the turn
+    // about z by atan2(y, x) is [x -y; y x] / |(x, y)|
+    const double x = Rrel(0, 0), y = Rrel(1, 0), r = std::sqrt(x * x + y * y);
+    const double c = r > 0.0 ? x / r : 1.0, s = r > 0.0 ? y / r : 0.0;
+    jk.R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+    jk.p.setZero();
+    jk.G.setZero();
+    jk.G(2, 0) = 1.0;
+    jk.c.setZero();
+  } else {
+    model::fitCoordinates(type, Rrel, prel, q);
+    const double zero[6] = {0, 0, 0, 0, 0, 0};
+    model::evaluateJoint(type, q, zero, jk);
+  }
 
   const Vec3 comA = a >= 0 ? kin.com[a] : Vec3::Zero();
   const Vec3& comB = kin.com[b];

@@ -45,8 +45,55 @@ inline Vec6 planeMotion(const Mat3& W, int which)
 }
 
 /// How the tree moves a body relative to the ground: not at all (welds
-/// only), in the plane of a normal, or otherwise.
-enum class Motion : char { Fixed, Planar, Other };
+/// only), by slides along one line (`v` its direction) or in one plane
+/// (`v` its normal) only, in the plane of a normal (turns about `v`, slides
+/// across it), or otherwise.
+struct Motion {
+  enum Kind : char { Fixed, Line, Slides, Planar, Other } kind = Other;
+  Vec3 v = Vec3::Zero();
+};
+
+bool parallel(const Vec3& a, const Vec3& b) { return a.cross(b).norm() <= kAxisTolerance; }
+bool perpendicular(const Vec3& a, const Vec3& b) { return std::abs(a.dot(b)) <= kAxisTolerance; }
+
+/// The motion of a body whose inboard joint, of `type` with its axis (or
+/// its plane's normal) `axis` in world, moves it relative to a parent that
+/// moves as `from`.
+Motion through(const Motion& from, JointType type, const Vec3& axis)
+{
+  using K = Motion::Kind;
+  const Motion other;
+  switch (type) {
+    case JointType::Weld: return from;
+    case JointType::Revolute:
+    case JointType::Planar:  // a planar joint turns about its normal and slides across it
+      if (from.kind == K::Fixed) return {K::Planar, axis};
+      if ((from.kind == K::Planar || from.kind == K::Slides) && parallel(from.v, axis)) return {K::Planar, from.v};
+      if (from.kind == K::Line && perpendicular(from.v, axis)) return {K::Planar, axis};
+      return other;
+    case JointType::Prismatic:
+      if (from.kind == K::Fixed) return {K::Line, axis};
+      if (from.kind == K::Line) return parallel(from.v, axis) ? from : Motion{K::Slides, from.v.cross(axis).normalized()};
+      if ((from.kind == K::Slides || from.kind == K::Planar) && perpendicular(from.v, axis)) return from;
+      return other;
+    default: return other;
+  }
+}
+
+/// The normal of a plane in which both bodies of a loop joint move (zero: none known).
+Vec3 commonPlane(const Motion& a, const Motion& b)
+{
+  using K = Motion::Kind;
+  if (a.kind == K::Other || b.kind == K::Other) return Vec3::Zero();
+  if (a.kind == K::Fixed && b.kind == K::Fixed) return Vec3::Zero();
+  if (b.kind == K::Fixed || (b.kind == K::Line && a.kind != K::Fixed && a.kind != K::Line)) return commonPlane(b, a);
+  // a is the freer one or fixed: b is a plane or a line
+  if (a.kind == K::Fixed) return b.kind == K::Line ? Vec3::Zero() : b.v;
+  if (a.kind == K::Line && b.kind == K::Line)
+    return parallel(a.v, b.v) ? Vec3::Zero() : Vec3(a.v.cross(b.v).normalized());
+  if (a.kind == K::Line) return perpendicular(a.v, b.v) ? b.v : Vec3::Zero();
+  return parallel(a.v, b.v) ? a.v : Vec3::Zero();
+}
 
 }  // namespace
 
@@ -68,35 +115,14 @@ void ModelBuilder::formPlanarLoops(Model& m)
   // every body's pose at the neutral configuration (Jc = Jp there) and how
   // the tree moves it; parents come first
   std::vector<Pose> pose(nb);
-  std::vector<Motion> motion(nb, Motion::Other);
-  std::vector<Vec3> normal(nb, Vec3::Zero());
+  std::vector<Motion> motion(nb);
   for (int k = 0; k < nb; ++k) {
     const int p = m.parent(k);
     const Pose up = p >= 0 ? pose[p] : Pose{};
     pose[k].R = up.R * m.tree_pose_[k].R;
     pose[k].p = up.p + up.R * m.tree_pose_[k].p;
-    const Motion from = p >= 0 ? motion[p] : Motion::Fixed;
-    const Vec3 n = p >= 0 ? normal[p] : Vec3::Zero();
-    const Vec3 axis = pose[k].R.col(2);  // axial and planar joints act along Jp's z
-    motion[k] = Motion::Other;
-    normal[k] = n;
-    switch (m.joints_[k].type) {
-      case JointType::Weld: motion[k] = from; break;
-      case JointType::Revolute:
-      case JointType::Planar:
-        if (from == Motion::Fixed) {
-          motion[k] = Motion::Planar;
-          normal[k] = axis;
-        } else if (from == Motion::Planar && n.cross(axis).norm() <= kAxisTolerance) {
-          motion[k] = Motion::Planar;
-        }
-        break;
-      case JointType::Prismatic:
-        // a slide before any turn leaves the plane undecided: not reduced
-        if (from == Motion::Planar && std::abs(n.dot(axis)) <= kAxisTolerance) motion[k] = Motion::Planar;
-        break;
-      default: break;
-    }
+    // axial and planar joints act along Jp's z
+    motion[k] = through(p >= 0 ? motion[p] : Motion{Motion::Fixed, Vec3::Zero()}, m.joints_[k].type, pose[k].R.col(2));
   }
 
   for (LoopJoint& l : m.loop_joints_) {
@@ -104,10 +130,8 @@ void ModelBuilder::formPlanarLoops(Model& m)
     const int nu = speedCount(type);
     if (type == JointType::Universal || type == JointType::Free) continue;
     const int a = l.joint.parent, b = l.joint.child;
-    const Motion ma = a >= 0 ? motion[a] : Motion::Fixed, mb = motion[b];
-    if (ma == Motion::Other || mb == Motion::Other || (ma == Motion::Fixed && mb == Motion::Fixed)) continue;
-    const Vec3 n = mb == Motion::Planar ? normal[b] : normal[a];
-    if (ma == Motion::Planar && mb == Motion::Planar && normal[a].cross(normal[b]).norm() > kAxisTolerance) continue;
+    const Vec3 n = commonPlane(a >= 0 ? motion[a] : Motion{Motion::Fixed, Vec3::Zero()}, motion[b]);
+    if (n.isZero()) continue;
 
     // the loop joint at the neutral configuration, as evaluateLoopJoint() forms it
     const Pose pa = a >= 0 ? pose[a] : Pose{}, pb = pose[b];

@@ -21,6 +21,7 @@ struct FourBar {
   Vec3 closeAxis = Vec3::UnitY();
   Vec3 closeOffset = Vec3::Zero();  ///< added to the loop joint's frame on the rocker
   JointType crankJoint = JointType::Revolute;
+  Vec3 crankAxis = Vec3::UnitY();  ///< the crank's ground joint's
   Mat3 crankFrames = Mat3::Identity();  ///< the crank's ground joint's frames (planar joints are not turned)
   Mat3 closeFrames = Mat3::Identity();  ///< the loop joint's
   bool planarRows = true;
@@ -52,7 +53,7 @@ Model fourBar(const FourBar& o)
     if (loop) b.addLoopJoint(j, axis);
     else b.addJoint(j, axis);
   };
-  joint("crank hinge", o.crankJoint, -1, crank, Vec3::Zero(), Vec3::Zero(), o.axis, false, o.crankFrames);
+  joint("crank hinge", o.crankJoint, -1, crank, Vec3::Zero(), Vec3::Zero(), o.crankAxis, false, o.crankFrames);
   joint("crank-coupler", JointType::Revolute, crank, coupler, Vec3(1, 0, 0), Vec3::Zero(), o.axis, false);
   joint("rocker hinge", JointType::Revolute, -1, rocker, Vec3(3, 0, 0), Vec3::Zero(), o.rockerAxis, false);
   joint("close", o.close, coupler, rocker, Vec3(3, 0, 0), Vec3(2.5, 0, 0) + o.closeOffset, o.closeAxis, true, o.closeFrames);
@@ -108,6 +109,11 @@ TEST(PlanarLoops, EveryRowIsKeptOffThePlane)
   o = FourBar{};
   o.crankJoint = JointType::Spherical;
   EXPECT_EQ(loopRows(o), 5);
+  o.crankJoint = JointType::Prismatic;  // a slide first (a slider-crank's slider)
+  EXPECT_EQ(loopRows(o), 5);           // along the hinges' axis
+  o.crankAxis = Vec3(1, 0, 2).normalized();
+  EXPECT_EQ(loopRows(o), 2);  // across it
+  o.crankAxis = Vec3::UnitY();
   o.crankJoint = JointType::Planar;  // a planar joint across the others' plane
   EXPECT_EQ(loopRows(o), 5);
   o.crankFrames = Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitX()).toRotationMatrix();  // in it
