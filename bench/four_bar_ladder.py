@@ -72,9 +72,11 @@ def accel_ns(catena, deck, repeat, method=None):
 
 def gamma_rows(catena, deck):
     p = subprocess.run([catena, "info", deck], capture_output=True, text=True, check=True)
+    # "redundant X of Y rows of Gamma dropped": Y every loop row, Y - X kept
+    # (the out-of-plane ones never formed, Gamma's own row count the kept)
     rows = int(re.search(r"Gamma\s+(\d+) rows", p.stdout).group(1))
     m = re.search(r"redundant\s+(\d+) of (\d+) rows", p.stdout)
-    return rows, rows - (int(m.group(1)) if m else 0)
+    return (int(m.group(2)), int(m.group(2)) - int(m.group(1))) if m else (rows, rows)
 
 
 def run(catena, deck, n, timeout):
