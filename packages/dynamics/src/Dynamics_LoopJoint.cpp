@@ -104,12 +104,7 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   // violations: the pose of Jc off the joint's reach, rotation vector and
   // translation (moved to the mass center like a small motion), and the
   // relative velocity off the span of P
-  const Mat3 reach = Jp.R * jk.R;
-  const Eigen::AngleAxisd turn(Jc.R * reach.transpose());
-  const Vec3 theta = turn.angle() * turn.axis();
-  const Vec3 offset = Jc.p - (Jp.p + Jp.R * jk.p);
-  Vec6 e;
-  e << theta, offset + theta.cross(dk);
+  const Vec6 e = model::jointMisfit(Jp.R, Jp.p, Jc.R, Jc.p, jk, dk);
   ck.positionError.head(ck.rows) = ck.chi.topRows(ck.rows) * e;
   ck.velocityError.head(ck.rows) = ck.chi.topRows(ck.rows) * Vrel;
   return ck;

@@ -173,6 +173,18 @@ void evaluateJoint(JointType type, const double* q, const double* v, JointKinema
   }
 }
 
+Vec6 jointMisfit(const Mat3& RJp, const Vec3& pJp, const Mat3& RJc, const Vec3& pJc, const JointKinematics& jk,
+                 const Vec3& d)
+{
+  const Mat3 reach = RJp * jk.R;
+  const Eigen::AngleAxisd turn(RJc * reach.transpose());
+  const Vec3 theta = turn.angle() * turn.axis();
+  const Vec3 offset = pJc - (pJp + RJp * jk.p);
+  Vec6 e;
+  e << theta, offset + theta.cross(d);
+  return e;
+}
+
 void coordinateRates(JointType type, const double* q, const double* v, double* qdot)
 {
   switch (type) {

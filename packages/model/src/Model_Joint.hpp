@@ -66,6 +66,14 @@ void evaluateJoint(JointType type, const double* q, const double* v, JointKinema
 /// dropped (used for loop-closing joints, whose coordinates are not state).
 void fitCoordinates(JointType type, const Mat3& R, const Vec3& p, double* q);
 
+/// How far frame Jc is off the reach of a joint whose kinematics at the
+/// coordinates fitted to it (fitCoordinates()) are jk, both frames in world
+/// (R, p): the rotation vector of Jc's orientation off the reached one and
+/// the offset of its origin, moved to a point d from that origin as a small
+/// motion: [theta; offset + theta x d] (a loop joint's violation, chi e).
+Vec6 jointMisfit(const Mat3& RJp, const Vec3& pJp, const Mat3& RJc, const Vec3& pJc, const JointKinematics& jk,
+                 const Vec3& d);
+
 /// Time derivative of the coordinates for speeds v (qdot has coordinateCount entries).
 void coordinateRates(JointType type, const double* q, const double* v, double* qdot);
 

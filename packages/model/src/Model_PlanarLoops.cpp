@@ -186,12 +186,7 @@ void ModelBuilder::formPlanarLoops(Model& m)
     if (!decided || rows == 0 || rows >= 6 - nu) continue;
 
     // the violation along the dropped rows: chi e's part outside K
-    const Mat3 reach = Jp.R * jk.R;
-    const Eigen::AngleAxisd turn(Jc.R * reach.transpose());
-    const Vec3 theta = turn.angle() * turn.axis();
-    const Vec3 offset = Jc.p - (Jp.p + Jp.R * jk.p);
-    Vec6 e;
-    e << theta, offset + theta.cross(dk);
+    const Vec6 e = jointMisfit(Jp.R, Jp.p, Jc.R, Jc.p, jk, dk);
     const auto chi = spatial::orthogonalComplement(Mat6x(P.leftCols(nu)));
     const Vec6 inR = chi.transpose() * (chi * e);
     const Vec6 inK = K.topRows(rows).transpose() * (K.topRows(rows) * e);
