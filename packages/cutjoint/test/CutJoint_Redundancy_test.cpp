@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -86,6 +89,12 @@ void parallelogram(const Model& m, double phi, double w, std::vector<double>& q,
     v[m.vAdr(k)] = isCrank ? w : -w;
   }
 }
+
+// the solvers and preconditioners of the singular-position tests: the
+// direct path and CG with an Ifpack2 and Catena's two preconditioners
+const std::vector<std::pair<std::string, std::string>> kSolvers = {
+    {"Direct", "NONE"}, {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "CUT BLOCKS"},
+    {"Pseudo Block CG", "RANK LDLT"}};
 
 Teuchos::ParameterList solverList(const std::string& type)
 {
@@ -302,9 +311,7 @@ TEST(Redundancy, SingularPositionsStaySparseAndMatchLagrange)
     auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
     // (Catena's preconditioners find the singular position in their own
     // factorization and hand it to the sparse solve, as Ifpack2's block LU does)
-    for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
-                                     {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "CUT BLOCKS"},
-                                     {"Pseudo Block CG", "RANK LDLT"}}) {
+    for (const auto& [type, prec] : kSolvers) {
       cutjoint::TrilinosCutSolver solver(cuts, std::vector<int>(cuts.cuts().size(), 0), solverList(type),
                                          preconditioner(prec), comm);
       solver.setWarningSink({});
@@ -371,9 +378,7 @@ TEST(Redundancy, RowsFoundAtASingularPositionAreFoundAgainWhenTheRankComesBack)
   auto comm = Teuchos::rcp(new Teuchos::SerialComm<int>());
   // (Catena's preconditioners find the singular position in their own
   // factorization and hand it to the sparse solve, as Ifpack2's block LU does)
-  for (const auto& [type, prec] : {std::pair<std::string, std::string>{"Direct", "NONE"},
-                                   {"Pseudo Block CG", "RELAXATION"}, {"Pseudo Block CG", "CUT BLOCKS"},
-                                   {"Pseudo Block CG", "RANK LDLT"}}) {
+  for (const auto& [type, prec] : kSolvers) {
     cutjoint::TrilinosCutSolver solver(cuts, std::vector<int>(cuts.cuts().size(), 0), solverList(type),
                                        preconditioner(prec), comm);
     std::vector<std::string> warnings;
