@@ -88,7 +88,9 @@ HybridDynamics::HybridDynamics(const Model& m, const CutSet& cuts, CutSystemSolv
       contiguous_[s] = contiguous_[s] && speedOf_[s][i] == speedOf_[s][i - 1] + 1;
   }
   handles_.resize(ns);
-  for (int s = 0; s < ns; ++s) handles_[s] = layOutHandles(m, cuts_, s, data_[s]);
+  // a subchain swept in its base's frame forms its handles' inertia half
+  // before its cuts' geometry is known: its handles carry all six columns
+  for (int s = 0; s < ns; ++s) handles_[s] = layOutHandles(m, cuts_, s, data_[s], !plan_.relativePoses[s]);
 }
 
 
@@ -166,6 +168,7 @@ CATENA_FLATTEN void HybridDynamics::sweep(double t, int s)
   // handles' blocks out of it
   SubchainData& d = data_[s];
   Handles& h = handles_[s];
+  formHandleLoads(cutKin_, h);
   if (!plan_.relativePoses[s]) {
     sweepWithHandles(model_, t, loads_, d, h);
     return;
@@ -206,30 +209,35 @@ void HybridDynamics::formCutJointShares()
   }
 }
 
-void HybridDynamics::transferSection(int s, bool pack, const double*& cursor, double* qdd)
+void HybridDynamics::transferSection(int s, Transfer mode, const double*& cursor, double* qdd)
 {
+  // Local: what Unpack would read, from where Pack takes it
+  const bool pack = mode == Transfer::Pack, local = mode == Transfer::Local;
   auto io = [&](const double* src, double* dst, int n, bool add) {
     if (pack) {
       packet_.insert(packet_.end(), src, src + n);
       return;
     }
-    for (int i = 0; i < n; ++i) dst[i] = add ? dst[i] + cursor[i] : cursor[i];
-    cursor += n;
+    const double* from = local ? src : cursor;
+    if (from != dst)
+      for (int i = 0; i < n; ++i) dst[i] = add ? dst[i] + from[i] : from[i];
+    if (!local) cursor += n;
   };
   // the subchain's own speeds: one block in the packet, scattered to the model's speeds
   const SubchainData& d = data_[s];
   const std::vector<int>& speeds = speedOf_[s];
   const int n = static_cast<int>(speeds.size()), first = d.nv - n;
-  auto block = [&](const std::vector<double>& local, double* model) {
+  auto block = [&](const std::vector<double>& own, double* model) {
     if (pack) {
-      packet_.insert(packet_.end(), local.begin() + first, local.end());
+      packet_.insert(packet_.end(), own.begin() + first, own.end());
       return;
     }
+    const double* from = local ? own.data() + first : cursor;
     if (contiguous_[s] && n > 0)
-      std::copy(cursor, cursor + n, model + speeds[0]);
+      std::copy(from, from + n, model + speeds[0]);
     else
-      for (int i = 0; i < n; ++i) model[speeds[i]] = cursor[i];
-    cursor += n;
+      for (int i = 0; i < n; ++i) model[speeds[i]] = from[i];
+    if (!local) cursor += n;
   };
   block(d.eta, qdd);
   if (hasPrescribed_) block(d.drive, drive_.data());
@@ -398,11 +406,18 @@ void HybridDynamics::gatherResults(double* qdd)
   // qdd of every original joint: the subchains' own speeds, then the cut
   // joints' from the accelerations on either side (eq. 31); what the other
   // processes computed arrives in their packets
+  if (!exchange_) {
+    // one process: straight from the subchains, no packet
+    std::fill(qdd, qdd + model_.nv(), 0.0);
+    const double* none = nullptr;
+    for (int s : plan_.owned) transferSection(s, Transfer::Local, none, qdd);
+    return;
+  }
   packet_.clear();
   packet_.push_back(static_cast<double>(plan_.owned.size()));
   for (int s : plan_.owned) packet_.push_back(s);
   const double* unused = nullptr;
-  for (int s : plan_.owned) transferSection(s, true, unused, qdd);
+  for (int s : plan_.owned) transferSection(s, Transfer::Pack, unused, qdd);
   const std::vector<double>* all = &packet_;
   if (exchange_) {
     exchange_->gather(packet_, packets_);
@@ -413,7 +428,7 @@ void HybridDynamics::gatherResults(double* qdd)
     const int n = static_cast<int>(*cursor++);
     const double* ids = cursor;
     cursor += n;
-    for (int i = 0; i < n; ++i) transferSection(static_cast<int>(ids[i]), false, cursor, qdd);
+    for (int i = 0; i < n; ++i) transferSection(static_cast<int>(ids[i]), Transfer::Unpack, cursor, qdd);
   }
 }
 

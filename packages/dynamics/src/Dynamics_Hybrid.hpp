@@ -161,10 +161,12 @@ private:
   void gatherResults(double* qdd);
   void phaseEnds(double& sumNs);
   void formCutJointShares();
-  /// One owned subchain's section of a packet, appended to packet_ (pack) or
-  /// read from `cursor` into qdd, the driving forces and F_c (unpack): both
-  /// follow this one layout.
-  void transferSection(int s, bool pack, const double*& cursor, double* qdd);
+  /// One owned subchain's section of a packet, appended to packet_ (Pack) or
+  /// read from `cursor` into qdd, the driving forces and F_c (Unpack): both
+  /// follow this one layout; Local puts into qdd what Unpack would, from the
+  /// subchain's own results (one process: no packet).
+  enum class Transfer { Pack, Unpack, Local };
+  void transferSection(int s, Transfer mode, const double*& cursor, double* qdd);
 
   const Model& model_;
   CutSet cuts_;

@@ -31,7 +31,9 @@ void hybridAccelerations(const Model& m, const model::CutSet& cuts, CutSystemSol
   std::vector<SubchainHandles> handles;
   CutSystemValues values;
   for (int s = 0; s < ns; ++s) {
-    handles.push_back(layOutHandles(m, cuts, s, data[s]));
+    // every handle's full six columns: the hybrid's projection onto its cuts' checked against them
+    handles.push_back(layOutHandles(m, cuts, s, data[s], /*project=*/false));
+    formHandleLoads(cutKin, handles[s]);
     sweepWithHandles(m, t, loads, data[s], handles[s]);
     addSubchainBlocks(cuts, cutKin, gains, handles[s], values);
   }

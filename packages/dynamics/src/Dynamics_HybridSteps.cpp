@@ -6,7 +6,7 @@
 
 namespace catena::dynamics {
 
-SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const SubchainData& d)
+SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const SubchainData& d, bool project)
 {
   const model::Subchain& sc = cuts.subchains()[s];
   SubchainHandles h;
@@ -33,6 +33,23 @@ SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const S
   for (int i = 0; i < h.nh(); ++i)
     for (int j = h.body[i]; j >= 0; j = d.parent[j])
       if (d.vNum[j] > 0) h.path[i].push_back(j);
+  // a handle carries its touches' columns where they are at most six
+  h.columns.assign(h.nh(), 0);
+  for (const SubchainHandles::Touch& tc : h.touch) h.columns[tc.handle] += cuts.cuts()[tc.cut].rows;
+  h.projected.assign(h.nh(), 0);
+  h.width.assign(h.nh(), 8);
+  for (int i = 0; i < h.nh(); ++i) {
+    h.projected[i] = project && h.columns[i] <= 6;
+    if (!h.projected[i]) h.columns[i] = 6;
+    h.width[i] = h.columns[i] <= 2 ? 2 : h.columns[i] <= 4 ? 4 : 8;
+  }
+  std::vector<int> next(h.nh(), 0);
+  for (SubchainHandles::Touch& tc : h.touch)
+    if (h.projected[tc.handle]) {
+      tc.column = next[tc.handle];
+      next[tc.handle] += cuts.cuts()[tc.cut].rows;
+    }
+  h.E.assign(h.nh(), Mat6::Zero());
   h.nv = d.nv;
   h.V.assign(h.nh() * d.nv, Vec8::Zero());
   h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
@@ -44,10 +61,12 @@ SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const S
 
 void formHandleCouplings(const Model& m, const SubchainData& d, SubchainHandles& h)
 {
+  // Lambda_{hh'} += (V_h M_kk^-1) V_h'^T over the bodies both paths pass,
+  // in the handles' columns only
   const int nh = h.nh();
   for (int i = 0; i < nh; ++i)
     for (int i2 = 0; i2 < nh; ++i2)
-      if (i != i2) h.Lambda[i * nh + i2].setZero();
+      if (i != i2) h.Lambda[i * nh + i2].topLeftCorner(h.columns[i], h.columns[i2]).setZero();
   if (nh > 1) {
     for (int j = 0; j < d.nbody; ++j) {
       const auto& hs = h.through[j];
@@ -55,7 +74,7 @@ void formHandleCouplings(const Model& m, const SubchainData& d, SubchainHandles&
       if (hs.size() < 2 || nu == 0 || m.isPrescribed(k)) continue;
       const SubchainData::ConstBlock Dinv = d.jointDinv(j);
       for (std::size_t x = 0; x < hs.size(); ++x) {
-        const int i = hs[x];
+        const int i = hs[x], ci = h.columns[i];
         const Vec8* Vi = h.Vat(i, a);
         Vec8 VD[6];
         for (int r = 0; r < nu; ++r) {
@@ -63,15 +82,19 @@ void formHandleCouplings(const Model& m, const SubchainData& d, SubchainHandles&
           for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv(r2, r);
         }
         for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
-          const int i2 = hs[x2];
+          const int i2 = hs[x2], c2 = h.columns[i2];
           const Vec8* V2 = h.Vat(i2, a);
           Mat6& L = h.Lambda[i * nh + i2];  // i < i2: through[j] lists handles in order
-          for (int r = 0; r < nu; ++r) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
+          for (int r = 0; r < nu; ++r)
+            for (int c = 0; c < c2; ++c)
+              for (int e = 0; e < ci; ++e) L(e, c) += VD[r][e] * V2[r][c];
         }
       }
     }
     for (int i = 0; i < nh; ++i)
-      for (int i2 = 0; i2 < i; ++i2) h.Lambda[i * nh + i2] = h.Lambda[i2 * nh + i].transpose();
+      for (int i2 = 0; i2 < i; ++i2)
+        for (int c = 0; c < h.columns[i2]; ++c)
+          for (int e = 0; e < h.columns[i]; ++e) h.Lambda[i * nh + i2](e, c) = h.Lambda[i2 * nh + i](c, e);
   }
 }
 
@@ -91,46 +114,63 @@ CATENA_FLATTEN void sweepWithHandles(const Model& m, double t, const AppliedLoad
   formHandleCouplings(m, d, h);
 }
 
-void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cutKin, const BaumgarteGains& gains,
-                       SubchainHandles& h, CutSystemValues& values)
+void formHandleLoads(const std::vector<CutKinematics>& cutKin, SubchainHandles& h)
 {
-  // G: load on the handle per unit lambda_c: chi^T on the child, -S chi^T on the parent
+  // G: load on the handle per unit lambda_c: chi^T on the child, -S chi^T on
+  // the parent; of a projected handle's touch straight into its columns of E
+  // (G past the rows stays zero from layOutHandles())
   for (SubchainHandles::Touch& tc : h.touch) {
     const CutKinematics& ck = cutKin[tc.cut];
-    // column by column, the zeros past the rows too (a setZero() of the
-    // whole was a string store, slow on 288 bytes)
-    for (int r = 0; r < 6; ++r) {
-      if (r >= ck.rows) {
-        tc.G.col(r) = Vec6::Zero();
-        continue;
-      }
+    Mat6& out = tc.column >= 0 ? h.E[tc.handle] : tc.G;
+    const int first = tc.column >= 0 ? tc.column : 0;
+    for (int r = 0; r < ck.rows; ++r) {
       if (tc.child) {
-        tc.G.col(r) = ck.chi.row(r).transpose();
+        out.col(first + r) = ck.chi.row(r).transpose();
         continue;
       }
       // -S chi^T: the moment about the parent's mass center, by halves (a
       // whole Vec6 read back right after its halves were written stalls)
       const Vec3 n = ck.chi.row(r).head<3>().transpose(), f = ck.chi.row(r).tail<3>().transpose();
-      tc.G.col(r).head<3>() = -(n + ck.S.r().cross(f));
-      tc.G.col(r).tail<3>() = -f;
+      out.col(first + r).head<3>() = -(n + ck.S.r().cross(f));
+      out.col(first + r).tail<3>() = -f;
     }
   }
+}
+
+void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cutKin, const BaumgarteGains& gains,
+                       SubchainHandles& h, CutSystemValues& values)
+{
   const int nh = h.nh(), nt = static_cast<int>(h.touch.size());
-  // Lambda_ab G_b once for each handle a and touch b, column by column over
-  // the cut's rows, then G_a^T of it for a <= b, entry by entry over the rows
-  // used (a diagonal block's upper half, mirrored); below the diagonal its
-  // transpose (Gamma is symmetric: Lambda_ba = Lambda_ab^T), in the order of
-  // the touches, written in place in `values`. Only each block's
-  // rows(rowCut) x rows(colCut) corner is formed, the rest is not read
-  // (a fixed-size 6 x 6 product formed the zeros too, at twice the work).
+  // Gamma's block of touches a (handle i) and b (handle j) is G_a^T Lambda_ij
+  // G_b = C_a^T Lambda~_ij C_b, Lambda~ in the handles' columns: C is a
+  // selection of its columns where the handle is projected (the block is
+  // read off Lambda~), G itself where E is the identity. First Lambda~_ij
+  // C_b for each handle i and touch b of a full handle, column by column
+  // over the cut's rows; then C_a^T of it for a <= b (a diagonal block's
+  // upper half, mirrored); below the diagonal its transpose (Gamma is
+  // symmetric: Lambda_ba = Lambda_ab^T), in the order of the touches,
+  // written in place in `values`. Only each block's rows(rowCut) x
+  // rows(colCut) corner is formed, the rest is not read.
   h.blocks.resize(static_cast<std::size_t>(nh) * nt);
   for (int i = 0; i < nh; ++i)
     for (int y = 0; y < nt; ++y) {
       const SubchainHandles::Touch& b = h.touch[y];
+      if (b.column >= 0) continue;
       const Mat6& L = h.Lambda[i * nh + b.handle];
       Mat6& LG = h.blocks[i * nt + y];
       for (int c = 0, rb = cutKin[b.cut].rows; c < rb; ++c) LG.col(c).noalias() = L * b.G.col(c);
     }
+  // (Lambda~_ij C_b)(e, c): handle i's column e
+  auto LC = [&](int i, int y, int e, int c) {
+    const SubchainHandles::Touch& b = h.touch[y];
+    return b.column >= 0 ? h.Lambda[i * nh + b.handle](e, b.column + c) : h.blocks[i * nt + y](e, c);
+  };
+  auto entry = [&](const SubchainHandles::Touch& a, int y, int r, int c) {
+    if (a.column >= 0) return LC(a.handle, y, a.column + r, c);
+    double sum = 0.0;
+    for (int e = 0; e < 6; ++e) sum += a.G(e, r) * LC(a.handle, y, e, c);
+    return sum;
+  };
   const std::size_t first = values.gamma.size();
   values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
   CutSystemValues::Block* out = values.gamma.data() + first;
@@ -138,16 +178,28 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
       const int ra = cutKin[a.cut].rows, rb = cutKin[b.cut].rows;
-      const Mat6& LG = h.blocks[a.handle * nt + y];
       CutSystemValues::Block& g = out[x * nt + y];
       g.rowCut = a.cut;
       g.colCut = b.cut;
-      if (y == x) {
+      if (a.column >= 0 && b.column >= 0) {
+        // both projected: the block is Lambda~'s own
+        // (a diagonal block's upper half, mirrored: exactly symmetric)
+        const Mat6& L = h.Lambda[a.handle * nh + b.handle];
+        if (y == x) {
+          for (int c = 0; c < rb; ++c)
+            for (int r = 0; r <= c; ++r) g.value(r, c) = g.value(c, r) = L(a.column + r, b.column + c);
+        } else {
+          for (int c = 0; c < rb; ++c)
+            for (int r = 0; r < ra; ++r) g.value(r, c) = L(a.column + r, b.column + c);
+        }
+      } else if (y == x) {
         for (int c = 0; c < rb; ++c)
-          for (int r = 0; r <= c; ++r) g.value(r, c) = g.value(c, r) = a.G.col(r).dot(LG.col(c));
+          for (int r = 0; r <= c; ++r) g.value(r, c) = g.value(c, r) = entry(a, y, r, c);
       } else {
         for (int c = 0; c < rb; ++c)
-          for (int r = 0; r < ra; ++r) g.value(r, c) = a.G.col(r).dot(LG.col(c));
+          for (int r = 0; r < ra; ++r) g.value(r, c) = entry(a, y, r, c);
+      }
+      if (y != x) {
         CutSystemValues::Block& gt = out[y * nt + x];
         gt.rowCut = b.cut;
         gt.colCut = a.cut;
@@ -162,13 +214,20 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
     // a loop joint asks for C'' = -2 alpha C' - beta^2 C instead of C'' = 0
     CutSystemValues::Rhs rhs;
     rhs.cut = a.cut;
-    rhs.value.noalias() = -a.G.transpose() * h.A0[a.handle];  // zero past the rows, as G's columns
+    if (a.column >= 0) {
+      rhs.value.setZero();
+      for (int r = 0; r < ra; ++r) rhs.value[r] = -h.A0[a.handle][a.column + r];
+    } else {
+      rhs.value.noalias() = -a.G.transpose() * h.A0[a.handle];  // zero past the rows, as G's columns
+    }
     if (a.child) {
       const CutKinematics& ck = cutKin[a.cut];
-      rhs.value.noalias() += ck.chi * ck.kappa;  // chi's rows past the cut's are zero
-      if (cuts.cuts()[a.cut].isLoop())
-        rhs.value.head(ra) -= 2.0 * gains.alpha * ck.velocityError.head(ra) +
-                              gains.beta * gains.beta * ck.positionError.head(ra);
+      const bool loop = cuts.cuts()[a.cut].isLoop();
+      const double a2 = 2.0 * gains.alpha, b2 = gains.beta * gains.beta;
+      for (int r = 0; r < ra; ++r) {
+        rhs.value[r] += ck.chi.row(r).dot(ck.kappa);
+        if (loop) rhs.value[r] -= a2 * ck.velocityError[r] + b2 * ck.positionError[r];
+      }
     }
     values.psi.push_back(rhs);
   }
@@ -179,9 +238,13 @@ void backSubstituteWithHandles(const Model& m, double t, const CutSet& cuts, con
                                SubchainHandles& h)
 {
   for (Vec8& f : h.f) f.setZero();
+  // a projected handle's in its columns: the touches' lambda side by side
   for (const SubchainHandles::Touch& tc : h.touch) {
     const int rows = cutKin[tc.cut].rows, adr = cuts.cuts()[tc.cut].rowAdr;
-    h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda.data() + adr, rows);
+    if (tc.column >= 0)
+      for (int r = 0; r < rows; ++r) h.f[tc.handle][tc.column + r] = lambda[adr + r];
+    else
+      h.f[tc.handle].head<6>() += tc.G.leftCols(rows) * Eigen::Map<const Eigen::VectorXd>(lambda.data() + adr, rows);
   }
   if (baseR) {
     const Mat3 RbT = baseR->transpose();

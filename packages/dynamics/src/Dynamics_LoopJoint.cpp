@@ -66,12 +66,11 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
     const Vec3 ang = Jp.R * jk.G.block<3, 1>(0, i), lin = Jp.R * jk.G.block<3, 1>(3, i);
     ck.P.col(i) << ang, lin + ang.cross(dk);
   }
-  const Mat6x P = ck.P.leftCols(ck.nu);
   if (lj.planar()) {
     model::planarLoopRows(lj, kin.R[b], ck.P, ck.nu, ck.chi);
   } else {
     ck.chi.setZero();
-    ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(P);
+    ck.chi.topRows(ck.rows) = spatial::orthogonalComplement(Mat6x(ck.P.leftCols(ck.nu)));
   }
 
   // relative velocity at the child's mass center, and the joint speeds that fit it
@@ -79,8 +78,12 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   const Vec6& Vb = kin.V[b];
   const Vec6 Vrel = Vb - ck.S.shiftMotion(Va);
   Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
-  if (ck.nu == 1) v[0] = P.col(0).dot(Vrel) / P.col(0).squaredNorm();
-  else if (ck.nu > 0) v.head(ck.nu) = (P.transpose() * P).ldlt().solve(P.transpose() * Vrel);
+  if (ck.nu == 1) {
+    v[0] = ck.P.col(0).dot(Vrel) / ck.P.col(0).squaredNorm();
+  } else if (ck.nu > 0) {
+    const Mat6x P = ck.P.leftCols(ck.nu);
+    v.head(ck.nu) = (P.transpose() * P).ldlt().solve(P.transpose() * Vrel);
+  }
   // c = Gdot v: zero but for these two (Model_Joint.cpp)
   if (type == model::JointType::Universal || type == model::JointType::Free) model::evaluateJoint(type, q, v.data(), jk);
 
@@ -105,8 +108,10 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   // translation (moved to the mass center like a small motion), and the
   // relative velocity off the span of P
   const Vec6 e = model::jointMisfit(Jp.R, Jp.p, Jc.R, Jc.p, jk, dk);
-  ck.positionError.head(ck.rows) = ck.chi.topRows(ck.rows) * e;
-  ck.velocityError.head(ck.rows) = ck.chi.topRows(ck.rows) * Vrel;
+  for (int r = 0; r < ck.rows; ++r) {
+    ck.positionError[r] = ck.chi.row(r).dot(e);
+    ck.velocityError[r] = ck.chi.row(r).dot(Vrel);
+  }
   return ck;
 }
 

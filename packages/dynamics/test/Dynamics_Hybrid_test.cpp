@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <random>
 
 #include <Eigen/Eigenvalues>
 
 #include "Dynamics_Hybrid.hpp"
+#include "Dynamics_HybridHandles.hpp"
 #include "Dynamics_HybridReference.hpp"
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
@@ -370,4 +373,123 @@ TEST(HybridDynamics, PhaseTimesSumWhileOn)
   hyb.setPhaseTiming(false);
   qddOf(hyb, m, q, v);
   EXPECT_EQ(hyb.phaseTimes().calls, 0);
+}
+
+namespace {
+
+// A planar ladder of n four-bars (hinges along z): cranks on the ground,
+// a coupler on each but the last, each coupler closed onto the next crank
+// by a revolute loop joint (2 in-plane rows: Model_PlanarLoops.hpp).
+Model planarLadder(int n)
+{
+  model::ModelBuilder b;
+  auto rod = [&](const std::string& name) {
+    model::Body body;
+    body.name = name;
+    body.mass = 1.0;
+    body.com = Vec3(0.5, 0, 0);
+    body.inertia = Vec3(1e-3, 1.0 / 12, 1.0 / 12).asDiagonal();
+    return b.addBody(body);
+  };
+  auto joint = [&](const std::string& name, int parent, int child, const Vec3& at, const Vec3& inChild) {
+    model::Joint j;
+    j.name = name;
+    j.type = JointType::Revolute;
+    j.parent = parent;
+    j.child = child;
+    j.inParent.p = at;
+    j.inChild.p = inChild;
+    return j;
+  };
+  std::vector<int> crank, coupler;
+  for (int i = 0; i <= n; ++i) crank.push_back(rod("crank" + std::to_string(i)));
+  for (int i = 0; i < n; ++i) coupler.push_back(rod("coupler" + std::to_string(i)));
+  for (int i = 0; i <= n; ++i) b.addJoint(joint("hinge" + std::to_string(i), -1, crank[i], Vec3(i, 0, 0), Vec3::Zero()));
+  for (int i = 0; i < n; ++i)
+    b.addJoint(joint("cc" + std::to_string(i), crank[i], coupler[i], Vec3(1, 0, 0), Vec3::Zero()));
+  for (int i = 0; i < n; ++i)
+    b.addLoopJoint(joint("loop" + std::to_string(i), coupler[i], crank[i + 1], Vec3(1, 0, 0), Vec3(1, 0, 0)));
+  b.setGravity(Vec3(0, -9.81, 0));
+  return b.build();
+}
+
+}  // namespace
+
+// A handle's pass in its cuts' columns only (E^T V, E^T Lambda E, E^T A0:
+// Dynamics_HybridHandles.hpp) against the same steps in all six: the same
+// blocks of Gamma and Psi and the same qdd from a given F_c, to rounding,
+// on planar loops (2 columns), spatial loops (3 to 5), tree cuts (5) and
+// handles whose cuts' columns number more than six (then all six).
+TEST(HybridDynamics, HandlesInTheirCutsColumnsGiveTheFullBlocks)
+{
+  std::vector<Model> models;
+  std::vector<std::vector<double>> states;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    test::RandomTreeOptions o;
+    o.nbody = 12;
+    o.seed = 40 + seed;
+    std::vector<double> q;
+    models.push_back(test::randomClosedLoops(o, {JointType::Spherical, JointType::Revolute, JointType::Cylindrical},
+                                             seed, q));
+    states.push_back(q);
+  }
+  models.push_back(planarLadder(3));
+  states.push_back(models.back().neutralConfiguration());
+  for (std::size_t i = 0; i < states.back().size(); ++i) states.back()[i] += 0.1 * std::sin(3.0 * i + 1.0);
+  std::map<int, int> widths;  // over every case: handles of each width, 0 for all six columns
+  for (std::size_t n = 0; n < models.size(); ++n) {
+    const Model& m = models[n];
+    std::vector<double> q = states[n], v;
+    std::vector<double> unused;
+    test::randomState(m, static_cast<unsigned>(n) + 7, unused, v);
+    for (double fraction : {0.0, 0.3, 1.0}) {
+      const CutSet cuts = fraction == 1.0 ? CutSet::all(m) : CutSet::joints(m, randomCuts(m, 60 + n, fraction));
+      const int ns = static_cast<int>(cuts.subchains().size()), nc = static_cast<int>(cuts.cuts().size());
+      std::vector<SubchainData> data;
+      for (const model::Subchain& sc : cuts.subchains()) data.emplace_back(m, sc);
+      BodyKinematics kin(m.nbody());
+      for (SubchainData& d : data) computeKinematics(m, q.data(), v.data(), d, kin, kAllKinematics);
+      AppliedLoads loads(m.nbody(), m.nv());
+      evaluateAppliedLoads(m, 0.0, q.data(), v.data(), kin, loads);
+      std::vector<CutKinematics> cutKin(nc);
+      for (int c = 0; c < nc; ++c) {
+        const model::CutJoint& cut = cuts.cuts()[c];
+        if (cut.isLoop()) cutKin[c] = evaluateLoopJoint(m, cut.loop, kin);
+        else treeCutKinematics(cut, data[cut.distal], kin, cutKin[c]);
+      }
+      std::vector<double> lambda(cuts.rowCount());
+      for (std::size_t r = 0; r < lambda.size(); ++r) lambda[r] = std::cos(1.7 * r + 0.3);
+      const BaumgarteGains gains{3.0, 4.0};
+      CutSystemValues values[2];
+      std::vector<std::vector<double>> eta[2];
+      for (int project = 0; project < 2; ++project)
+        for (int s = 0; s < ns; ++s) {
+          SubchainData d = data[s];
+          SubchainHandles h = layOutHandles(m, cuts, s, d, project == 1);
+          if (project == 1)
+            for (int i = 0; i < h.nh(); ++i) ++widths[h.projected[i] ? h.width[i] : 0];
+          formHandleLoads(cutKin, h);
+          sweepWithHandles(m, 0.0, loads, d, h);
+          addSubchainBlocks(cuts, cutKin, gains, h, values[project]);
+          backSubstituteWithHandles(m, 0.0, cuts, cutKin, lambda, nullptr, d, h);
+          eta[project].push_back(d.eta);
+        }
+      if (nc == 0) continue;
+      Eigen::MatrixXd gamma[2];
+      Eigen::VectorXd psi[2];
+      for (int project = 0; project < 2; ++project) assembleDense(cuts, values[project], gamma[project], psi[project]);
+      const std::string where = "model " + std::to_string(n) + ", " + std::to_string(nc) + " cuts";
+      EXPECT_LT((gamma[1] - gamma[0]).norm(), 1e-13 * gamma[0].norm()) << where;
+      // (a loop joint with both bodies in one subchain adds G_a^T Lambda G_b
+      // and its transpose in the other order: symmetric to rounding only)
+      EXPECT_LT((gamma[1] - gamma[1].transpose()).norm(), 1e-15 * gamma[1].norm()) << where;
+      EXPECT_LT((psi[1] - psi[0]).norm(), 1e-13 * psi[0].norm()) << where;
+      for (int s = 0; s < ns; ++s) EXPECT_LT(test::relativeDifference(eta[1][s], eta[0][s]), 1e-13) << where;
+    }
+  }
+  // every kind of handle was among them
+  EXPECT_GT(widths[2], 0);
+  EXPECT_GT(widths[4], 0);
+  EXPECT_GT(widths[8], 0);
+  EXPECT_GT(widths[0], 0);
 }
