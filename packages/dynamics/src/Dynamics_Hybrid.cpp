@@ -144,7 +144,7 @@ void HybridDynamics::formCutKinematics()
 {
   for (int c : plan_.formedCuts) {
     const model::CutJoint& cut = cuts_.cuts()[c];
-    if (cut.isLoop()) cutKin_[c] = evaluateLoopJoint(model_, cut.loop, kin_);
+    if (cut.isLoop()) evaluateLoopJoint(model_, cut.loop, kin_, cutKin_[c]);
     else treeCutKinematics(cut, data_[cut.distal], kin_, cutKin_[c]);
   }
 }
@@ -182,7 +182,7 @@ CATENA_FLATTEN void HybridDynamics::sweep(double t, int s)
     triangularizeTipToBase<kForceHalf>(model_, t, loads_.R.data(), loads_.tau.data(), d, [&](int j)
                                        CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kForceHalf>(model_, t, d, h, j); });
   }
-  formHandleCouplings(model_, d, h);
+  formHandleCouplings(d, h);
   rotateHandleBlocksToWorld(s);
 }
 

@@ -46,6 +46,7 @@ struct SubchainHandles {
     int handle = -1;
     bool child = false;  ///< the handle is the cut's child (for a tree cut: this subchain's base), else its parent
     Mat6 G;             ///< 6 x rows: load on the handle per unit load measure number
+    int rows = 0;       ///< the cut's
     int column = -1;    ///< where the handle is projected: its first column in the handle's E, else -1
   };
   std::vector<Touch> touch;                ///< the cuts whose loads act on this subchain
@@ -67,6 +68,21 @@ struct SubchainHandles {
     alignas(64) double A0[8];
   };
   std::vector<Walk> walk;
+  /// where two handles' paths meet: body j (with free speeds) that handles
+  /// i < i2 both pass, by j then i; and the pairs (i, i2) that meet at all
+  /// (the others' Lambda blocks stay zero)
+  struct Meet {
+    int j, i, i2;
+  };
+  std::vector<Meet> meets;
+  std::vector<std::pair<int, int>> coupled;
+  /// Gamma's entries read straight off Lambda~ (both touches projected):
+  /// Lambda's double `from` (of the blocks side by side) to entry `at` of
+  /// block `block` of the subchain's (column-major 6 x 6)
+  struct Copy {
+    int from, block, at;
+  };
+  std::vector<Copy> copies;
   std::vector<Mat6> blocks;  ///< addSubchainBlocks()' Lambda_ab G_b for handle a and touch b, [a * touches + b]
   int nv = 0;  ///< the subchain's speeds
   int nh() const { return static_cast<int>(body.size()); }
@@ -95,7 +111,7 @@ void handleStep(const Model& m, double t, const SubchainData& d, SubchainHandles
 
 /// The coupling blocks Lambda_{hh'} of handles whose base paths meet, from
 /// the V that handleStep() kept.
-void formHandleCouplings(const Model& m, const SubchainData& d, SubchainHandles& h);
+void formHandleCouplings(const SubchainData& d, SubchainHandles& h);
 
 /// Tip to base in world: the triangularization (eqs. 14-22) with the
 /// handles' pass riding along, then their couplings. The kinematics

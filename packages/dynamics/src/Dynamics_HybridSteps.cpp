@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 
 #include "Dynamics_HybridHandles.hpp"
@@ -49,6 +51,37 @@ SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const S
       tc.column = next[tc.handle];
       next[tc.handle] += cuts.cuts()[tc.cut].rows;
     }
+  for (SubchainHandles::Touch& tc : h.touch) tc.rows = cuts.cuts()[tc.cut].rows;
+  // the bodies where handles' paths meet, and the pairs that meet
+  for (int j = 0; j < d.nbody; ++j) {
+    const std::vector<int>& hs = h.through[j];
+    if (d.vNum[j] == 0 || m.isPrescribed(d.body[j])) continue;
+    for (std::size_t x = 0; x < hs.size(); ++x)
+      for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) h.meets.push_back({j, hs[x], hs[x2]});
+  }
+  std::sort(h.meets.begin(), h.meets.end(), [](const SubchainHandles::Meet& a, const SubchainHandles::Meet& b) {
+    return a.j != b.j ? a.j < b.j : a.i != b.i ? a.i < b.i : a.i2 < b.i2;
+  });
+  for (const SubchainHandles::Meet& mt : h.meets)
+    if (std::find(h.coupled.begin(), h.coupled.end(), std::make_pair(mt.i, mt.i2)) == h.coupled.end())
+      h.coupled.emplace_back(mt.i, mt.i2);
+  // Gamma's blocks of two projected touches: entries of Lambda~ (a diagonal
+  // block's upper half mirrored, a block below the diagonal the transpose
+  // of the one above: Gamma exactly symmetric)
+  const int nh = h.nh(), nt = static_cast<int>(h.touch.size());
+  for (int x = 0; x < nt; ++x)
+    for (int y = x; y < nt; ++y) {
+      const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
+      if (a.column < 0 || b.column < 0) continue;
+      const int from = (a.handle * nh + b.handle) * 36;
+      for (int c = 0; c < b.rows; ++c)
+        for (int r = 0; r < a.rows; ++r) {
+          const int f = y == x && r > c ? from + (a.column + c) + 6 * (b.column + r)
+                                        : from + (a.column + r) + 6 * (b.column + c);
+          h.copies.push_back({f, x * nt + y, r + 6 * c});
+          if (y != x) h.copies.push_back({f, y * nt + x, c + 6 * r});
+        }
+    }
   h.E.assign(h.nh(), Mat6::Zero());
   h.nv = d.nv;
   h.V.assign(h.nh() * d.nv, Vec8::Zero());
@@ -59,42 +92,52 @@ SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const S
   return h;
 }
 
-void formHandleCouplings(const Model& m, const SubchainData& d, SubchainHandles& h)
+void formHandleCouplings(const SubchainData& d, SubchainHandles& h)
 {
-  // Lambda_{hh'} += (V_h M_kk^-1) V_h'^T over the bodies both paths pass,
-  // in the handles' columns only
+  // Lambda_{hh'} += (V_h M_kk^-1) V_h'^T over the bodies both paths pass
+  // (layOutHandles()' meets), in the handles' columns only; the blocks of
+  // handles whose paths never meet stay zero. Two handles of at most two
+  // columns each (planar loops) by fixed-size 2 x 2 blocks
   const int nh = h.nh();
-  for (int i = 0; i < nh; ++i)
-    for (int i2 = 0; i2 < nh; ++i2)
-      if (i != i2) h.Lambda[i * nh + i2].topLeftCorner(h.columns[i], h.columns[i2]).setZero();
-  if (nh > 1) {
-    for (int j = 0; j < d.nbody; ++j) {
-      const auto& hs = h.through[j];
-      const int k = d.body[j], nu = d.vNum[j], a = d.vAdr[j];
-      if (hs.size() < 2 || nu == 0 || m.isPrescribed(k)) continue;
+  auto narrow = [&](int i, int i2) { return h.width[i] == 2 && h.width[i2] == 2; };
+  for (const auto& [i, i2] : h.coupled) {
+    if (narrow(i, i2))
+      h.Lambda[i * nh + i2].topLeftCorner<2, 2>().setZero();
+    else
+      h.Lambda[i * nh + i2].topLeftCorner(h.columns[i], h.columns[i2]).setZero();
+  }
+  Vec8 VD[6];
+  int lastJ = -1, lastI = -1;
+  for (const SubchainHandles::Meet& mt : h.meets) {
+    const int j = mt.j, i = mt.i, i2 = mt.i2, nu = d.vNum[j], a = d.vAdr[j];
+    if (j != lastJ || i != lastI) {
       const SubchainData::ConstBlock Dinv = d.jointDinv(j);
-      for (std::size_t x = 0; x < hs.size(); ++x) {
-        const int i = hs[x], ci = h.columns[i];
-        const Vec8* Vi = h.Vat(i, a);
-        Vec8 VD[6];
-        for (int r = 0; r < nu; ++r) {
-          VD[r].setZero();
-          for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv(r2, r);
-        }
-        for (std::size_t x2 = x + 1; x2 < hs.size(); ++x2) {
-          const int i2 = hs[x2], c2 = h.columns[i2];
-          const Vec8* V2 = h.Vat(i2, a);
-          Mat6& L = h.Lambda[i * nh + i2];  // i < i2: through[j] lists handles in order
-          for (int r = 0; r < nu; ++r)
-            for (int c = 0; c < c2; ++c)
-              for (int e = 0; e < ci; ++e) L(e, c) += VD[r][e] * V2[r][c];
-        }
+      const Vec8* Vi = h.Vat(i, a);
+      for (int r = 0; r < nu; ++r) {
+        VD[r].setZero();
+        for (int r2 = 0; r2 < nu; ++r2) VD[r] += Vi[r2] * Dinv(r2, r);
       }
+      lastJ = j;
+      lastI = i;
     }
-    for (int i = 0; i < nh; ++i)
-      for (int i2 = 0; i2 < i; ++i2)
-        for (int c = 0; c < h.columns[i2]; ++c)
-          for (int e = 0; e < h.columns[i]; ++e) h.Lambda[i * nh + i2](e, c) = h.Lambda[i2 * nh + i](c, e);
+    const Vec8* V2 = h.Vat(i2, a);
+    Mat6& L = h.Lambda[i * nh + i2];
+    if (narrow(i, i2)) {
+      for (int r = 0; r < nu; ++r) L.topLeftCorner<2, 2>().noalias() += VD[r].head<2>() * V2[r].head<2>().transpose();
+      continue;
+    }
+    const int ci = h.columns[i], c2 = h.columns[i2];
+    for (int r = 0; r < nu; ++r)
+      for (int c = 0; c < c2; ++c)
+        for (int e = 0; e < ci; ++e) L(e, c) += VD[r][e] * V2[r][c];
+  }
+  for (const auto& [i, i2] : h.coupled) {
+    if (narrow(i, i2)) {
+      h.Lambda[i2 * nh + i].topLeftCorner<2, 2>() = h.Lambda[i * nh + i2].topLeftCorner<2, 2>().transpose();
+      continue;
+    }
+    for (int c = 0; c < h.columns[i]; ++c)
+      for (int e = 0; e < h.columns[i2]; ++e) h.Lambda[i2 * nh + i](e, c) = h.Lambda[i * nh + i2](c, e);
   }
 }
 
@@ -111,7 +154,7 @@ CATENA_FLATTEN void sweepWithHandles(const Model& m, double t, const AppliedLoad
     triangularizeTipToBase(m, t, loads.R.data(), loads.tau.data(), d,
                            [&](int j) CATENA_LAMBDA_ALWAYS_INLINE { handleStep<kBothHalves>(m, t, d, h, j); });
   }
-  formHandleCouplings(m, d, h);
+  formHandleCouplings(d, h);
 }
 
 void formHandleLoads(const std::vector<CutKinematics>& cutKin, SubchainHandles& h)
@@ -174,25 +217,22 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
   const std::size_t first = values.gamma.size();
   values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
   CutSystemValues::Block* out = values.gamma.data() + first;
+  // both projected: the block is Lambda~'s own (layOutHandles()' copies)
+  const double* lambda = h.Lambda.data()->data();
+  for (const SubchainHandles::Copy& cp : h.copies) out[cp.block].value.data()[cp.at] = lambda[cp.from];
   for (int x = 0; x < nt; ++x)
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
-      const int ra = cutKin[a.cut].rows, rb = cutKin[b.cut].rows;
+      const int ra = a.rows, rb = b.rows;
       CutSystemValues::Block& g = out[x * nt + y];
       g.rowCut = a.cut;
       g.colCut = b.cut;
-      if (a.column >= 0 && b.column >= 0) {
-        // both projected: the block is Lambda~'s own
-        // (a diagonal block's upper half, mirrored: exactly symmetric)
-        const Mat6& L = h.Lambda[a.handle * nh + b.handle];
-        if (y == x) {
-          for (int c = 0; c < rb; ++c)
-            for (int r = 0; r <= c; ++r) g.value(r, c) = g.value(c, r) = L(a.column + r, b.column + c);
-        } else {
-          for (int c = 0; c < rb; ++c)
-            for (int r = 0; r < ra; ++r) g.value(r, c) = L(a.column + r, b.column + c);
-        }
-      } else if (y == x) {
+      if (y != x) {
+        out[y * nt + x].rowCut = b.cut;
+        out[y * nt + x].colCut = a.cut;
+      }
+      if (a.column >= 0 && b.column >= 0) continue;
+      if (y == x) {
         for (int c = 0; c < rb; ++c)
           for (int r = 0; r <= c; ++r) g.value(r, c) = g.value(c, r) = entry(a, y, r, c);
       } else {
@@ -201,15 +241,13 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
       }
       if (y != x) {
         CutSystemValues::Block& gt = out[y * nt + x];
-        gt.rowCut = b.cut;
-        gt.colCut = a.cut;
         for (int c = 0; c < ra; ++c)
           for (int r = 0; r < rb; ++r) gt.value(r, c) = g.value(c, r);
       }
     }
   for (int x = 0; x < nt; ++x) {
     const SubchainHandles::Touch& a = h.touch[x];
-    const int ra = cutKin[a.cut].rows;
+    const int ra = a.rows;
     // Psi_c = chi_c kappa_c - sum over its subchains of G_c^T A0 (eq. 33);
     // a loop joint asks for C'' = -2 alpha C' - beta^2 C instead of C'' = 0
     CutSystemValues::Rhs rhs;

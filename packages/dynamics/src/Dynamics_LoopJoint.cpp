@@ -25,24 +25,30 @@ model::Pose worldPose(int k, const model::Pose& inBody, const BodyKinematics& ki
 
 CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin)
 {
+  CutKinematics ck;
+  evaluateLoopJoint(m, l, kin, ck);
+  return ck;
+}
+
+void evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin, CutKinematics& ck)
+{
   const model::LoopJoint& lj = m.loopJoints()[l];
   const model::JointType type = lj.joint.type;
+  const bool revolute = type == model::JointType::Revolute;
   const int a = lj.joint.parent, b = lj.joint.child;
-  CutKinematics ck;
   ck.nu = model::speedCount(type);
   ck.rows = lj.rows;  // 6 - nu, or a planar loop's in-plane rows (Model_PlanarLoops.hpp)
 
   // the two frames, the joint coordinates that fit them best, and what is left
   const model::Pose Jp = worldPose(a, lj.parentFrame, kin);
   const model::Pose Jc = worldPose(b, lj.childFrame, kin);
-  const Mat3 Rrel = Jp.R.transpose() * Jc.R;
-  const Vec3 prel = Jp.R.transpose() * (Jc.p - Jp.p);
   double q[7];
   model::JointKinematics jk;
-  if (type == model::JointType::Revolute) {
+  if (revolute) {
     // fitCoordinates() and evaluateJoint() without the angle: the turn
-    // about z by atan2(y, x) is [x -y; y x] / |(x, y)|
-    const double x = Rrel(0, 0), y = Rrel(1, 0), r = std::sqrt(x * x + y * y);
+    // about z by atan2(y, x) is [x -y; y x] / |(x, y)|, x and y the first
+    // column of Jp^T Jc
+    const double x = Jp.R.col(0).dot(Jc.R.col(0)), y = Jp.R.col(1).dot(Jc.R.col(0)), r = std::sqrt(x * x + y * y);
     const double c = r > 0.0 ? x / r : 1.0, s = r > 0.0 ? y / r : 0.0;
     jk.R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
     jk.p.setZero();
@@ -50,7 +56,7 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
     jk.G(2, 0) = 1.0;
     jk.c.setZero();
   } else {
-    model::fitCoordinates(type, Rrel, prel, q);
+    model::fitCoordinates(type, Jp.R.transpose() * Jc.R, Jp.R.transpose() * (Jc.p - Jp.p), q);
     const double zero[6] = {0, 0, 0, 0, 0, 0};
     model::evaluateJoint(type, q, zero, jk);
   }
@@ -60,10 +66,12 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   const Vec3 dk = comB - Jc.p;  // Jc origin to the child's mass center
   ck.S = Shift(comB - comA);
 
-  // partial velocities at the child's mass center (eq. 9) and chi (eq. 32)
+  // partial velocities at the child's mass center (eq. 9) and chi (eq. 32);
+  // a revolute joint's one is its axis, Jp's z
   ck.P.setZero();
   for (int i = 0; i < ck.nu; ++i) {
-    const Vec3 ang = Jp.R * jk.G.block<3, 1>(0, i), lin = Jp.R * jk.G.block<3, 1>(3, i);
+    const Vec3 ang = revolute ? Vec3(Jp.R.col(2)) : Vec3(Jp.R * jk.G.block<3, 1>(0, i));
+    const Vec3 lin = revolute ? Vec3::Zero() : Vec3(Jp.R * jk.G.block<3, 1>(3, i));
     ck.P.col(i) << ang, lin + ang.cross(dk);
   }
   if (lj.planar()) {
@@ -88,15 +96,20 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   if (type == model::JointType::Universal || type == model::JointType::Free) model::evaluateJoint(type, q, v.data(), jk);
 
   // kappa: the child's acceleration relative to the parent when every qdd and
-  // the parent's acceleration are zero, as in the tree sweep (eqs. 4-5)
+  // the parent's acceleration are zero, as in the tree sweep (eqs. 4-5); a
+  // revolute joint turns about its axis and neither slides nor has c
   const Vec3 wp = Va.head<3>(), vp = Va.tail<3>();
-  Vec3 wrel = Vec3::Zero(), plin = Vec3::Zero();
-  for (int i = 0; i < ck.nu; ++i) {
-    wrel += Jp.R * jk.G.block<3, 1>(0, i) * v[i];
-    plin += Jp.R * jk.G.block<3, 1>(3, i) * v[i];
+  Vec3 wrel = Vec3::Zero(), plin = Vec3::Zero(), cang = Vec3::Zero(), clin = Vec3::Zero();
+  if (revolute) {
+    wrel = ck.P.col(0).head<3>() * v[0];
+  } else {
+    for (int i = 0; i < ck.nu; ++i) {
+      wrel += Jp.R * jk.G.block<3, 1>(0, i) * v[i];
+      plin += Jp.R * jk.G.block<3, 1>(3, i) * v[i];
+    }
+    cang = Jp.R * jk.c.head<3>();
+    clin = Jp.R * jk.c.tail<3>() + 2.0 * wp.cross(plin);
   }
-  const Vec3 cang = Jp.R * jk.c.head<3>();
-  const Vec3 clin = Jp.R * jk.c.tail<3>() + 2.0 * wp.cross(plin);
   const Vec3 rpo = Jc.p - comA;
   const Vec3 vop = vp + wp.cross(rpo), vo = vop + plin;
   const Vec3 w = wp + wrel, vc = vo + w.cross(dk);
@@ -108,11 +121,12 @@ CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin
   // translation (moved to the mass center like a small motion), and the
   // relative velocity off the span of P
   const Vec6 e = model::jointMisfit(Jp.R, Jp.p, Jc.R, Jc.p, jk, dk);
+  ck.positionError.setZero();
+  ck.velocityError.setZero();
   for (int r = 0; r < ck.rows; ++r) {
     ck.positionError[r] = ck.chi.row(r).dot(e);
     ck.velocityError[r] = ck.chi.row(r).dot(Vrel);
   }
-  return ck;
 }
 
 }  // namespace catena::dynamics

@@ -32,6 +32,8 @@ struct CutKinematics {
 
 /// Evaluates loop-closing joint l from the world kinematics of its bodies.
 CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin);
+/// The same, written over `out` (every field).
+void evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin, CutKinematics& out);
 
 /// Baumgarte's stabilization of the loop constraints: the constraint
 /// acceleration is asked to obey C'' + 2 alpha C' + beta^2 C = 0 instead of
