@@ -358,9 +358,20 @@ void TrilinosCutSolver::solveSparseDirect(const model::CutSet& cuts, const dynam
 {
   Impl& d = *impl_;
   dynamics::GammaConditioning cond;
-  Eigen::VectorXd x = d.solveSparse(cuts, values, cond);
+  Eigen::VectorXd& x = d.sparseX;
+  d.solveSparse(cuts, values, cond, x);
   reportConditioning(cuts, t, cond);
-  d.stats.residual = (d.sparse * x - d.psiGlobal).norm() / std::max(d.psiGlobal.norm(), 1e-300);
+  // |Gamma x - Psi| / |Psi|, Gamma's columns into a kept vector (no temporaries)
+  std::vector<double>& r = d.sparseResidual;
+  r.assign(d.psiGlobal.data(), d.psiGlobal.data() + d.psiGlobal.size());
+  for (int j = 0; j < d.sparse.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d.sparse, j); it; ++it) r[it.row()] -= it.value() * x[j];
+  double rn = 0.0, bn = 0.0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    rn += r[i] * r[i];
+    bn += d.psiGlobal[i] * d.psiGlobal[i];
+  }
+  d.stats.residual = std::sqrt(rn) / std::max(std::sqrt(bn), 1e-300);
   d.unturn(cuts, x);
   std::copy(x.data(), x.data() + x.size(), lambda.begin());
   d.stats.iterations = 0;

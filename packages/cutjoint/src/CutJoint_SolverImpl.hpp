@@ -150,8 +150,10 @@ struct TrilinosCutSolver::Impl {
   /// The sparse path's solve: Gamma assembled, decoupled and turned, the
   /// kept rows factored, the suspects' Schur complement where they are
   /// singular (lastSingular); x in the turned basis, cond filled.
-  Eigen::VectorXd solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
-                              dynamics::GammaConditioning& cond);
+  void solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                   dynamics::GammaConditioning& cond, Eigen::VectorXd& x);
+  Eigen::VectorXd sparseX;              ///< the sparse path's loads, kept (no allocation a solve)
+  std::vector<double> sparseResidual;  ///< the direct solve's residual, kept likewise
   /// The Belos system's start (the hold's prediction on the owned rows) and
   /// its end: residual, statistics, the rows every rank needs, the hold.
   void startFromHold(double t, bool discontinuity);

@@ -187,7 +187,8 @@ void TrilinosCutSolver::sparseSolveIntoSolution(const model::CutSet& cuts, const
   // Gamma is regular again (a Krylov solver would only stall again)
   Impl& d = *impl_;
   dynamics::GammaConditioning cond;
-  Eigen::VectorXd x = d.solveSparse(cuts, values, cond);
+  Eigen::VectorXd& x = d.sparseX;
+  d.solveSparse(cuts, values, cond, x);
   d.singular = d.lastSingular;
   reportConditioning(cuts, t, cond);
   d.unturn(cuts, x);

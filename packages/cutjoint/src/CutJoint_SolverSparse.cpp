@@ -418,16 +418,15 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveSingular(dynamics::GammaConditioni
   return x;
 }
 
-Eigen::VectorXd TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
-                                                     dynamics::GammaConditioning& cond)
+void TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
+                                          dynamics::GammaConditioning& cond, Eigen::VectorXd& x)
 {
   assembleGlobal(cuts, values);
   decouple();
   cond.rows = cond.rank = selection.kept();
   const bool regular = factorSparse(cond.pivotRatio);
-  Eigen::VectorXd x;
   if (regular && bandedDirect) {
-    x = psiGlobal;
+    x = psiGlobal;  // (x's storage kept from the last solve)
     bandDirect.solveInPlace(x.data());
   } else if (regular) {
     x = perm * psiGlobal;
@@ -437,7 +436,6 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, 
     x = solveSingular(cond);
   }
   lastSingular = !regular;
-  return x;
 }
 
 }  // namespace catena::cutjoint

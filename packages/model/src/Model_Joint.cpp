@@ -173,12 +173,35 @@ void evaluateJoint(JointType type, const double* q, const double* v, JointKinema
   }
 }
 
+namespace {
+
+/// The rotation vector (angle times axis) of a rotation matrix: by its
+/// quaternion, the angle 2 atan2(|v|, w) with w >= 0; a small angle (|v| <
+/// 1e-4 w, the joints' misfits) by atan's series to the 7th power, exact to
+/// rounding there.
+Vec3 rotationVector(const Mat3& M)
+{
+  const Eigen::Quaterniond q(M);
+  const double sign = q.w() < 0.0 ? -1.0 : 1.0;
+  const double w = sign * q.w();
+  const Vec3 v = sign * q.vec();
+  const double s = v.norm();
+  if (s == 0.0) return Vec3::Zero();
+  if (s < 1e-4 * w) {
+    const double x = s / w, x2 = x * x;
+    // 2 atan(x) / s = (2 / w) (1 - x^2/3 + x^4/5 - x^6/7)
+    return (2.0 / w) * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0)))) * v;
+  }
+  return (2.0 * std::atan2(s, w) / s) * v;
+}
+
+}  // namespace
+
 Vec6 jointMisfit(const Mat3& RJp, const Vec3& pJp, const Mat3& RJc, const Vec3& pJc, const JointKinematics& jk,
                  const Vec3& d)
 {
   const Mat3 reach = RJp * jk.R;
-  const Eigen::AngleAxisd turn(RJc * reach.transpose());
-  const Vec3 theta = turn.angle() * turn.axis();
+  const Vec3 theta = rotationVector(RJc * reach.transpose());
   const Vec3 offset = pJc - (pJp + RJp * jk.p);
   Vec6 e;
   e << theta, offset + theta.cross(d);

@@ -99,10 +99,15 @@ Vec3 commonPlane(const Motion& a, const Motion& b)
 
 void planarLoopRows(const LoopJoint& l, const Mat3& Rb, const Mat6& P, int nu, Mat6& chi)
 {
-  const Mat3 W = Rb * l.plane;
+  // the plane's motion of each kept row in world: its one column of the
+  // plane turned by Rb
   chi.setZero();
   for (int j = 0; j < l.rows; ++j) {
-    Vec6 k = projectOntoComplement(P, nu, planeMotion(W, l.planeMotions[j]));
+    const int which = l.planeMotions[j];
+    Vec6 motion = Vec6::Zero();
+    if (which == 0) motion.head<3>() = Rb * l.plane.col(0);
+    else motion.tail<3>() = Rb * l.plane.col(which);
+    Vec6 k = projectOntoComplement(P, nu, motion);
     for (int i = 0; i < j; ++i) k -= chi.row(i).dot(k) * chi.row(i).transpose();
     chi.row(j) = k.transpose() / k.norm();
   }
