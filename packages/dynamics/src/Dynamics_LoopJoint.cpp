@@ -49,12 +49,10 @@ void evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin, CutKine
     // about z by atan2(y, x) is [x -y; y x] / |(x, y)|, x and y the first
     // column of Jp^T Jc
     const double x = Jp.R.col(0).dot(Jc.R.col(0)), y = Jp.R.col(1).dot(Jc.R.col(0)), r = std::sqrt(x * x + y * y);
-    const double c = r > 0.0 ? x / r : 1.0, s = r > 0.0 ? y / r : 0.0;
+    const double inv = r > 0.0 ? 1.0 / r : 0.0, c = r > 0.0 ? x * inv : 1.0, s = y * inv;
+    // (its G and c are not read below: the axis is Jp's z, and c is zero)
     jk.R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
     jk.p.setZero();
-    jk.G.setZero();
-    jk.G(2, 0) = 1.0;
-    jk.c.setZero();
   } else {
     model::fitCoordinates(type, Jp.R.transpose() * Jc.R, Jp.R.transpose() * (Jc.p - Jp.p), q);
     const double zero[6] = {0, 0, 0, 0, 0, 0};
@@ -68,7 +66,7 @@ void evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin, CutKine
 
   // partial velocities at the child's mass center (eq. 9) and chi (eq. 32);
   // a revolute joint's one is its axis, Jp's z
-  ck.P.setZero();
+  for (int i = ck.nu; i < 6; ++i) ck.P.col(i).setZero();  // (not a setZero() of the whole: a string store)
   for (int i = 0; i < ck.nu; ++i) {
     const Vec3 ang = revolute ? Vec3(Jp.R.col(2)) : Vec3(Jp.R * jk.G.block<3, 1>(0, i));
     const Vec3 lin = revolute ? Vec3::Zero() : Vec3(Jp.R * jk.G.block<3, 1>(3, i));

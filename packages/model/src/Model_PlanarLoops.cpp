@@ -99,18 +99,45 @@ Vec3 commonPlane(const Motion& a, const Motion& b)
 
 void planarLoopRows(const LoopJoint& l, const Mat3& Rb, const Mat6& P, int nu, Mat6& chi)
 {
-  // the plane's motion of each kept row in world: its one column of the
-  // plane turned by Rb
-  chi.setZero();
+  // the plane's motion of each kept row in world (its one column of the
+  // plane turned by Rb), projected off P, orthonormalized in order
+  Vec6 motion[3], rows[3];
+  double along[3] = {0.0, 0.0, 0.0};  // P . motion (one free direction)
   for (int j = 0; j < l.rows; ++j) {
     const int which = l.planeMotions[j];
-    Vec6 motion = Vec6::Zero();
-    if (which == 0) motion.head<3>() = Rb * l.plane.col(0);
-    else motion.tail<3>() = Rb * l.plane.col(which);
-    Vec6 k = projectOntoComplement(P, nu, motion);
-    for (int i = 0; i < j; ++i) k -= chi.row(i).dot(k) * chi.row(i).transpose();
-    chi.row(j) = k.transpose() / k.norm();
+    const Vec3 axis = Rb * l.plane.col(which);
+    motion[j].setZero();
+    if (which == 0) motion[j].head<3>() = axis;
+    else motion[j].tail<3>() = axis;
+    if (nu == 1) along[j] = which == 0 ? P.col(0).head<3>().dot(axis) : P.col(0).tail<3>().dot(axis);
   }
+  if (nu == 1 && l.rows == 2) {
+    // one free direction p, two rows (a revolute loop joint): the motions
+    // are orthonormal, so the projections k_i = m_i - (a_i / p.p) p have
+    // the Gram matrix g_ij = delta_ij - a_i a_j / p.p, and Gram-Schmidt is
+    // r_1 = k_1 / sqrt(g_11), r_2 = (k_2 - (g_21 / g_11) k_1) / sqrt(g_22 -
+    // g_21^2 / g_11): its square roots side by side, not one after the other
+    // (this function's time was their chain)
+    const Vec6& p = P.col(0);
+    const double sp = 1.0 / p.squaredNorm();
+    const double g11 = 1.0 - along[0] * along[0] * sp, g21 = -along[0] * along[1] * sp,
+                 g22 = 1.0 - along[1] * along[1] * sp;
+    const double ratio = g21 / g11;
+    const Vec6 k1 = motion[0] - (along[0] * sp) * p, k2 = motion[1] - (along[1] * sp) * p;
+    rows[0] = k1 * (1.0 / std::sqrt(g11));
+    rows[1] = (k2 - ratio * k1) * (1.0 / std::sqrt(g22 - g21 * ratio));
+  } else {
+    for (int j = 0; j < l.rows; ++j) {
+      Vec6 k = nu == 1 ? Vec6(motion[j] - (along[j] / P.col(0).squaredNorm()) * P.col(0))
+                       : projectOntoComplement(P, nu, motion[j]);
+      for (int i = 0; i < j; ++i) k -= rows[i].dot(k) * rows[i];
+      rows[j] = k * (1.0 / std::sqrt(k.squaredNorm()));
+    }
+  }
+  // chi column by column, zero past the rows (a setZero() of the whole
+  // compiles to a string store, whose start-up was a sixth of this function)
+  for (int c = 0; c < 6; ++c)
+    chi.col(c) << rows[0][c], l.rows > 1 ? rows[1][c] : 0.0, l.rows > 2 ? rows[2][c] : 0.0, 0.0, 0.0, 0.0;
 }
 
 void ModelBuilder::formPlanarLoops(Model& m)
