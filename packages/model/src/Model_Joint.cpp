@@ -175,12 +175,18 @@ void evaluateJoint(JointType type, const double* q, const double* v, JointKinema
 
 namespace {
 
-/// The rotation vector (angle times axis) of a rotation matrix: by its
-/// quaternion, the angle 2 atan2(|v|, w) with w >= 0; a small angle (|v| <
-/// 1e-4 w, the joints' misfits) by atan's series to the 7th power, exact to
-/// rounding there.
+/// The rotation vector (angle times axis) of a rotation matrix. A small
+/// angle (sin < 1e-4, cos > 0: the joints' misfits) from its skew part
+/// alone, u = vee(M - M^T) / 2 = sin(theta) axis, times theta / sin(theta)
+/// = asin(s) / s by its series to s^6 (exact to rounding there; no square
+/// root or division on the loop joints' chain); otherwise by its
+/// quaternion, the angle 2 atan2(|v|, w) with w >= 0, the same with atan's
+/// series where that angle is small.
 Vec3 rotationVector(const Mat3& M)
 {
+  const Vec3 u = 0.5 * Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
+  const double s2 = u.squaredNorm();
+  if (s2 < 1e-8 && M.trace() > 1.0) return (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0)))) * u;
   const Eigen::Quaterniond q(M);
   const double sign = q.w() < 0.0 ? -1.0 : 1.0;
   const double w = sign * q.w();

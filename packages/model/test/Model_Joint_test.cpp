@@ -2,6 +2,8 @@
 
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "Model_Joint.hpp"
 
 using namespace catena::model;
@@ -132,5 +134,32 @@ TEST(JointType, UnknownNameIsRejectedWithTheChoices)
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'Hinge'"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("Revolute"), std::string::npos);
+  }
+}
+
+// jointMisfit()'s rotation: the rotation vector of Jc against the joint's
+// reach, against Eigen's AngleAxis of the same turn, for angles from 1e-12
+// (the series on the skew part) through 3.1 rad (the quaternion), axes at
+// random, both frames turned at random.
+TEST(JointMisfit, RotationIsTheTurnsRotationVector)
+{
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double angle : {1e-12, 1e-9, 3e-7, 1e-5, 9e-5, 1.1e-4, 1e-3, 0.1, 1.0, 2.5, 3.1}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+      const Mat3 Rp = Eigen::AngleAxisd(2.0 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+      JointKinematics jk;
+      jk.R = Eigen::AngleAxisd(u(rng), Vec3::UnitZ()).toRotationMatrix();
+      jk.p.setZero();
+      const Mat3 reach = Rp * jk.R;
+      const Mat3 Rc = Eigen::AngleAxisd(angle, axis).toRotationMatrix() * reach;
+      const Vec6 e = jointMisfit(Rp, Vec3::Zero(), Rc, Vec3::Zero(), jk, Vec3::Zero());
+      const Eigen::AngleAxisd turn(Rc * reach.transpose());
+      const Vec3 expected = turn.angle() * turn.axis();
+      // (Rc formed from the turn rounds the angle by ~1e-16 absolute)
+      EXPECT_LT((e.head<3>() - expected).norm(), 4e-16 + 1e-14 * angle) << "angle " << angle;
+      EXPECT_NEAR(e.head<3>().norm(), angle, 4e-16 + 1e-13 * angle) << "angle " << angle;
+    }
   }
 }
