@@ -203,16 +203,17 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
       Mat6& LG = h.blocks[i * nt + y];
       for (int c = 0, rb = cutKin[b.cut].rows; c < rb; ++c) LG.col(c).noalias() = L * b.G.col(c);
     }
-  // (Lambda~_ij C_b)(e, c): handle i's column e
-  auto LC = [&](int i, int y, int e, int c) {
+  // column c of Lambda~_ij C_b (handle i's columns, contiguous): Lambda~'s
+  // own where b's handle is projected, else the product above; then the
+  // block's entry (r, c) is its row a.column + r where a's handle is
+  // projected, else G_a's column r dotted with it
+  auto column = [&](int i, int y, int c) -> const double* {
     const SubchainHandles::Touch& b = h.touch[y];
-    return b.column >= 0 ? h.Lambda[i * nh + b.handle](e, b.column + c) : h.blocks[i * nt + y](e, c);
+    return b.column >= 0 ? h.Lambda[i * nh + b.handle].col(b.column + c).data() : h.blocks[i * nt + y].col(c).data();
   };
   auto entry = [&](const SubchainHandles::Touch& a, int y, int r, int c) {
-    if (a.column >= 0) return LC(a.handle, y, a.column + r, c);
-    double sum = 0.0;
-    for (int e = 0; e < 6; ++e) sum += a.G(e, r) * LC(a.handle, y, e, c);
-    return sum;
+    const double* col = column(a.handle, y, c);
+    return a.column >= 0 ? col[a.column + r] : a.G.col(r).dot(Eigen::Map<const Vec6>(col));
   };
   const std::size_t first = values.gamma.size();
   values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
