@@ -220,16 +220,19 @@ inline void handleWalkStep(const Model& m, double t, const SubchainData& d, Subc
       if (jp >= 0) Y.noalias() -= VD * d.U[a].transpose();
     }
   } else if (unitV) {
-    // V = I: V M_kk^-1 is M_kk^-1, and Lambda += M_kk^-1 (a full handle: R = 8)
-    VecR VD[6];
-    for (int r = 0; r < nu; ++r) {
-      VD[r].setZero();
-      VD[r].template head<6>() = Dinv.col(r);
-      if constexpr (kForce) A0 += VD[r] * d.u[a + r];
-      if constexpr (kInertia) L.col(r) += VD[r];
+    // V = I: V M_kk^-1 is M_kk^-1, and Lambda += M_kk^-1 (only a full
+    // handle's, R = 8, is at its own body with V = P)
+    if constexpr (R == 8) {
+      VecR VD[6];
+      for (int r = 0; r < nu; ++r) {
+        VD[r].setZero();
+        VD[r].template head<6>() = Dinv.col(r);
+        if constexpr (kForce) A0 += VD[r] * d.u[a + r];
+        if constexpr (kInertia) L.col(r) += VD[r];
+      }
+      if (kInertia && jp >= 0)
+        for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
     }
-    if (kInertia && jp >= 0)
-      for (int r = 0; r < nu; ++r) Y.noalias() -= VD[r] * d.U[a + r].transpose();
   } else {
     VecR VD[6];
     for (int r = 0; r < nu; ++r) {
