@@ -99,10 +99,15 @@ void formHandleCouplings(const SubchainData& d, SubchainHandles& h)
   // handles whose paths never meet stay zero. Two handles of at most two
   // columns each (planar loops) by fixed-size 2 x 2 blocks
   const int nh = h.nh();
+  // (two wide ones, 5 or 6 columns or full, by the whole 6 x 6 blocks, as
+  // before the projection: the V past a handle's columns are zero)
   auto narrow = [&](int i, int i2) { return h.width[i] == 2 && h.width[i2] == 2; };
+  auto wide = [&](int i, int i2) { return h.width[i] == 8 && h.width[i2] == 8; };
   for (const auto& [i, i2] : h.coupled) {
     if (narrow(i, i2))
       h.Lambda[i * nh + i2].topLeftCorner<2, 2>().setZero();
+    else if (wide(i, i2))
+      h.Lambda[i * nh + i2].setZero();
     else
       h.Lambda[i * nh + i2].topLeftCorner(h.columns[i], h.columns[i2]).setZero();
   }
@@ -126,6 +131,10 @@ void formHandleCouplings(const SubchainData& d, SubchainHandles& h)
       for (int r = 0; r < nu; ++r) L.topLeftCorner<2, 2>().noalias() += VD[r].head<2>() * V2[r].head<2>().transpose();
       continue;
     }
+    if (wide(i, i2)) {
+      for (int r = 0; r < nu; ++r) L.noalias() += VD[r].head<6>() * V2[r].head<6>().transpose();
+      continue;
+    }
     const int ci = h.columns[i], c2 = h.columns[i2];
     for (int r = 0; r < nu; ++r)
       for (int c = 0; c < c2; ++c)
@@ -134,6 +143,10 @@ void formHandleCouplings(const SubchainData& d, SubchainHandles& h)
   for (const auto& [i, i2] : h.coupled) {
     if (narrow(i, i2)) {
       h.Lambda[i2 * nh + i].topLeftCorner<2, 2>() = h.Lambda[i * nh + i2].topLeftCorner<2, 2>().transpose();
+      continue;
+    }
+    if (wide(i, i2)) {
+      h.Lambda[i2 * nh + i] = h.Lambda[i * nh + i2].transpose();
       continue;
     }
     for (int c = 0; c < h.columns[i]; ++c)
