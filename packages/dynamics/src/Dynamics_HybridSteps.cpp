@@ -232,8 +232,10 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
   values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
   CutSystemValues::Block* out = values.gamma.data() + first;
   // both projected: the block is Lambda~'s own (layOutHandles()' copies)
-  const double* lambda = h.Lambda.data()->data();
-  for (const SubchainHandles::Copy& cp : h.copies) out[cp.block].value.data()[cp.at] = lambda[cp.from];
+  if (!h.copies.empty()) {
+    const double* lambda = h.Lambda.front().data();
+    for (const SubchainHandles::Copy& cp : h.copies) out[cp.block].value.data()[cp.at] = lambda[cp.from];
+  }
   for (int x = 0; x < nt; ++x)
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
