@@ -130,7 +130,8 @@ SolverConfiguration readConfiguration(ParameterList& c, const std::string& name,
     s.cuts = deck.cuts;
   }
   const SolverLists lists = readSolverLists(ownSolver ? c.sublist("Linear Solver") : *deck.linearSolver,
-                                            ownPrec ? c.sublist("Preconditioner") : *deck.preconditioner, where);
+                                            ownPrec ? c.sublist("Preconditioner") : *deck.preconditioner, where,
+                                            defaultConvergenceTolerance(deck));
   s.linearSolver = lists.linearSolver;
   s.preconditioner = lists.preconditioner;
   label(s);
@@ -188,7 +189,7 @@ void readSweep(ParameterList& sw, const DeckPath& where, const Deck& deck, const
                                    : preconditionerOf(prec, extras.isSublist(prec) ? extras.sublist(prec) : ParameterList());
           SolverConfiguration s;
           s.cuts = cuts;
-          const SolverLists lists = readSolverLists(ls, pc, where);
+          const SolverLists lists = readSolverLists(ls, pc, where, defaultConvergenceTolerance(deck));
           s.linearSolver = lists.linearSolver;
           s.preconditioner = lists.preconditioner;
           label(s);
@@ -235,7 +236,7 @@ CompareOptions readCompare(ParameterList& compare, const DeckPath& where, const 
     o.reference.name = "reference";
     o.reference.path = where.path;
     o.reference.cuts = deck.cuts;
-    const SolverLists lists = readSolverLists(direct, *deck.preconditioner, where);
+    const SolverLists lists = readSolverLists(direct, *deck.preconditioner, where, defaultConvergenceTolerance(deck));
     o.reference.linearSolver = lists.linearSolver;
     o.reference.preconditioner = lists.preconditioner;
     label(o.reference);

@@ -1,5 +1,6 @@
 #include "Decks_Deck.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -272,7 +273,8 @@ Deck parseList(ParameterList& top, const std::string& xml, const std::string& fi
   readConstraints(top.sublist("Constraint Stabilization"), root.sub("Constraint Stabilization"), deck);
   if (!deck.model.loopJoints().empty() && deck.constraints.assembleInitialState)
     assembleInitialState(deck, mp.sub("Loop Joints"));
-  const SolverLists solver = readSolverLists(top.sublist("Linear Solver"), top.sublist("Preconditioner"), root);
+  const SolverLists solver =
+      readSolverLists(top.sublist("Linear Solver"), top.sublist("Preconditioner"), root, defaultConvergenceTolerance(deck));
   deck.linearSolver = solver.linearSolver;
   deck.preconditioner = solver.preconditioner;
   deck.compare = std::make_shared<CompareOptions>(readCompare(top.sublist("Compare"), root.sub("Compare"), deck, top.sublist("Cut Joints")));
@@ -322,7 +324,16 @@ CutOptions readCutOptions(const ParameterList& cut, const DeckPath& where, const
   return c;
 }
 
-SolverLists readSolverLists(ParameterList ls, ParameterList pc, const DeckPath& where)
+double defaultConvergenceTolerance(const Deck& deck)
+{
+  constexpr double kDefault = 1e-10, kTightest = 1e-12;
+  if (deck.model.loopJoints().empty() || deck.integration.method != dynamics::IntegratorOptions::Method::DormandPrince5)
+    return kDefault;
+  const double integrator = std::min(deck.integration.absTol, deck.integration.relTol);
+  return std::clamp(1e-4 * integrator, kTightest, kDefault);
+}
+
+SolverLists readSolverLists(ParameterList ls, ParameterList pc, const DeckPath& where, double krylovTolerance)
 {
   // Catena's own keys get checked types and defaults; Belos and Ifpack2
   // check the rest when the solver is built
@@ -330,7 +341,7 @@ SolverLists readSolverLists(ParameterList ls, ParameterList pc, const DeckPath& 
   own.set("Solver Type", std::string("Pseudo Block CG"), "Direct, Dense, or a Belos solver: Pseudo Block CG, Block CG, GMRES, MINRES, TFQMR, BiCGStab, ...");
   own.set("Hold Order", 1, "warm start: 0, 1 or 2 (zero-, first-, second-order hold of earlier F_c)");
   own.set("Direct Solver", std::string("Sparse LDLT"), "Solver Type = Direct: Sparse LDLT (any ranks) or an Amesos2 solver such as KLU2 (one rank)");
-  own.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance");
+  own.set("Convergence Tolerance", krylovTolerance, "Belos relative residual tolerance");
   own.set("Maximum Iterations", 1000, "Belos iteration limit");
   for (auto it = own.begin(); it != own.end(); ++it) {
     const std::string& name = own.name(it);

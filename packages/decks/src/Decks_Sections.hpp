@@ -43,8 +43,18 @@ CutOptions readCutOptions(const Teuchos::ParameterList& cut, const DeckPath& whe
 struct SolverLists {
   std::shared_ptr<const Teuchos::ParameterList> linearSolver, preconditioner;
 };
+/// `krylovTolerance` is the `Convergence Tolerance` a list without one gets
+/// (defaultConvergenceTolerance()).
 SolverLists readSolverLists(Teuchos::ParameterList linearSolver, Teuchos::ParameterList preconditioner,
-                            const DeckPath& where);
+                            const DeckPath& where, double krylovTolerance);
+/// The Krylov `Convergence Tolerance` of a deck that gives none: 1e-10, and
+/// for a deck with loop joints integrated by Dormand-Prince 1e-4 times the
+/// tighter of its tolerances where that is smaller, not under 1e-12. Near a
+/// loop's singular position Gamma's small eigenvalues turn a residual of
+/// 1e-10 |Psi| into an error in qdd that the step-size control sees as noise
+/// (the four-bar ladder at 1e-10: tip error 2.2e-3 with CUT BLOCKS, 1.5e-6
+/// at 1e-12, in fewer evaluations; bench/README.md).
+double defaultConvergenceTolerance(const Deck& deck);
 
 /// "Compare" (Decks_Compare.cpp); needs the deck's model, output, cuts and
 /// solver lists read, and its checked "Cut Joints" list (the Sweep's default).

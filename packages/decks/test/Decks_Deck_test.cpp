@@ -286,3 +286,36 @@ TEST(Deck, LoopJointErrorsNameTheParameter)
   EXPECT_NE(errorOf(withLoop(replaced(kTipsJoined, R"X(name="link")X", R"X(name="pivot2")X"))).find("defined twice"),
             std::string::npos);
 }
+
+TEST(Deck, KrylovToleranceFollowsTheIntegratorsWithLoopJoints)
+{
+  const auto tolerance = [](const std::string& xml) {
+    return parseDeck(xml, "t.xml").linearSolver->get<double>("Convergence Tolerance");
+  };
+  const auto integrated = [](std::string xml, const std::string& tolerances) {
+    return replaced(xml, R"X(<Parameter name="Final Time" type="double" value="2"/>)X",
+                    R"X(<Parameter name="Final Time" type="double" value="2"/>)X" + tolerances);
+  };
+  const std::string loop = withLoop(kTipsJoined);
+  const auto both = [](const std::string& abs, const std::string& rel) {
+    return R"X(<Parameter name="Absolute Tolerance" type="double" value=")X" + abs +
+           R"X("/><Parameter name="Relative Tolerance" type="double" value=")X" + rel + R"X("/>)X";
+  };
+  // Dormand-Prince's defaults (1e-8): 1e-4 of them
+  EXPECT_DOUBLE_EQ(tolerance(loop), 1e-12);
+  // the tighter of the two decides; never looser than 1e-10, never under 1e-12
+  EXPECT_DOUBLE_EQ(tolerance(integrated(loop, both("1e-3", "1e-7"))), 1e-11);
+  EXPECT_DOUBLE_EQ(tolerance(integrated(loop, both("1e-5", "1e-5"))), 1e-10);
+  EXPECT_DOUBLE_EQ(tolerance(integrated(loop, both("1e-5", "1e-11"))), 1e-12);
+  // a fixed step has no tolerance to follow; a tree has no singular positions
+  EXPECT_DOUBLE_EQ(tolerance(integrated(loop, R"X(<Parameter name="Method" type="string" value="Runge-Kutta 4"/>)X")),
+                   1e-10);
+  EXPECT_DOUBLE_EQ(tolerance(kPendulum), 1e-10);
+  // the deck's own value is kept
+  EXPECT_DOUBLE_EQ(tolerance(replaced(loop, R"X(  <ParameterList name="Time Integration">)X",
+                                      R"X(  <ParameterList name="Linear Solver">
+    <Parameter name="Convergence Tolerance" type="double" value="3e-9"/>
+  </ParameterList>
+  <ParameterList name="Time Integration">)X")),
+                   3e-9);
+}
