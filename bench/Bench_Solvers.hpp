@@ -152,8 +152,9 @@ private:
     for (const auto& b : values.gamma) {
       const model::CutJoint& r = cuts.cuts()[b.rowCut];
       const model::CutJoint& c = cuts.cuts()[b.colCut];
+      const double* v = values.value(b);
       for (int i = 0; i < r.rows; ++i)
-        for (int j = 0; j < c.rows; ++j) triplets_.emplace_back(r.rowAdr + i, c.rowAdr + j, b.value(i, j));
+        for (int j = 0; j < c.rows; ++j) triplets_.emplace_back(r.rowAdr + i, c.rowAdr + j, *v++);
     }
     gamma_.resize(n, n);
     gamma_.setFromTriplets(triplets_.begin(), triplets_.end());

@@ -206,7 +206,9 @@ void RankReduction::solve(const model::CutSet& cuts, const dynamics::CutSystemVa
   Eigen::VectorXd psi = Eigen::VectorXd::Zero(n);
   for (const auto& b : values.gamma) {
     const int rr = cuts.cuts()[b.rowCut].rows, rc = cuts.cuts()[b.colCut].rows;
-    K.block(d.where[b.rowCut], d.where[b.colCut], rr, rc) += b.value.topLeftCorner(rr, rc);
+    const double* v = values.value(b);
+    for (int i = 0; i < rr; ++i)
+      for (int j = 0; j < rc; ++j) K(d.where[b.rowCut] + i, d.where[b.colCut] + j) += *v++;
   }
   for (const auto& p : values.psi) psi.segment(d.where[p.cut], cuts.cuts()[p.cut].rows) += p.value.head(cuts.cuts()[p.cut].rows);
   Eigen::MatrixXd Xi, Sb;

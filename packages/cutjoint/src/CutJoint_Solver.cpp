@@ -214,9 +214,9 @@ void TrilinosCutSolver::Impl::fill(const model::CutSet& cuts, const dynamics::Cu
     for (std::size_t p = 0; p < gv.extent(0); ++p) gv(p) = 0.0;
     const int* place = blockValuePlaces.data();
     for (const auto& b : values.gamma) {
-      const int rows = cuts.cuts()[b.rowCut].rows, cols = cuts.cuts()[b.colCut].rows;
-      for (int i = 0; i < rows; ++i)
-        for (int j = 0; j < cols; ++j) gv(*place++) += b.value(i, j);
+      const int n = cuts.cuts()[b.rowCut].rows * cuts.cuts()[b.colCut].rows;
+      const double* v = values.value(b);  // row-major, as the places
+      for (int e = 0; e < n; ++e) gv(*place++) += v[e];
     }
     if (!selection.dropped.empty()) {
       // dropped rows and columns decoupled: zero, and decoupledDiagonal on
@@ -257,10 +257,10 @@ void TrilinosCutSolver::Impl::fillSummed(const model::CutSet& cuts, const dynami
   std::fill(summedValues.begin(), summedValues.end(), 0.0);
   for (std::size_t k = 0; k < values.gamma.size(); ++k) {
     const auto& b = values.gamma[k];
-    const int rows = cuts.cuts()[b.rowCut].rows, cols = cuts.cuts()[b.colCut].rows;
+    const int n = cuts.cuts()[b.rowCut].rows * cuts.cuts()[b.colCut].rows;
     const int* place = blockEntries[k].data();
-    for (int i = 0; i < rows; ++i)
-      for (int j = 0; j < cols; ++j) summedValues[*place++] += b.value(i, j);
+    const double* v = values.value(b);
+    for (int e = 0; e < n; ++e) summedValues[*place++] += v[e];
   }
   const auto gv = gamma->getLocalMatrixHost().values;
   const std::size_t entries = entryRow.size();

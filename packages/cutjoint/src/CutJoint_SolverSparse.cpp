@@ -27,10 +27,10 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
   std::fill(flat.begin(), flat.end(), 0.0);
   for (std::size_t k = 0; k < values.gamma.size(); ++k) {
     const auto& b = values.gamma[k];
-    const int rr = cuts.cuts()[b.rowCut].rows, rc = cuts.cuts()[b.colCut].rows;
+    const int n = cuts.cuts()[b.rowCut].rows * cuts.cuts()[b.colCut].rows;
     double* to = flat.data() + blockOffset[k];
-    for (int i = 0; i < rr; ++i)
-      for (int j = 0; j < rc; ++j) to[i * rc + j] += b.value(i, j);
+    const double* from = values.value(b);  // row-major, as the slot
+    for (int e = 0; e < n; ++e) to[e] += from[e];
   }
   double* psiFlat = flat.data() + flat.size() - cuts.rowCount();
   for (const auto& p : values.psi)
@@ -273,11 +273,12 @@ bool TrilinosCutSolver::Impl::droppedRowsMoved(const model::CutSet& cuts, const 
     const model::CutJoint& rc = cuts.cuts()[b.rowCut];
     const model::CutJoint& cc = cuts.cuts()[b.colCut];
     const double* xc = x.data() + cc.rowAdr;
+    const double* value = values.value(b);
     for (int i = 0; i < rc.rows; ++i) {
       const int k = droppedIndex[rc.rowAdr + i];
       double row = 0.0;
       for (int j = 0; j < cc.rows; ++j) {
-        const double term = b.value(i, j) * xc[j];
+        const double term = value[i * cc.rows + j] * xc[j];
         scale += std::abs(term);
         row += term;
       }

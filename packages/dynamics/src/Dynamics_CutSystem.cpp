@@ -52,7 +52,9 @@ void assembleDense(const CutSet& cuts, const CutSystemValues& values, Eigen::Mat
   for (const auto& b : values.gamma) {
     const model::CutJoint& r = cuts.cuts()[b.rowCut];
     const model::CutJoint& c = cuts.cuts()[b.colCut];
-    gamma.block(r.rowAdr, c.rowAdr, r.rows, c.rows) += b.value.topLeftCorner(r.rows, c.rows);
+    const double* v = values.value(b);
+    for (int i = 0; i < r.rows; ++i)
+      for (int j = 0; j < c.rows; ++j) gamma(r.rowAdr + i, c.rowAdr + j) += *v++;
   }
   for (const auto& p : values.psi) {
     const model::CutJoint& r = cuts.cuts()[p.cut];

@@ -9,6 +9,8 @@
 /// them dependent (a planar four-bar closed by a spatial revolute joint has
 /// three redundant rows) or locked; Gamma is then singular, the loads are not
 /// unique but the accelerations are, and the minimum-norm solution gives them.
+#include <algorithm>
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,17 +29,48 @@ using spatial::Vec6;
 /// The values of Gamma and Psi that the subchains of one process contribute;
 /// blocks with the same (row, column) cut add up.
 struct CutSystemValues {
+  /// A block of cuts (rowCut, colCut): its rows(rowCut) x rows(colCut)
+  /// entries, row-major, at `entries[offset]` (packed: a planar loop's 2 x 2
+  /// block is four doubles, not a 6 x 6 slot).
   struct Block {
-    Block() {}  // not value-initialized: resize() would zero 300 bytes a block before they are written
-    int rowCut = 0, colCut = 0;
-    Mat6 value;  ///< rows(rowCut) x rows(colCut) used
+    int rowCut = 0, colCut = 0, offset = 0;
   };
   std::vector<Block> gamma;
+  /// The blocks' entries: the first `entryCount` are in use (the storage is
+  /// kept from evaluation to evaluation, not zeroed).
+  std::vector<double> entries;
+  std::size_t entryCount = 0;
   struct Rhs {
     int cut = 0;
     Vec6 value;  ///< rows(cut) used
   };
   std::vector<Rhs> psi;
+
+  /// Empties the lists (keeps the storage).
+  void clear()
+  {
+    gamma.clear();
+    psi.clear();
+    entryCount = 0;
+  }
+  /// Room for n more entries at `entryCount`; returns where they start.
+  double* appendEntries(std::size_t n)
+  {
+    if (entries.size() < entryCount + n) entries.resize(std::max(entryCount + n, 2 * entries.size()));
+    double* at = entries.data() + entryCount;
+    entryCount += n;
+    return at;
+  }
+  /// Block b's entries (row-major).
+  const double* value(const Block& b) const { return entries.data() + b.offset; }
+  /// Appends a block of the given values.
+  void addBlock(int rowCut, int colCut, const Eigen::Ref<const Eigen::MatrixXd>& value)
+  {
+    gamma.push_back({rowCut, colCut, static_cast<int>(entryCount)});
+    double* at = appendEntries(static_cast<std::size_t>(value.size()));
+    for (Eigen::Index i = 0; i < value.rows(); ++i)
+      for (Eigen::Index j = 0; j < value.cols(); ++j) *at++ = value(i, j);
+  }
 };
 
 /// How well Gamma determines F_c, as a solver found it.

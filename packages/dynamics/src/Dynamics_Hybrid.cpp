@@ -345,8 +345,7 @@ void HybridDynamics::formLoads(double t, const double* q, const double* v)
     }
   formCutKinematics();
   applyCutJointLoads();
-  values_.gamma.clear();
-  values_.psi.clear();
+  values_.clear();
 }
 
 void HybridDynamics::solveCutLoads(double t)

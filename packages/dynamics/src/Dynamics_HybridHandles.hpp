@@ -76,11 +76,16 @@ struct SubchainHandles {
   };
   std::vector<Meet> meets;
   std::vector<std::pair<int, int>> coupled;
+  /// Gamma's blocks of the subchain, [touch a * touches + touch b]: where
+  /// their entries start among the subchain's (row-major, side by side),
+  /// and how many there are
+  std::vector<int> blockAt;
+  int entryCount = 0;
   /// Gamma's entries read straight off Lambda~ (both touches projected):
-  /// Lambda's double `from` (of the blocks side by side) to entry `at` of
-  /// block `block` of the subchain's (column-major 6 x 6)
+  /// Lambda's double `from` (of the blocks side by side) to the subchain's
+  /// entry `at` (in the order of `at`)
   struct Copy {
-    int from, block, at;
+    int from, at;
   };
   std::vector<Copy> copies;
   std::vector<Mat6> blocks;  ///< addSubchainBlocks()' Lambda_ab G_b for handle a and touch b, [a * touches + b]

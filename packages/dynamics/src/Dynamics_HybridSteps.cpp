@@ -69,19 +69,29 @@ SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const S
   // block's upper half mirrored, a block below the diagonal the transpose
   // of the one above: Gamma exactly symmetric)
   const int nh = h.nh(), nt = static_cast<int>(h.touch.size());
+  // the blocks' entries side by side, row-major, in the order of the touches
+  h.blockAt.assign(static_cast<std::size_t>(nt) * nt, 0);
+  h.entryCount = 0;
+  for (int x = 0; x < nt; ++x)
+    for (int y = 0; y < nt; ++y) {
+      h.blockAt[x * nt + y] = h.entryCount;
+      h.entryCount += h.touch[x].rows * h.touch[y].rows;
+    }
   for (int x = 0; x < nt; ++x)
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
       if (a.column < 0 || b.column < 0) continue;
       const int from = (a.handle * nh + b.handle) * 36;
-      for (int c = 0; c < b.rows; ++c)
-        for (int r = 0; r < a.rows; ++r) {
+      for (int r = 0; r < a.rows; ++r)
+        for (int c = 0; c < b.rows; ++c) {
           const int f = y == x && r > c ? from + (a.column + c) + 6 * (b.column + r)
                                         : from + (a.column + r) + 6 * (b.column + c);
-          h.copies.push_back({f, x * nt + y, r + 6 * c});
-          if (y != x) h.copies.push_back({f, y * nt + x, c + 6 * r});
+          h.copies.push_back({f, h.blockAt[x * nt + y] + r * b.rows + c});
+          if (y != x) h.copies.push_back({f, h.blockAt[y * nt + x] + c * a.rows + r});
         }
     }
+  std::sort(h.copies.begin(), h.copies.end(),
+            [](const SubchainHandles::Copy& p, const SubchainHandles::Copy& q) { return p.at < q.at; });
   h.E.assign(h.nh(), Mat6::Zero());
   h.nv = d.nv;
   h.V.assign(h.nh() * d.nv, Vec8::Zero());
@@ -229,36 +239,32 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
     return a.column >= 0 ? col[a.column + r] : a.G.col(r).dot(Eigen::Map<const Vec6>(col));
   };
   const std::size_t first = values.gamma.size();
+  const int base = static_cast<int>(values.entryCount);
+  double* entries = values.appendEntries(static_cast<std::size_t>(h.entryCount));
   values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
   CutSystemValues::Block* out = values.gamma.data() + first;
+  for (int x = 0; x < nt; ++x)
+    for (int y = 0; y < nt; ++y) out[x * nt + y] = {h.touch[x].cut, h.touch[y].cut, base + h.blockAt[x * nt + y]};
   // both projected: the block is Lambda~'s own (layOutHandles()' copies)
   if (!h.copies.empty()) {
     const double* lambda = h.Lambda.front().data();
-    for (const SubchainHandles::Copy& cp : h.copies) out[cp.block].value.data()[cp.at] = lambda[cp.from];
+    for (const SubchainHandles::Copy& cp : h.copies) entries[cp.at] = lambda[cp.from];
   }
   for (int x = 0; x < nt; ++x)
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
-      const int ra = a.rows, rb = b.rows;
-      CutSystemValues::Block& g = out[x * nt + y];
-      g.rowCut = a.cut;
-      g.colCut = b.cut;
-      if (y != x) {
-        out[y * nt + x].rowCut = b.cut;
-        out[y * nt + x].colCut = a.cut;
-      }
       if (a.column >= 0 && b.column >= 0) continue;
+      const int ra = a.rows, rb = b.rows;
+      double* g = entries + h.blockAt[x * nt + y];  // ra x rb, row-major
       if (y == x) {
         for (int c = 0; c < rb; ++c)
-          for (int r = 0; r <= c; ++r) g.value(r, c) = g.value(c, r) = entry(a, y, r, c);
+          for (int r = 0; r <= c; ++r) g[r * rb + c] = g[c * rb + r] = entry(a, y, r, c);
       } else {
-        for (int c = 0; c < rb; ++c)
-          for (int r = 0; r < ra; ++r) g.value(r, c) = entry(a, y, r, c);
-      }
-      if (y != x) {
-        CutSystemValues::Block& gt = out[y * nt + x];
-        for (int c = 0; c < ra; ++c)
-          for (int r = 0; r < rb; ++r) gt.value(r, c) = g.value(c, r);
+        for (int r = 0; r < ra; ++r)
+          for (int c = 0; c < rb; ++c) g[r * rb + c] = entry(a, y, r, c);
+        double* gt = entries + h.blockAt[y * nt + x];  // rb x ra
+        for (int r = 0; r < rb; ++r)
+          for (int c = 0; c < ra; ++c) gt[r * ra + c] = g[c * rb + r];
       }
     }
   for (int x = 0; x < nt; ++x) {
