@@ -21,6 +21,97 @@ model::Pose worldPose(int k, const model::Pose& inBody, const BodyKinematics& ki
   return {kin.R[k] * inBody.R, kin.o[k] + kin.R[k] * inBody.p};
 }
 
+/// A revolute loop joint whose bodies the tree keeps in one plane, with its
+/// two in-plane rows (Model_PlanarLoops.hpp): the general path below, term
+/// for term, without its general parts: the turn fitted from Jp's and Jc's
+/// columns, the misfit's rotation from its skew part (vee(M - M^T) / 2 of
+/// M = Jc reach^T is the sum of reach_k x Jc_k over the columns k, halved)
+/// and planarLoopRows()' two rows inline. False (nothing written) where the
+/// misfit is not small: the general path takes it.
+bool planarRevoluteLoop(const model::LoopJoint& lj, const BodyKinematics& kin, CutKinematics& ck)
+{
+  const int a = lj.joint.parent, b = lj.joint.child;
+  Mat3 JpR, JcR;
+  Vec3 Jpp, Jcp;
+  if (a >= 0) {
+    JpR.noalias() = kin.R[a] * lj.parentFrame.R;
+    Jpp.noalias() = kin.R[a] * lj.parentFrame.p;
+    Jpp += kin.o[a];
+  } else {
+    JpR = lj.parentFrame.R;
+    Jpp = lj.parentFrame.p;
+  }
+  const Mat3& Rb = kin.R[b];
+  JcR.noalias() = Rb * lj.childFrame.R;
+  Jcp.noalias() = Rb * lj.childFrame.p;
+  Jcp += kin.o[b];
+  const Vec3 e0 = JpR.col(0), e1 = JpR.col(1), z = JpR.col(2);
+  const Vec3 c0 = JcR.col(0), c1 = JcR.col(1), c2 = JcR.col(2);
+  // the turn about z by atan2(y, x) that fits best: reach = Jp [c -s; s c]
+  const double x = e0.dot(c0), y = e1.dot(c0), r = std::sqrt(x * x + y * y);
+  const double inv = r > 0.0 ? 1.0 / r : 0.0, c = r > 0.0 ? x * inv : 1.0, s = y * inv;
+  const Vec3 reach0 = c * e0 + s * e1, reach1 = c * e1 - s * e0;
+  const Vec3 u = 0.5 * (reach0.cross(c0) + reach1.cross(c1) + z.cross(c2));
+  const double trace = reach0.dot(c0) + reach1.dot(c1) + z.dot(c2);
+  const double s2 = u.squaredNorm();
+  if (!(s2 < 1e-8 && trace > 1.0)) return false;  // as model::jointMisfit()' rotation vector
+  const Vec3 theta = (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0)))) * u;
+
+  const Vec3 comA = a >= 0 ? kin.com[a] : Vec3::Zero();
+  const Vec3& comB = kin.com[b];
+  const Vec3 dk = comB - Jcp;
+  ck.nu = 1;
+  ck.rows = 2;
+  ck.S = Shift(comB - comA);
+  const Vec3 zxd = z.cross(dk);
+  ck.P.col(0) << z, zxd;
+  for (int i = 1; i < 6; ++i) ck.P.col(i).setZero();
+  const double sp = 1.0 / (z.squaredNorm() + zxd.squaredNorm());
+
+  // planarLoopRows(): the plane's motions of the kept rows, projected off
+  // P, orthonormalized through their Gram matrix
+  Vec6 motion[2];
+  double along[2];
+  for (int j = 0; j < 2; ++j) {
+    const int which = lj.planeMotions[j];
+    const Vec3 axis = Rb * lj.plane.col(which);
+    if (which == 0) {
+      motion[j] << axis, Vec3::Zero();
+      along[j] = z.dot(axis);
+    } else {
+      motion[j] << Vec3::Zero(), axis;
+      along[j] = zxd.dot(axis);
+    }
+  }
+  const double g11 = 1.0 - along[0] * along[0] * sp, g21 = -along[0] * along[1] * sp,
+               g22 = 1.0 - along[1] * along[1] * sp;
+  const double ratio = g21 / g11;
+  const Vec6& p = ck.P.col(0);
+  const Vec6 k1 = motion[0] - (along[0] * sp) * p, k2 = motion[1] - (along[1] * sp) * p;
+  const Vec6 row0 = k1 * (1.0 / std::sqrt(g11));
+  const Vec6 row1 = (k2 - ratio * k1) * (1.0 / std::sqrt(g22 - g21 * ratio));
+  for (int i = 0; i < 6; ++i) ck.chi.col(i) << row0[i], row1[i], 0.0, 0.0, 0.0, 0.0;
+
+  // relative velocity, the joint speed that fits it, kappa (no slide, no c)
+  const Vec6 Va = a >= 0 ? kin.V[a] : Vec6::Zero();
+  const Vec6 Vrel = kin.V[b] - ck.S.shiftMotion(Va);
+  const double v0 = p.dot(Vrel) * sp;
+  const Vec3 wp = Va.head<3>(), vp = Va.tail<3>();
+  const Vec3 wrel = z * v0;
+  const Vec3 vop = vp + wp.cross(Jcp - comA);
+  const Vec3 w = wp + wrel, vc = vop + w.cross(dk);
+  const Vec3 alpha = wp.cross(wrel);
+  const Vec3 ao = wp.cross(vop - vp);
+  ck.kappa << alpha, ao + alpha.cross(dk) + w.cross(vc - vop);
+
+  // violations: the misfit moved to the mass center, and V_rel, on the rows
+  Vec6 e;
+  e << theta, Jcp - Jpp + theta.cross(dk);
+  ck.positionError << row0.dot(e), row1.dot(e), 0.0, 0.0, 0.0, 0.0;
+  ck.velocityError << row0.dot(Vrel), row1.dot(Vrel), 0.0, 0.0, 0.0, 0.0;
+  return true;
+}
+
 }  // namespace
 
 CutKinematics evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin)
@@ -35,6 +126,7 @@ void evaluateLoopJoint(const Model& m, int l, const BodyKinematics& kin, CutKine
   const model::LoopJoint& lj = m.loopJoints()[l];
   const model::JointType type = lj.joint.type;
   const bool revolute = type == model::JointType::Revolute;
+  if (revolute && lj.planar() && lj.rows == 2 && planarRevoluteLoop(lj, kin, ck)) return;
   const int a = lj.joint.parent, b = lj.joint.child;
   ck.nu = model::speedCount(type);
   ck.rows = lj.rows;  // 6 - nu, or a planar loop's in-plane rows (Model_PlanarLoops.hpp)

@@ -14,8 +14,10 @@
 #include "Dynamics_Hybrid.hpp"
 #include "Dynamics_HybridHandles.hpp"
 #include "Dynamics_HybridReference.hpp"
+#include "Dynamics_LoopJoint.hpp"
 #include "Dynamics_MassMatrix.hpp"
 #include "Dynamics_Recursive.hpp"
+#include "Model_PlanarLoops.hpp"
 #include "Spatial_Rotation.hpp"
 #include "Support_RandomModel.hpp"
 
@@ -380,9 +382,10 @@ namespace {
 // A planar ladder of n four-bars (hinges along z): cranks on the ground,
 // a coupler on each but the last, each coupler closed onto the next crank
 // by a revolute loop joint (2 in-plane rows: Model_PlanarLoops.hpp).
-Model planarLadder(int n)
+Model planarLadder(int n, bool planarRows = true)
 {
   model::ModelBuilder b;
+  b.setPlanarLoopRows(planarRows);
   auto rod = [&](const std::string& name) {
     model::Body body;
     body.name = name;
@@ -414,6 +417,61 @@ Model planarLadder(int n)
 }
 
 }  // namespace
+
+// A planar revolute loop joint's own path (two in-plane rows, the misfit
+// from its skew part: Dynamics_LoopJoint.cpp) against the general one on the
+// same ladder with all five rows kept: the same P, S and kappa; rows that
+// are planarLoopRows()' and lie in the span of the five; and the errors on
+// them the five rows' errors mapped over (chi_2 e = chi_2 chi_5^T chi_5 e,
+// as chi_2 P = 0), with the bodies tipped out of the plane by 1e-5 rad and
+// 1e-3 rad (the general path's rotation vector there).
+TEST(LoopJoint, PlanarRevoluteEqualsTheGeneralPathOnItsRows)
+{
+  const Model two = planarLadder(3), five = planarLadder(3, /*planarRows=*/false);
+  ASSERT_EQ(two.loopJoints()[0].rows, 2);
+  ASSERT_EQ(five.loopJoints()[0].rows, 5);
+  std::vector<double> q = two.neutralConfiguration(), v, unused;
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] += 0.2 * std::sin(3.0 * i + 1.0);  // off the loops, too
+  test::randomState(two, 11, unused, v);
+  const CutSet cuts = CutSet::joints(two, {});  // a subchain per crank
+  BodyKinematics kin(two.nbody());
+  for (const model::Subchain& sc : cuts.subchains()) {
+    SubchainData d(two, sc);
+    computeKinematics(two, q.data(), v.data(), d, kin, kAllKinematics);
+  }
+  int checked = 0;
+  for (double tip : {0.0, 1e-5, 1e-3}) {
+    BodyKinematics tipped = kin;
+    for (int k = 0; k < two.nbody(); ++k)
+      tipped.R[k] = Eigen::AngleAxisd(tip * (1 + k % 3), Vec3(1, 0.5 * k, 0).normalized()).toRotationMatrix() * kin.R[k];
+    for (int l = 0; l < static_cast<int>(two.loopJoints().size()); ++l) {
+      const std::string where = "tip " + std::to_string(tip) + ", loop " + std::to_string(l);
+      const CutKinematics a = evaluateLoopJoint(two, l, tipped), b = evaluateLoopJoint(five, l, tipped);
+      ASSERT_EQ(a.rows, 2) << where;
+      ASSERT_EQ(a.nu, 1) << where;
+      EXPECT_LT((a.P - b.P).norm(), 1e-14) << where;
+      EXPECT_LT((a.S.shiftMotion(Vec6::Ones()) - b.S.shiftMotion(Vec6::Ones())).norm(), 1e-14) << where;
+      EXPECT_LT((a.kappa - b.kappa).norm(), 1e-12 * (1.0 + b.kappa.norm())) << where;
+      Mat6 chi;
+      model::planarLoopRows(two.loopJoints()[l], tipped.R[two.loopJoints()[l].joint.child], a.P, 1, chi);
+      EXPECT_LT((a.chi - chi).norm(), 1e-14) << where;
+      const Eigen::Matrix<double, 2, 6> chi2 = a.chi.topRows<2>();
+      const Eigen::Matrix<double, 5, 6> chi5 = b.chi.topRows<5>();
+      EXPECT_LT((chi2 * chi2.transpose() - Eigen::Matrix2d::Identity()).norm(), 1e-14) << where;
+      EXPECT_LT((chi2 - chi2 * chi5.transpose() * chi5).norm(), 1e-14) << where;
+      const Eigen::Matrix<double, 2, 5> map = chi2 * chi5.transpose();
+      EXPECT_LT((a.positionError.head<2>() - map * b.positionError.head<5>()).norm(),
+                1e-12 * (1.0 + b.positionError.norm())) << where;
+      EXPECT_LT((a.velocityError.head<2>() - map * b.velocityError.head<5>()).norm(),
+                1e-12 * (1.0 + b.velocityError.norm())) << where;
+      EXPECT_EQ(a.positionError.tail<4>().norm(), 0.0) << where;
+      EXPECT_EQ(a.chi.bottomRows<4>().norm(), 0.0) << where;
+      EXPECT_GT(a.positionError.head<2>().norm(), 1e-3) << where;  // the state is off the loops
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 9);
+}
 
 // A handle's pass in its cuts' columns only (E^T V, E^T Lambda E, E^T A0:
 // Dynamics_HybridHandles.hpp) against the same steps in all six: the same
