@@ -63,9 +63,28 @@ public:
   template <class Values, class Accept>
   bool factor(const Values& value, Accept&& accept)
   {
-    const int w = band_ + 1;
     double* f = factor_.data();
     for (std::size_t k = 0; k < places_.size(); ++k) f[k] = places_[k] < 0 ? 0.0 : value(places_[k]);
+    return factorStored(accept);
+  }
+  /// The band's storage (stored().size() entries): where factorStored()
+  /// finds the matrix, each entry of the lower triangle at slotOf() of its place.
+  std::vector<double>& stored() { return factor_; }
+  /// For places 0 .. count - 1, the band slot of each (-1: none of the
+  /// lower triangle's entries reads it).
+  std::vector<int> slotsOfPlaces(long long count) const
+  {
+    std::vector<int> slot(static_cast<std::size_t>(count), -1);
+    for (std::size_t k = 0; k < places_.size(); ++k)
+      if (places_[k] >= 0 && places_[k] < count) slot[static_cast<std::size_t>(places_[k])] = static_cast<int>(k);
+    return slot;
+  }
+  /// factor() of the matrix already in stored().
+  template <class Accept>
+  bool factorStored(Accept&& accept)
+  {
+    const int w = band_ + 1;
+    double* f = factor_.data();
     double largest = 0.0;
     for (int i = 0; i < n_; ++i) largest = std::max(largest, f[static_cast<std::size_t>(i) * w]);
     for (int j = 0; j < n_; ++j) {

@@ -364,8 +364,14 @@ void TrilinosCutSolver::solveSparseDirect(const model::CutSet& cuts, const dynam
   // |Gamma x - Psi| / |Psi|, Gamma's columns into a kept vector (no temporaries)
   std::vector<double>& r = d.sparseResidual;
   r.assign(d.psiGlobal.data(), d.psiGlobal.data() + d.psiGlobal.size());
-  for (int j = 0; j < d.sparse.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(d.sparse, j); it; ++it) r[it.row()] -= it.value() * x[j];
+  if (d.straightSolve) {
+    // (`sparse` was not filled: the blocks' entries themselves)
+    const double* entry = values.entries.data();
+    for (std::size_t e = 0; e < d.straightRow.size(); ++e) r[d.straightRow[e]] -= entry[e] * x[d.straightCol[e]];
+  } else {
+    for (int j = 0; j < d.sparse.outerSize(); ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(d.sparse, j); it; ++it) r[it.row()] -= it.value() * x[j];
+  }
   double rn = 0.0, bn = 0.0;
   for (std::size_t i = 0; i < r.size(); ++i) {
     rn += r[i] * r[i];

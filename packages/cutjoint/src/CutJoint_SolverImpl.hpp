@@ -113,6 +113,18 @@ struct TrilinosCutSolver::Impl {
   /// factored as it stands by the banded L D L^T instead (`ldlt` unused)
   bool bandedDirect = false;
   BandLdlt bandDirect;
+  /// One rank, a banded Gamma, no row dropped or turned: the blocks' entries
+  /// added straight into the band (each entry's slot, -1 above the
+  /// diagonal) and Psi into psiGlobal, without `flat` and `sparse`; each
+  /// entry's row and column give the residual. Laid out by
+  /// straightLayout() for the blocks of blockKey.
+  std::vector<int> straightSlot, straightRow, straightCol;
+  bool straightSolve = false;  ///< the last solveSparse() went this way (`sparse` not filled)
+  /// Whether the straight path can take `values`; lays it out the first time.
+  bool straightLayout(const model::CutSet& cuts, const dynamics::CutSystemValues& values);
+  /// The banded factor's pivot test (factorSparse()'s): every pivot
+  /// positive, their ratio at least kSparseRegularPivotRatio.
+  bool factorBand(bool stored, double& pivotRatio);
   bool singular = false;  ///< the last iterative solve found Gamma singular
 
   // the rows of Gamma that repeat others (CutJoint_Redundancy.hpp): found at

@@ -126,6 +126,67 @@ void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dy
   psiGlobal = Eigen::Map<const Eigen::VectorXd>(psiFlat, cuts.rowCount());
 }
 
+bool TrilinosCutSolver::Impl::factorBand(bool stored, double& pivotRatio)
+{
+  // as the sparse LDL^T's test below: every pivot positive and their
+  // ratio at least kSparseRegularPivotRatio; a zero pivot ends it
+  double smallest = 0.0, largest = 0.0;
+  bool positive = true, first = true;
+  auto accept = [&](double pivot, double) {
+    if (pivot == 0.0 || !std::isfinite(pivot)) return false;
+    const double d = std::abs(pivot);
+    smallest = first ? d : std::min(smallest, d);
+    largest = first ? d : std::max(largest, d);
+    first = false;
+    positive = positive && pivot > 0.0;
+    return true;
+  };
+  const double* v = sparse.valuePtr();
+  const bool done = stored ? bandDirect.factorStored(accept) : bandDirect.factor([v](long long p) { return v[p]; }, accept);
+  if (!done) {
+    pivotRatio = 0.0;
+    return false;
+  }
+  pivotRatio = largest > 0.0 ? smallest / largest : 1.0;
+  return positive && pivotRatio >= kSparseRegularPivotRatio;
+}
+
+bool TrilinosCutSolver::Impl::straightLayout(const model::CutSet& cuts, const dynamics::CutSystemValues& values)
+{
+  if (comm->getSize() != 1 || !ldltAnalyzed || !bandedDirect || !selection.dropped.empty() ||
+      std::find(turned.begin(), turned.end(), 1) != turned.end())
+    return false;
+  // the blocks assembleGlobal() laid out (their places in `flat`), in the same order
+  if (blockKey.size() != values.gamma.size()) return false;
+  for (std::size_t k = 0; k < values.gamma.size(); ++k)
+    if (blockKey[k].first != values.gamma[k].rowCut || blockKey[k].second != values.gamma[k].colCut) return false;
+  if (straightSlot.size() == values.entryCount) return true;
+  // an entry's place in `flat`, then in sparse's values, then in the band
+  std::vector<int> valueOfFlat(flat.size(), -1);
+  for (std::size_t p = 0; p < flatOfValue.size(); ++p) valueOfFlat[flatOfValue[p]] = static_cast<int>(p);
+  const std::vector<int> slotOfValue = bandDirect.slotsOfPlaces(static_cast<long long>(flatOfValue.size()));
+  straightSlot.assign(values.entryCount, -1);
+  straightRow.assign(values.entryCount, 0);
+  straightCol.assign(values.entryCount, 0);
+  for (std::size_t k = 0; k < values.gamma.size(); ++k) {
+    const auto& b = values.gamma[k];
+    const model::CutJoint &rc = cuts.cuts()[b.rowCut], &cc = cuts.cuts()[b.colCut];
+    for (int i = 0; i < rc.rows; ++i)
+      for (int j = 0; j < cc.rows; ++j) {
+        const std::size_t e = static_cast<std::size_t>(b.offset) + i * cc.rows + j;
+        const int value = valueOfFlat[blockOffset[k] + i * cc.rows + j];
+        if (value < 0 || e >= straightSlot.size()) {  // not laid out as assembleGlobal() did
+          straightSlot.clear();
+          return false;
+        }
+        straightSlot[e] = slotOfValue[value];
+        straightRow[e] = rc.rowAdr + i;
+        straightCol[e] = cc.rowAdr + j;
+      }
+  }
+  return true;
+}
+
 bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
 {
   if (!ldltAnalyzed) {
@@ -143,26 +204,7 @@ bool TrilinosCutSolver::Impl::factorSparse(double& pivotRatio)
   }
   if (bandedDirect) {
     ldltAnalyzed = true;
-    // as the sparse LDL^T's test below: every pivot positive and their
-    // ratio at least kSparseRegularPivotRatio; a zero pivot ends it
-    const double* v = sparse.valuePtr();
-    double smallest = 0.0, largest = 0.0;
-    bool positive = true, first = true;
-    const bool done = bandDirect.factor([v](long long p) { return v[p]; }, [&](double pivot, double) {
-      if (pivot == 0.0 || !std::isfinite(pivot)) return false;
-      const double d = std::abs(pivot);
-      smallest = first ? d : std::min(smallest, d);
-      largest = first ? d : std::max(largest, d);
-      first = false;
-      positive = positive && pivot > 0.0;
-      return true;
-    });
-    if (!done) {
-      pivotRatio = 0.0;
-      return false;
-    }
-    pivotRatio = largest > 0.0 ? smallest / largest : 1.0;
-    return positive && pivotRatio >= kSparseRegularPivotRatio;
+    return factorBand(/*stored=*/false, pivotRatio);
   }
   if (!ldltAnalyzed) {
     // the fill-reducing (AMD) order of Gamma's fixed pattern, once; then
@@ -422,9 +464,31 @@ Eigen::VectorXd TrilinosCutSolver::Impl::solveSingular(dynamics::GammaConditioni
 void TrilinosCutSolver::Impl::solveSparse(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
                                           dynamics::GammaConditioning& cond, Eigen::VectorXd& x)
 {
+  cond.rows = cond.rank = selection.kept();
+  if (straightLayout(cuts, values)) {
+    // the blocks straight into the band; a singular position goes the whole way below
+    std::vector<double>& f = bandDirect.stored();
+    std::fill(f.begin(), f.end(), 0.0);
+    const double* entry = values.entries.data();
+    const int* slot = straightSlot.data();
+    for (std::size_t e = 0; e < straightSlot.size(); ++e)
+      if (slot[e] >= 0) f[slot[e]] += entry[e];
+    psiGlobal.setZero(cuts.rowCount());
+    for (const auto& p : values.psi) {
+      const model::CutJoint& rc = cuts.cuts()[p.cut];
+      for (int i = 0; i < rc.rows; ++i) psiGlobal[rc.rowAdr + i] += p.value[i];
+    }
+    if (factorBand(/*stored=*/true, cond.pivotRatio)) {
+      x = psiGlobal;
+      bandDirect.solveInPlace(x.data());
+      straightSolve = true;
+      lastSingular = false;
+      return;
+    }
+  }
+  straightSolve = false;
   assembleGlobal(cuts, values);
   decouple();
-  cond.rows = cond.rank = selection.kept();
   const bool regular = factorSparse(cond.pivotRatio);
   if (regular && bandedDirect) {
     x = psiGlobal;  // (x's storage kept from the last solve)

@@ -81,6 +81,7 @@ struct SubchainHandles {
   /// and how many there are
   std::vector<int> blockAt;
   int entryCount = 0;
+  bool everyTouchProjected = false;  ///< every block is Lambda~'s own (`copies`)
   /// Gamma's entries read straight off Lambda~ (both touches projected):
   /// Lambda's double `from` (of the blocks side by side) to the subchain's
   /// entry `at` (in the order of `at`)

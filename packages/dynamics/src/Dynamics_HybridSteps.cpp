@@ -90,6 +90,8 @@ SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const S
           if (y != x) h.copies.push_back({f, h.blockAt[y * nt + x] + c * a.rows + r});
         }
     }
+  h.everyTouchProjected = std::all_of(h.touch.begin(), h.touch.end(),
+                                      [](const SubchainHandles::Touch& tc) { return tc.column >= 0; });
   std::sort(h.copies.begin(), h.copies.end(),
             [](const SubchainHandles::Copy& p, const SubchainHandles::Copy& q) { return p.at < q.at; });
   h.E.assign(h.nh(), Mat6::Zero());
@@ -218,7 +220,7 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
   // written in place in `values`. Only each block's rows(rowCut) x
   // rows(colCut) corner is formed, the rest is not read.
   h.blocks.resize(static_cast<std::size_t>(nh) * nt);
-  for (int i = 0; i < nh; ++i)
+  for (int i = 0; i < nh && !h.everyTouchProjected; ++i)
     for (int y = 0; y < nt; ++y) {
       const SubchainHandles::Touch& b = h.touch[y];
       if (b.column >= 0) continue;
@@ -250,7 +252,7 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
     const double* lambda = h.Lambda.front().data();
     for (const SubchainHandles::Copy& cp : h.copies) entries[cp.at] = lambda[cp.from];
   }
-  for (int x = 0; x < nt; ++x)
+  for (int x = 0; x < nt && !h.everyTouchProjected; ++x)
     for (int y = x; y < nt; ++y) {
       const SubchainHandles::Touch &a = h.touch[x], &b = h.touch[y];
       if (a.column >= 0 && b.column >= 0) continue;
