@@ -79,12 +79,12 @@ CutBlocks::CutBlocks(Teuchos::RCP<const crs_type> gamma, std::vector<std::pair<L
 {
   for (const auto& [first, rows] : blocks_) {
     if (rows < 1 || rows > 6) throw std::logic_error("CutBlocks: a cut joint has 1 to 6 rows");
-    std::vector<long long> places;
-    for (int i = 0; i < rows; ++i)
-      for (int j = 0; j < rows; ++j) places.push_back(placeOf(first + i, first + j));
-    places_.push_back(std::move(places));
+    placeAdr_.push_back(places_.size());
+    inverseAdr_.push_back(inverse_.size());
+    for (int c = 0; c < rows; ++c)
+      for (int r = c; r < rows; ++r) places_.push_back(placeOf(first + r, first + c));
+    inverse_.resize(inverse_.size() + static_cast<std::size_t>(rows) * rows, 0.0);
   }
-  inverse_.resize(blocks_.size());
 }
 
 void CutBlocks::compute()
@@ -93,21 +93,19 @@ void CutBlocks::compute()
   const auto& value = local_.values;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const int n = blocks_[b].second;
-    double g[36], inv[36];  // the block's lower half, column-major with stride 6; its inverse
+    double g[36];  // the block's lower half, column-major with stride 6
     double largest = 0.0;
+    const long long* place = places_.data() + placeAdr_[b];
     for (int c = 0; c < n; ++c)
-      for (int r = c; r < n; ++r) {
-        const long long p = places_[b][r * n + c];
-        g[r + 6 * c] = p < 0 ? 0.0 : value(p);
-      }
+      for (int r = c; r < n; ++r, ++place) g[r + 6 * c] = *place < 0 ? 0.0 : value(*place);
     for (int i = 0; i < n; ++i) largest = std::max(largest, g[i + 6 * i]);
     // a cut's block is singular where its rows are dependent (a singular
     // position of a loop, or a joint's rows that repeat each other)
-    if (!(largest > 0.0) || !spatial::invertSymmetricPositive(g, n, inv, kSparseRegularPivotRatio * largest))
+    if (!(largest > 0.0) ||
+        !spatial::invertSymmetricPositive(g, n, inverse_.data() + inverseAdr_[b], kSparseRegularPivotRatio * largest))
       throw std::runtime_error("CUT BLOCKS: the diagonal block of the cut joint at row " +
                                std::to_string(gamma_->getRowMap()->getGlobalElement(blocks_[b].first)) +
                                " is singular");
-    inverse_[b] = Eigen::Map<const Block>(inv, n, n);
   }
 }
 
@@ -118,10 +116,11 @@ void CutBlocks::apply(const mv_type& X, mv_type& Y, Teuchos::ETransp, SC alpha, 
   for (std::size_t k = 0; k < y.extent(1); ++k)
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       const auto [first, rows] = blocks_[b];
+      const double* inv = inverse_.data() + inverseAdr_[b];  // column-major, symmetric
       double z[6];
       for (int i = 0; i < rows; ++i) {
         double s = 0.0;
-        for (int j = 0; j < rows; ++j) s += inverse_[b](i, j) * x(first + j, k);
+        for (int j = 0; j < rows; ++j) s += inv[i + rows * j] * x(first + j, k);
         z[i] = s;
       }
       for (int i = 0; i < rows; ++i) scaleInto(y(first + i, k), z[i], alpha, beta);

@@ -69,10 +69,12 @@ public:
              SC beta = 0.0) const override;
 
 private:
-  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
   std::vector<std::pair<LO, int>> blocks_;
-  std::vector<std::vector<long long>> places_;  ///< (blocks) rows x rows places in Gamma's values, row-major
-  std::vector<Block> inverse_;
+  /// (blocks, side by side from adr_[b]) each block's lower half's places in
+  /// Gamma's values, column by column; its inverse, rows x rows column-major
+  std::vector<long long> places_;
+  std::vector<double> inverse_;
+  std::vector<std::size_t> placeAdr_, inverseAdr_;
 };
 
 /// "RANK LDLT": each rank's rows of Gamma against its own columns, factored

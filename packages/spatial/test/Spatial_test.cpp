@@ -143,10 +143,11 @@ TEST(Rotation, OrthogonalComplementOfOneColumnIsTheQrOne)
   }
 }
 
-// A joint's M_kk^-1 and CUT BLOCKS' inverses: by a small Cholesky, against
-// Eigen's LU inverse on random symmetric positive definite matrices of
-// every size 1-6, with condition numbers up to 1e6; refused where a pivot is
-// not positive, or not above the floor asked for.
+// A joint's M_kk^-1 and CUT BLOCKS' inverses: by a small Cholesky (in
+// closed form for one and two rows), against Eigen's LU inverse on random
+// symmetric positive definite matrices of every size 1-6, with condition
+// numbers up to 1e6; refused where a pivot is not positive, or not above the
+// floor asked for.
 TEST(SmallInverse, SymmetricPositiveInversesMatchTheLuInverse)
 {
   std::srand(11);
