@@ -89,7 +89,8 @@ CutBlocks::CutBlocks(Teuchos::RCP<const crs_type> gamma, std::vector<std::pair<L
 
 void CutBlocks::compute()
 {
-  // each block's inverse by its Cholesky factor (spatial::invertSymmetricPositive)
+  // each block's inverse by its Cholesky factor (spatial::invertSymmetricPositive; in
+  // closed form for one or two rows)
   const auto& value = local_.values;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const int n = blocks_[b].second;
@@ -101,8 +102,10 @@ void CutBlocks::compute()
     for (int i = 0; i < n; ++i) largest = std::max(largest, g[i + 6 * i]);
     // a cut's block is singular where its rows are dependent (a singular
     // position of a loop, or a joint's rows that repeat each other)
-    if (!(largest > 0.0) ||
-        !spatial::invertSymmetricPositive(g, n, inverse_.data() + inverseAdr_[b], kSparseRegularPivotRatio * largest))
+    double* inv = inverse_.data() + inverseAdr_[b];
+    const double floor = kSparseRegularPivotRatio * largest;
+    if (!(largest > 0.0) || !(n <= 2 ? spatial::invertSymmetricPositiveUpTo2(g, n, inv, floor)
+                                     : spatial::invertSymmetricPositive(g, n, inv, floor)))
       throw std::runtime_error("CUT BLOCKS: the diagonal block of the cut joint at row " +
                                std::to_string(gamma_->getRowMap()->getGlobalElement(blocks_[b].first)) +
                                " is singular");

@@ -16,25 +16,6 @@ namespace catena::spatial {
 /// `minPivot` (a pivot is D(j, j) less the squares of row j of L so far).
 inline bool invertSymmetricPositive(const double* D, int n, double* out, double minPivot = 0.0)
 {
-  // one and two rows (a planar loop's block of Gamma, a two-speed joint)
-  // in closed form: the same pivots, d and a - b^2 / d, the same tests, one
-  // division
-  if (n == 1) {
-    if (!(D[0] > minPivot)) return false;
-    out[0] = 1.0 / D[0];
-    return true;
-  }
-  if (n == 2) {
-    const double d = D[0], b = D[1], a = D[7];
-    if (!(d > minPivot)) return false;
-    const double det = d * a - b * b;  // d times the second pivot
-    if (!(det > minPivot * d)) return false;
-    const double inv = 1.0 / det;
-    out[0] = a * inv;
-    out[1] = out[2] = -b * inv;
-    out[3] = d * inv;
-    return true;
-  }
   double L[36], Li[36];  // L and L^-1, lower halves, stride 6
   for (int c = 0; c < n; ++c) {
     double s = D[c + 6 * c];
@@ -61,6 +42,28 @@ inline bool invertSymmetricPositive(const double* D, int n, double* out, double 
       for (int k = r; k < n; ++k) x += Li[k + 6 * r] * Li[k + 6 * c];
       out[r + n * c] = out[c + n * r] = x;
     }
+  return true;
+}
+
+/// invertSymmetricPositive() of one or two rows (a planar loop's block of
+/// Gamma in CUT BLOCKS) in closed form: the same pivots, d and a - b^2 / d,
+/// the same tests, one division. (Apart from the general one so that the
+/// triangularization, which inlines that, keeps its code as it is.)
+inline bool invertSymmetricPositiveUpTo2(const double* D, int n, double* out, double minPivot = 0.0)
+{
+  if (n == 1) {
+    if (!(D[0] > minPivot)) return false;
+    out[0] = 1.0 / D[0];
+    return true;
+  }
+  const double d = D[0], b = D[1], a = D[7];
+  if (!(d > minPivot)) return false;
+  const double det = d * a - b * b;  // d times the second pivot
+  if (!(det > minPivot * d)) return false;
+  const double inv = 1.0 / det;
+  out[0] = a * inv;
+  out[1] = out[2] = -b * inv;
+  out[3] = d * inv;
   return true;
 }
 

@@ -143,7 +143,7 @@ TEST(Rotation, OrthogonalComplementOfOneColumnIsTheQrOne)
   }
 }
 
-// A joint's M_kk^-1 and CUT BLOCKS' inverses: by a small Cholesky (in
+// A joint's M_kk^-1 and CUT BLOCKS' inverses: by a small Cholesky (and in
 // closed form for one and two rows), against Eigen's LU inverse on random
 // symmetric positive definite matrices of every size 1-6, with condition
 // numbers up to 1e6; refused where a pivot is not positive, or not above the
@@ -159,14 +159,18 @@ TEST(SmallInverse, SymmetricPositiveInversesMatchTheLuInverse)
       double lower[36], inv[36];
       for (int c = 0; c < n; ++c)
         for (int r = c; r < n; ++r) lower[r + 6 * c] = D(r, c);
-      ASSERT_TRUE(catena::spatial::invertSymmetricPositive(lower, n, inv));
-      const Eigen::MatrixXd ref = D.inverse();
-      const Eigen::Map<const Eigen::MatrixXd> got(inv, n, n);
-      // both inverses are within a few cond(D) eps of the exact one
-      const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D).eigenvalues();
-      const double cond = ev.maxCoeff() / ev.minCoeff(), eps = 2.2e-16;
-      EXPECT_LT((got - ref).norm(), 20.0 * n * cond * eps * ref.norm()) << n << " " << trial << " cond " << cond;
-      EXPECT_TRUE(got == got.transpose());  // exactly symmetric
+      for (int closed = 0; closed < (n <= 2 ? 2 : 1); ++closed) {
+        ASSERT_TRUE(closed ? catena::spatial::invertSymmetricPositiveUpTo2(lower, n, inv)
+                           : catena::spatial::invertSymmetricPositive(lower, n, inv));
+        const Eigen::MatrixXd ref = D.inverse();
+        const Eigen::Map<const Eigen::MatrixXd> got(inv, n, n);
+        // both inverses are within a few cond(D) eps of the exact one
+        const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D).eigenvalues();
+        const double cond = ev.maxCoeff() / ev.minCoeff(), eps = 2.2e-16;
+        EXPECT_LT((got - ref).norm(), 20.0 * n * cond * eps * ref.norm())
+            << n << " " << trial << " cond " << cond << " closed " << closed;
+        EXPECT_TRUE(got == got.transpose());  // exactly symmetric
+      }
     }
   // not positive definite: refused, the output untouched
   double lower[36] = {}, inv[36];
@@ -175,6 +179,7 @@ TEST(SmallInverse, SymmetricPositiveInversesMatchTheLuInverse)
   lower[7] = 1.0;
   inv[0] = 42.0;
   EXPECT_FALSE(catena::spatial::invertSymmetricPositive(lower, 2, inv));
+  EXPECT_FALSE(catena::spatial::invertSymmetricPositiveUpTo2(lower, 2, inv));
   EXPECT_EQ(inv[0], 42.0);
   // positive definite, but a pivot under the floor: diag(1, 1e-15)
   lower[1] = 0.0;
@@ -182,7 +187,14 @@ TEST(SmallInverse, SymmetricPositiveInversesMatchTheLuInverse)
   EXPECT_TRUE(catena::spatial::invertSymmetricPositive(lower, 2, inv));
   inv[0] = 42.0;
   EXPECT_FALSE(catena::spatial::invertSymmetricPositive(lower, 2, inv, 1e-14));
+  EXPECT_FALSE(catena::spatial::invertSymmetricPositiveUpTo2(lower, 2, inv, 1e-14));
   EXPECT_EQ(inv[0], 42.0);
+  // the second pivot at the floor, off the diagonal: [[1, 0.5], [0.5, 0.25 + 1e-15]]
+  lower[1] = 0.5;
+  lower[7] = 0.25 + 1e-15;
+  EXPECT_TRUE(catena::spatial::invertSymmetricPositiveUpTo2(lower, 2, inv, 1e-16));
+  EXPECT_FALSE(catena::spatial::invertSymmetricPositiveUpTo2(lower, 2, inv, 1e-14));
+  EXPECT_FALSE(catena::spatial::invertSymmetricPositive(lower, 2, inv, 1e-14));
 }
 
 // Many sines at once: within 2 ulp of the scalar ones, and the same for an
