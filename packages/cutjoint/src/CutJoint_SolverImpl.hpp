@@ -119,6 +119,7 @@ struct TrilinosCutSolver::Impl {
   /// entry's row and column give the residual. Laid out by
   /// straightLayout() for the blocks of blockKey.
   std::vector<int> straightSlot, straightRow, straightCol;
+  std::vector<dynamics::CutSystemValues::Block> straightBlocks;  ///< the blocks straightSlot was laid out for
   bool straightSolve = false;  ///< the last solveSparse() went this way (`sparse` not filled)
   /// Whether the straight path can take `values`; lays it out the first time.
   bool straightLayout(const model::CutSet& cuts, const dynamics::CutSystemValues& values);

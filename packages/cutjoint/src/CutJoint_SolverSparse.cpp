@@ -6,6 +6,8 @@
 /// solves (CutJoint_Redundancy.hpp has the tolerances).
 #include "CutJoint_SolverImpl.hpp"
 
+#include <cstring>
+
 namespace catena::cutjoint {
 
 void TrilinosCutSolver::Impl::assembleGlobal(const model::CutSet& cuts, const dynamics::CutSystemValues& values,
@@ -156,18 +158,26 @@ bool TrilinosCutSolver::Impl::straightLayout(const model::CutSet& cuts, const dy
   if (comm->getSize() != 1 || !ldltAnalyzed || !bandedDirect || !selection.dropped.empty() ||
       std::find(turned.begin(), turned.end(), 1) != turned.end())
     return false;
-  // the blocks assembleGlobal() laid out (their places in `flat`), in the same order
-  if (blockKey.size() != values.gamma.size()) return false;
-  for (std::size_t k = 0; k < values.gamma.size(); ++k)
+  // the blocks (cuts and offsets) the slots were found for
+  using Block = dynamics::CutSystemValues::Block;
+  static_assert(sizeof(Block) == 3 * sizeof(int), "a block is three ints, compared as bytes");
+  const std::size_t nb = values.gamma.size();
+  if (straightSlot.size() == values.entryCount && straightBlocks.size() == nb &&
+      std::memcmp(straightBlocks.data(), values.gamma.data(), nb * sizeof(Block)) == 0)
+    return true;
+  // else the blocks assembleGlobal() laid out (their places in `flat`), in the same order
+  if (blockKey.size() != nb) return false;
+  for (std::size_t k = 0; k < nb; ++k)
     if (blockKey[k].first != values.gamma[k].rowCut || blockKey[k].second != values.gamma[k].colCut) return false;
-  if (straightSlot.size() == values.entryCount) return true;
   // an entry's place in `flat`, then in sparse's values, then in the band
   std::vector<int> valueOfFlat(flat.size(), -1);
   for (std::size_t p = 0; p < flatOfValue.size(); ++p) valueOfFlat[flatOfValue[p]] = static_cast<int>(p);
   const std::vector<int> slotOfValue = bandDirect.slotsOfPlaces(static_cast<long long>(flatOfValue.size()));
   straightSlot.assign(values.entryCount, -1);
+  straightBlocks = values.gamma;
   straightRow.assign(values.entryCount, 0);
   straightCol.assign(values.entryCount, 0);
+  std::vector<char> covered(values.entryCount, 0);
   for (std::size_t k = 0; k < values.gamma.size(); ++k) {
     const auto& b = values.gamma[k];
     const model::CutJoint &rc = cuts.cuts()[b.rowCut], &cc = cuts.cuts()[b.colCut];
@@ -175,14 +185,22 @@ bool TrilinosCutSolver::Impl::straightLayout(const model::CutSet& cuts, const dy
       for (int j = 0; j < cc.rows; ++j) {
         const std::size_t e = static_cast<std::size_t>(b.offset) + i * cc.rows + j;
         const int value = valueOfFlat[blockOffset[k] + i * cc.rows + j];
-        if (value < 0 || e >= straightSlot.size()) {  // not laid out as assembleGlobal() did
+        if (value < 0 || e >= straightSlot.size() || covered[e]) {  // not laid out as assembleGlobal() did
           straightSlot.clear();
+          straightBlocks.clear();
           return false;
         }
+        covered[e] = 1;
         straightSlot[e] = slotOfValue[value];
         straightRow[e] = rc.rowAdr + i;
         straightCol[e] = cc.rowAdr + j;
       }
+  }
+  // every entry a block's (none left over for the residual to read)
+  if (std::find(covered.begin(), covered.end(), 0) != covered.end()) {
+    straightSlot.clear();
+    straightBlocks.clear();
+    return false;
   }
   return true;
 }

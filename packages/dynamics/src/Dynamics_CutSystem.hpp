@@ -63,14 +63,6 @@ struct CutSystemValues {
   }
   /// Block b's entries (row-major).
   const double* value(const Block& b) const { return entries.data() + b.offset; }
-  /// Appends a block of the given values.
-  void addBlock(int rowCut, int colCut, const Eigen::Ref<const Eigen::MatrixXd>& value)
-  {
-    gamma.push_back({rowCut, colCut, static_cast<int>(entryCount)});
-    double* at = appendEntries(static_cast<std::size_t>(value.size()));
-    for (Eigen::Index i = 0; i < value.rows(); ++i)
-      for (Eigen::Index j = 0; j < value.cols(); ++j) *at++ = value(i, j);
-  }
 };
 
 /// How well Gamma determines F_c, as a solver found it.
