@@ -70,7 +70,7 @@ public:
 
 private:
   std::vector<std::pair<LO, int>> blocks_;
-  /// (blocks, side by side from adr_[b]) each block's lower half's places in
+  /// (blocks, side by side from placeAdr_[b] and inverseAdr_[b]) each block's lower half's places in
   /// Gamma's values, column by column; its inverse, rows x rows column-major
   std::vector<long long> places_;
   std::vector<double> inverse_;
