@@ -15,10 +15,10 @@ import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 import h5py
 import numpy as np
+from rows_on_disk import wait_for_rows
 
 CATENA, SRC = os.path.abspath(sys.argv[1]), sys.argv[2]
 DECKS = os.path.join(SRC, "input-decks")
@@ -173,7 +173,7 @@ long_deck = write_deck("long.xml", open(deck("spatial-chain-32.xml")).read()
                                 '    <Parameter name="Flush Interval" type="int" value="5"'))
 out = os.path.join(TMP, "killed.h5")
 proc = subprocess.Popen([CATENA, "run", long_deck, "--output", out, "--quiet"])
-time.sleep(3.0)
+wait_for_rows(proc, out, rows=5)
 proc.send_signal(signal.SIGKILL)
 proc.wait()
 try:
@@ -190,7 +190,7 @@ except Exception as ex:  # noqa: BLE001 - report any failure to open
 out = os.path.join(TMP, "interrupted.h5")
 proc = subprocess.Popen([CATENA, "run", long_deck, "--output", out, "--quiet"],
                         stderr=subprocess.PIPE, text=True)
-time.sleep(2.0)
+wait_for_rows(proc, out)
 proc.send_signal(signal.SIGINT)
 _, err = proc.communicate(timeout=60)
 with h5py.File(out, "r") as f:
@@ -324,7 +324,7 @@ long_run = write_deck("term.xml", open(pend).read().replace('value="5.0"', 'valu
                                '<Parameter name="Interval" type="double" value="0.001"/><Parameter name="Max Rows" type="int" value="200000000"/>'))
 proc = subprocess.Popen([CATENA, "run", long_run, "--output", os.path.join(TMP, "term.h5"), "--quiet"],
                         stderr=subprocess.PIPE, text=True)
-time.sleep(1.5)
+wait_for_rows(proc, os.path.join(TMP, "term.h5"))
 proc.send_signal(signal.SIGTERM)
 _, err = proc.communicate(timeout=60)
 check("SIGTERM exits 143 with the rows kept", proc.returncode == 143 and "interrupted" in err, (proc.returncode, err))

@@ -13,10 +13,10 @@ import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 import h5py
 import numpy as np
+from rows_on_disk import wait_for_rows
 
 CATENA, SRC = os.path.abspath(sys.argv[1]), sys.argv[2]
 TMP = tempfile.mkdtemp(prefix="catena-restart-")
@@ -62,7 +62,8 @@ ref, _ = read(whole)
 # killed mid-run, then continued in the same file
 killed = os.path.join(TMP, "killed.h5")
 p = subprocess.Popen([CATENA, "run", rk4, "--output", killed, "--quiet"], stderr=subprocess.DEVNULL)
-time.sleep(1.5)
+# killed once some rows are on disk (tests/rows_on_disk.py)
+wait_for_rows(p, killed)
 p.send_signal(signal.SIGKILL)
 p.wait()
 before, _ = read(killed)
