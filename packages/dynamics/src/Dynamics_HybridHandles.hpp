@@ -55,7 +55,16 @@ struct SubchainHandles {
   std::vector<int> columns;  ///< per handle: the columns of its E (6 where E is the identity)
   std::vector<char> projected;  ///< per handle: E is its touches' G, else the identity
   std::vector<int> width;    ///< per handle: its pass's rows, its columns padded to 2, 4 or 8
-  std::vector<Mat6> E;       ///< per projected handle: its touches' G side by side (6 x columns)
+  /// per handle, Y at its own body (where W is the identity), width x 6
+  /// column-major: E^T, its touches' G side by side transposed (rows past
+  /// its columns zero), where projected, else the identity. Formed before
+  /// the sweep (formHandleLoads()), so that the pass starts from whole
+  /// columns: Y built row by row and read back by columns at once stalls
+  /// on store forwarding
+  struct Start {
+    alignas(64) double Y[48];
+  };
+  std::vector<Start> start;
   std::vector<Vec8> V;       ///< E^T V^h_k, V^h_k = P_k^T W^h_k, as one (padded) vector per speed, [h * nv + speed]
   std::vector<Mat6> Lambda;  ///< handle compliance blocks E_h^T Lambda_{hh'} E_h', [h * nh + h'] (columns x columns used)
   std::vector<Vec6> A0;      ///< E^T of the handle accelerations without cut loads            (nh)
@@ -174,24 +183,17 @@ inline void handleWalkStep(const Model& m, double t, const SubchainData& d, Subc
   Eigen::Map<Eigen::Matrix<double, R, kLc>, Eigen::Aligned16> L(w.L);
   Eigen::Map<VecR, Eigen::Aligned16> A0(w.A0);
   const bool projected = h.projected[i];
-  const int cols = h.columns[i];
   if (j == h.body[i]) {
-    // at the handle's own body W is the identity: Y = E^T
+    // at the handle's own body W is the identity: Y = E^T, A0 = E^T A
+    const Eigen::Map<const Eigen::Matrix<double, R, 6>, Eigen::Aligned16> Y0(h.start[i].Y);
     if constexpr (kInertia) {
-      Y.setZero();
+      Y = Y0;
       L.setZero();
-      if (projected) {
-        for (int r = 0; r < cols; ++r) Y.row(r) = h.E[i].col(r).transpose();
-      } else {
-        for (int r = 0; r < 6; ++r) Y(r, r) = 1.0;
-      }
     }
     if constexpr (kForce) {
-      A0.setZero();
-      if (projected)
-        for (int r = 0; r < cols; ++r) A0[r] = h.E[i].col(r).dot(d.At[j]);
-      else
-        A0.template head<6>() = d.At[j];
+      const Vec6& At = d.At[j];
+      A0 = (Y0.col(0) * At[0] + Y0.col(1) * At[1]) + (Y0.col(2) * At[2] + Y0.col(3) * At[3]) +
+           (Y0.col(4) * At[4] + Y0.col(5) * At[5]);
     }
   }
   Vec8* V = h.Vat(i, a);

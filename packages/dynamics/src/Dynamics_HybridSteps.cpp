@@ -94,7 +94,10 @@ SubchainHandles layOutHandles(const Model& m, const CutSet& cuts, int s, const S
                                       [](const SubchainHandles::Touch& tc) { return tc.column >= 0; });
   std::sort(h.copies.begin(), h.copies.end(),
             [](const SubchainHandles::Copy& p, const SubchainHandles::Copy& q) { return p.at < q.at; });
-  h.E.assign(h.nh(), Mat6::Zero());
+  h.start.assign(h.nh(), SubchainHandles::Start{});
+  for (int i = 0; i < h.nh(); ++i)
+    if (!h.projected[i])
+      for (int c = 0; c < 6; ++c) h.start[i].Y[c * h.width[i] + c] = 1.0;
   h.nv = d.nv;
   h.V.assign(h.nh() * d.nv, Vec8::Zero());
   h.Lambda.assign(h.nh() * h.nh(), Mat6::Zero());
@@ -185,22 +188,30 @@ CATENA_FLATTEN void sweepWithHandles(const Model& m, double t, const AppliedLoad
 void formHandleLoads(const std::vector<CutKinematics>& cutKin, SubchainHandles& h)
 {
   // G: load on the handle per unit lambda_c: chi^T on the child, -S chi^T on
-  // the parent; of a projected handle's touch straight into its columns of E
-  // (G past the rows stays zero from layOutHandles())
+  // the parent; of a projected handle's touch straight into its rows of
+  // E^T, the pass's start (its rows past the columns stay zero from
+  // layOutHandles(), as G's columns past the rows)
   for (SubchainHandles::Touch& tc : h.touch) {
     const CutKinematics& ck = cutKin[tc.cut];
-    Mat6& out = tc.column >= 0 ? h.E[tc.handle] : tc.G;
-    const int first = tc.column >= 0 ? tc.column : 0;
+    const bool projected = tc.column >= 0;
+    const int width = h.width[tc.handle];
+    double* Y0 = h.start[tc.handle].Y;
     for (int r = 0; r < ck.rows; ++r) {
+      Vec6 g;
       if (tc.child) {
-        out.col(first + r) = ck.chi.row(r).transpose();
-        continue;
+        g = ck.chi.row(r).transpose();
+      } else {
+        // -S chi^T: the moment about the parent's mass center, by halves (a
+        // whole Vec6 read back right after its halves were written stalls)
+        const Vec3 n = ck.chi.row(r).head<3>().transpose(), f = ck.chi.row(r).tail<3>().transpose();
+        g.head<3>() = -(n + ck.S.r().cross(f));
+        g.tail<3>() = -f;
       }
-      // -S chi^T: the moment about the parent's mass center, by halves (a
-      // whole Vec6 read back right after its halves were written stalls)
-      const Vec3 n = ck.chi.row(r).head<3>().transpose(), f = ck.chi.row(r).tail<3>().transpose();
-      out.col(first + r).head<3>() = -(n + ck.S.r().cross(f));
-      out.col(first + r).tail<3>() = -f;
+      if (projected) {
+        for (int c = 0; c < 6; ++c) Y0[c * width + tc.column + r] = g[c];
+      } else {
+        tc.G.col(r) = g;
+      }
     }
   }
 }

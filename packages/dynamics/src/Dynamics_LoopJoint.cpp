@@ -57,58 +57,71 @@ bool planarRevoluteLoop(const model::LoopJoint& lj, const BodyKinematics& kin, C
   if (!(s2 < 1e-8 && trace > 1.0)) return false;  // as model::jointMisfit()' rotation vector
   const Vec3 theta = (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0)))) * u;
 
+  // (every spatial vector in its two halves: a Vec6 written as two Vec3s
+  // and read back whole in the same function stalls on store forwarding)
   const Vec3 comA = a >= 0 ? kin.com[a] : Vec3::Zero();
   const Vec3& comB = kin.com[b];
   const Vec3 dk = comB - Jcp;
-  ck.nu = 1;
-  ck.rows = 2;
-  ck.S = Shift(comB - comA);
-  const Vec3 zxd = z.cross(dk);
-  ck.P.col(0) << z, zxd;
-  for (int i = 1; i < 6; ++i) ck.P.col(i).setZero();
+  const Vec3 rab = comB - comA;
+  const Vec3 zxd = z.cross(dk);  // P = [z; z x dk]
   const double sp = 1.0 / (z.squaredNorm() + zxd.squaredNorm());
 
   // planarLoopRows(): the plane's motions of the kept rows, projected off
   // P, orthonormalized through their Gram matrix
-  Vec6 motion[2];
+  Vec3 mAng[2], mLin[2];
   double along[2];
   for (int j = 0; j < 2; ++j) {
     const int which = lj.planeMotions[j];
     const Vec3 axis = Rb * lj.plane.col(which);
     if (which == 0) {
-      motion[j] << axis, Vec3::Zero();
+      mAng[j] = axis;
+      mLin[j].setZero();
       along[j] = z.dot(axis);
     } else {
-      motion[j] << Vec3::Zero(), axis;
+      mAng[j].setZero();
+      mLin[j] = axis;
       along[j] = zxd.dot(axis);
     }
   }
   const double g11 = 1.0 - along[0] * along[0] * sp, g21 = -along[0] * along[1] * sp,
                g22 = 1.0 - along[1] * along[1] * sp;
   const double ratio = g21 / g11;
-  const Vec6& p = ck.P.col(0);
-  const Vec6 k1 = motion[0] - (along[0] * sp) * p, k2 = motion[1] - (along[1] * sp) * p;
-  const Vec6 row0 = k1 * (1.0 / std::sqrt(g11));
-  const Vec6 row1 = (k2 - ratio * k1) * (1.0 / std::sqrt(g22 - g21 * ratio));
-  for (int i = 0; i < 6; ++i) ck.chi.col(i) << row0[i], row1[i], 0.0, 0.0, 0.0, 0.0;
+  const double a0 = along[0] * sp, a1 = along[1] * sp;
+  const Vec3 k1a = mAng[0] - a0 * z, k1l = mLin[0] - a0 * zxd;
+  const Vec3 k2a = mAng[1] - a1 * z, k2l = mLin[1] - a1 * zxd;
+  const double n0 = 1.0 / std::sqrt(g11), n1 = 1.0 / std::sqrt(g22 - g21 * ratio);
+  const Vec3 row0a = k1a * n0, row0l = k1l * n0;
+  const Vec3 row1a = (k2a - ratio * k1a) * n1, row1l = (k2l - ratio * k1l) * n1;
 
-  // relative velocity, the joint speed that fits it, kappa (no slide, no c)
-  const Vec6 Va = a >= 0 ? kin.V[a] : Vec6::Zero();
-  const Vec6 Vrel = kin.V[b] - ck.S.shiftMotion(Va);
-  const double v0 = p.dot(Vrel) * sp;
-  const Vec3 wp = Va.head<3>(), vp = Va.tail<3>();
+  // relative velocity at the child's mass center, the joint speed that
+  // fits it, kappa (no slide, no c)
+  Vec3 wp = Vec3::Zero(), vp = Vec3::Zero();
+  if (a >= 0) {
+    wp = kin.V[a].head<3>();
+    vp = kin.V[a].tail<3>();
+  }
+  const Vec3 wRel = kin.V[b].head<3>() - wp;
+  const Vec3 vRel = kin.V[b].tail<3>() - vp - wp.cross(rab);
+  const double v0 = (z.dot(wRel) + zxd.dot(vRel)) * sp;
   const Vec3 wrel = z * v0;
   const Vec3 vop = vp + wp.cross(Jcp - comA);
   const Vec3 w = wp + wrel, vc = vop + w.cross(dk);
   const Vec3 alpha = wp.cross(wrel);
   const Vec3 ao = wp.cross(vop - vp);
-  ck.kappa << alpha, ao + alpha.cross(dk) + w.cross(vc - vop);
 
   // violations: the misfit moved to the mass center, and V_rel, on the rows
-  Vec6 e;
-  e << theta, Jcp - Jpp + theta.cross(dk);
-  ck.positionError << row0.dot(e), row1.dot(e), 0.0, 0.0, 0.0, 0.0;
-  ck.velocityError << row0.dot(Vrel), row1.dot(Vrel), 0.0, 0.0, 0.0, 0.0;
+  const Vec3 eLin = Jcp - Jpp + theta.cross(dk);
+
+  ck.nu = 1;
+  ck.rows = 2;
+  ck.S = Shift(rab);
+  ck.P.col(0) << z, zxd;
+  for (int i = 1; i < 6; ++i) ck.P.col(i).setZero();
+  for (int i = 0; i < 3; ++i) ck.chi.col(i) << row0a[i], row1a[i], 0.0, 0.0, 0.0, 0.0;
+  for (int i = 0; i < 3; ++i) ck.chi.col(3 + i) << row0l[i], row1l[i], 0.0, 0.0, 0.0, 0.0;
+  ck.kappa << alpha, ao + alpha.cross(dk) + w.cross(vc - vop);
+  ck.positionError << row0a.dot(theta) + row0l.dot(eLin), row1a.dot(theta) + row1l.dot(eLin), 0.0, 0.0, 0.0, 0.0;
+  ck.velocityError << row0a.dot(wRel) + row0l.dot(vRel), row1a.dot(wRel) + row1l.dot(vRel), 0.0, 0.0, 0.0, 0.0;
   return true;
 }
 
