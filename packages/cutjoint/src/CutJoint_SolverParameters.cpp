@@ -177,7 +177,7 @@ void TrilinosCutSolver::validParameters(Teuchos::ParameterList& ls, Teuchos::Par
   ls.set("Convergence Tolerance", 1e-10, "Belos relative residual tolerance (Catena's default)");
   ls.set("Maximum Iterations", 1000, "Belos iteration limit (Catena's default)");
   pc.set("Type", std::string(kDefaultPreconditioner),
-         "Catena's CUT BLOCKS (block Jacobi, a block per cut joint) or RANK LDLT (each rank's rows factored), an "
+         "Catena's RANK LDLT (each rank's rows factored) or CUT BLOCKS (block Jacobi, a block per cut joint), an "
          "Ifpack2 preconditioner (RELAXATION, BLOCK_RELAXATION, ILUT, RILUK, CHEBYSHEV, SCHWARZ), or NONE; with no "
          "Type, a list of Ifpack2 relaxation keys means RELAXATION");
   // RELAXATION's parameters (Ifpack2), with their defaults: for Type = RELAXATION

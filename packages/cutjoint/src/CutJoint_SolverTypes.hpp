@@ -38,8 +38,11 @@ using amesos_type = Amesos2::Solver<crs_type, mv_type>;
 
 /// Catena's own preconditioners (CutJoint_Operators.hpp), beside Ifpack2's.
 inline const char* const kOwnPreconditioners[] = {"CUT BLOCKS", "RANK LDLT"};
-/// The preconditioner of a deck that names none.
-inline const char* const kDefaultPreconditioner = "CUT BLOCKS";
+/// The preconditioner of a deck that names none: RANK LDLT, which took
+/// fewer CG iterations and less time than CUT BLOCKS in every case measured
+/// (the Fig. 4 chain hybrid and descriptor on 1, 2 and 4 ranks, the four-bar
+/// ladder: 1 iteration a solve against 51; bench/README.md)
+inline const char* const kDefaultPreconditioner = "RANK LDLT";
 inline bool isOwnPreconditioner(const std::string& type)
 {
   for (const char* own : kOwnPreconditioners)
@@ -47,8 +50,9 @@ inline bool isOwnPreconditioner(const std::string& type)
   return false;
 }
 /// A Preconditioner list's Type: the one it names; with none, RELAXATION
-/// where it sets other (Ifpack2 relaxation) keys, as decks did before the
-/// default was CUT BLOCKS, and kDefaultPreconditioner where it sets nothing.
+/// where it sets other (Ifpack2 relaxation) keys, as decks did before
+/// Catena's own preconditioners were the default, and kDefaultPreconditioner
+/// where it sets nothing.
 inline std::string preconditionerType(const Teuchos::ParameterList& pc)
 {
   if (pc.isType<std::string>("Type")) return pc.get<std::string>("Type");

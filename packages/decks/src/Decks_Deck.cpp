@@ -361,9 +361,9 @@ SolverLists readSolverLists(ParameterList ls, ParameterList pc, const DeckPath& 
   if (ls.get<int>("Maximum Iterations") < 1) where.sub("Linear Solver").fail("'Maximum Iterations' must be at least 1");
   const int hold = ls.get<int>("Hold Order");
   if (hold < 0 || hold > 2) where.sub("Linear Solver").fail("'Hold Order' must be 0, 1 or 2, got " + std::to_string(hold));
-  // no Type: Catena's CUT BLOCKS, or RELAXATION where the list gives Ifpack2's
+  // no Type: Catena's RANK LDLT, or RELAXATION where the list gives Ifpack2's
   // relaxation keys, as decks did before (cutjoint::detail::preconditionerType)
-  if (!pc.isParameter("Type")) pc.set("Type", std::string(pc.numParams() > 0 ? "RELAXATION" : "CUT BLOCKS"));
+  if (!pc.isParameter("Type")) pc.set("Type", std::string(pc.numParams() > 0 ? "RELAXATION" : "RANK LDLT"));
   if (!pc.isType<std::string>("Type")) where.sub("Preconditioner").fail("'Type' must be a string (CUT BLOCKS, RANK LDLT, an Ifpack2 preconditioner name or NONE)");
   return {std::make_shared<ParameterList>(ls), std::make_shared<ParameterList>(pc)};
 }

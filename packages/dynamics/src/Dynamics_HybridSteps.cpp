@@ -196,21 +196,20 @@ void formHandleLoads(const std::vector<CutKinematics>& cutKin, SubchainHandles& 
     const bool projected = tc.column >= 0;
     const int width = h.width[tc.handle];
     double* Y0 = h.start[tc.handle].Y;
-    for (int r = 0; r < ck.rows; ++r) {
-      Vec6 g;
+    // (element by element: no Vec6 of two halves read back)
+    double* out = projected ? Y0 + tc.column : tc.G.data();
+    const int step = projected ? width : 1, next = projected ? 1 : 6;
+    for (int r = 0; r < ck.rows; ++r, out += next) {
       if (tc.child) {
-        g = ck.chi.row(r).transpose();
-      } else {
-        // -S chi^T: the moment about the parent's mass center, by halves (a
-        // whole Vec6 read back right after its halves were written stalls)
-        const Vec3 n = ck.chi.row(r).head<3>().transpose(), f = ck.chi.row(r).tail<3>().transpose();
-        g.head<3>() = -(n + ck.S.r().cross(f));
-        g.tail<3>() = -f;
+        for (int c = 0; c < 6; ++c) out[c * step] = ck.chi(r, c);
+        continue;
       }
-      if (projected) {
-        for (int c = 0; c < 6; ++c) Y0[c * width + tc.column + r] = g[c];
-      } else {
-        tc.G.col(r) = g;
+      // -S chi^T: the moment about the parent's mass center
+      const Vec3 n(ck.chi(r, 0), ck.chi(r, 1), ck.chi(r, 2)), f(ck.chi(r, 3), ck.chi(r, 4), ck.chi(r, 5));
+      const Vec3 moment = -(n + ck.S.r().cross(f));
+      for (int c = 0; c < 3; ++c) {
+        out[c * step] = moment[c];
+        out[(3 + c) * step] = -f[c];
       }
     }
   }
