@@ -160,11 +160,17 @@ bool TrilinosCutSolver::Impl::solveKeptCg(std::string& breakdown)
     cgProblemSet = true;
   }
   gammaOp->apply(*x, *residual);
+  double sums[2] = {0.0, 0.0};  // |Psi - Gamma x|^2 and |Psi|^2 on the local rows
   {
     // Psi - Gamma x in place, on the local rows (Tpetra's update costs more in views than a few hundred rows)
     const auto rv = residual->getLocalViewHost(Tpetra::Access::ReadWrite);
     const auto pv = psi->getLocalViewHost(Tpetra::Access::ReadOnly);
-    for (std::size_t i = 0; i < rv.extent(0); ++i) rv(i, 0) = pv(i, 0) - rv(i, 0);
+    for (std::size_t i = 0; i < rv.extent(0); ++i) {
+      const double b = pv(i, 0), e = b - rv(i, 0);
+      rv(i, 0) = e;
+      sums[0] += e * e;
+      sums[1] += b * b;
+    }
   }
   cgStop->reset();
   cg->resetNumIters();
@@ -177,6 +183,13 @@ bool TrilinosCutSolver::Impl::solveKeptCg(std::string& breakdown)
     breakdown = e.what();
   }
   stats.iterations = cg->getNumIters();
+  if (breakdown.empty() && stats.iterations == 0) {
+    // x did not move: the start's residual, formed above from Gamma x, is
+    // the explicit one (as CG is collective, every rank is here or none)
+    double global[2] = {sums[0], sums[1]};
+    if (comm->getSize() > 1) Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, 2, sums, global);
+    measuredResidual = std::make_pair(std::sqrt(global[0]), std::sqrt(global[1]));
+  }
   return breakdown.empty() && cgConverged->getStatus() == Belos::Passed;
 }
 
@@ -249,7 +262,7 @@ void TrilinosCutSolver::solveKrylov(const model::CutSet& cuts, const dynamics::C
   // a singular position can leave CG's recurrence "converged" while the
   // true residual is not: the explicit residual decides
   if (ret == Belos::Converged && cuts.hasLoops()) {
-    d.measuredResidual = d.residualNorms();
+    if (!d.measuredResidual) d.measuredResidual = d.residualNorms();
     const auto [rn, bn] = *d.measuredResidual;
     const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
     if (rn > 10.0 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;

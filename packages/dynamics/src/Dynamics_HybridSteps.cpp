@@ -250,13 +250,11 @@ void addSubchainBlocks(const CutSet& cuts, const std::vector<CutKinematics>& cut
     const double* col = column(a.handle, y, c);
     return a.column >= 0 ? col[a.column + r] : a.G.col(r).dot(Eigen::Map<const Vec6>(col));
   };
-  const std::size_t first = values.gamma.size();
   const int base = static_cast<int>(values.entryCount);
   double* entries = values.appendEntries(static_cast<std::size_t>(h.entryCount));
-  values.gamma.resize(first + static_cast<std::size_t>(nt) * nt);
-  CutSystemValues::Block* out = values.gamma.data() + first;
+  // (appended one by one: a resize() value-initializes them first)
   for (int x = 0; x < nt; ++x)
-    for (int y = 0; y < nt; ++y) out[x * nt + y] = {h.touch[x].cut, h.touch[y].cut, base + h.blockAt[x * nt + y]};
+    for (int y = 0; y < nt; ++y) values.gamma.push_back({h.touch[x].cut, h.touch[y].cut, base + h.blockAt[x * nt + y]});
   // both projected: the block is Lambda~'s own (layOutHandles()' copies)
   if (!h.copies.empty()) {
     const double* lambda = h.Lambda.front().data();
