@@ -80,6 +80,8 @@ struct TrilinosCutSolver::Impl {
   Teuchos::RCP<Belos::StatusTestGenResNorm<SC, mv_type, op_type>> cgConverged;
   Teuchos::RCP<Belos::StatusTestCombo<SC, mv_type, op_type>> cgStop;
   bool cgProblemSet = false;
+  double cgTolerance = 1e-10;  ///< the kept CG's Convergence Tolerance (relative to |Psi|)
+  double krylovTolerance = 1e-10;  ///< Convergence Tolerance, for the explicit residual's check
   /// Makes `cg` where the solver and its keys allow; false where they do not.
   bool makeKeptCg(const Teuchos::ParameterList& params);
   /// One solve by `cg` from x; true when it converged (else `breakdown` may say why).

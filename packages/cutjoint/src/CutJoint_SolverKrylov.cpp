@@ -105,6 +105,7 @@ void TrilinosCutSolver::Impl::setupSolvers(const model::CutSet& cuts)
         throw std::invalid_argument("Linear Solver: Belos '" + solverType + "' has no parameter '" +
                                     params->name(it) + "'");
     if (!params->isParameter("Convergence Tolerance")) params->set("Convergence Tolerance", 1e-10);
+    krylovTolerance = params->get<double>("Convergence Tolerance");
     // converge relative to |Psi|, not to the first residual: a warm start then saves iterations
     for (const char* scaling : {"Implicit Residual Scaling", "Explicit Residual Scaling"})
       if (valid->isParameter(scaling) && !params->isParameter(scaling))
@@ -133,8 +134,8 @@ bool TrilinosCutSolver::Impl::makeKeptCg(const Teuchos::ParameterList& params)
     return false;
   }
   using test_type = Belos::StatusTest<SC, mv_type, op_type>;
-  cgConverged = Teuchos::rcp(new Belos::StatusTestGenResNorm<SC, mv_type, op_type>(
-      valueOr<double>(params, "Convergence Tolerance", 1e-10)));
+  cgTolerance = valueOr<double>(params, "Convergence Tolerance", 1e-10);
+  cgConverged = Teuchos::rcp(new Belos::StatusTestGenResNorm<SC, mv_type, op_type>(cgTolerance));
   cgConverged->defineResForm(Belos::StatusTestGenResNorm<SC, mv_type, op_type>::Implicit, Belos::TwoNorm);
   cgConverged->defineScaleForm(Belos::NormOfRHS, Belos::TwoNorm);
   const Teuchos::RCP<test_type> maxIters =
@@ -170,6 +171,18 @@ bool TrilinosCutSolver::Impl::solveKeptCg(std::string& breakdown)
       rv(i, 0) = e;
       sums[0] += e * e;
       sums[1] += b * b;
+    }
+  }
+  if (comm->getSize() == 1) {
+    // Belos' first test, as Belos makes it (the implicit residual, here the
+    // start's own, over |Psi|; absolute where Psi is zero): an exact warm
+    // start converges without the iteration's setup (its copies and norms).
+    // (On several ranks it would cost a sum over the ranks of its own.)
+    const double rn = std::sqrt(sums[0]), bn = std::sqrt(sums[1]);
+    if (rn <= cgTolerance * (bn != 0.0 ? bn : 1.0)) {
+      stats.iterations = 0;
+      measuredResidual = std::make_pair(rn, bn);
+      return true;
     }
   }
   cgStop->reset();
@@ -264,8 +277,7 @@ void TrilinosCutSolver::solveKrylov(const model::CutSet& cuts, const dynamics::C
   if (ret == Belos::Converged && cuts.hasLoops()) {
     if (!d.measuredResidual) d.measuredResidual = d.residualNorms();
     const auto [rn, bn] = *d.measuredResidual;
-    const double tol = valueOr<double>(d.linear, "Convergence Tolerance", 1e-10);
-    if (rn > 10.0 * tol * std::max(bn, 1e-300)) ret = Belos::Unconverged;
+    if (rn > 10.0 * d.krylovTolerance * std::max(bn, 1e-300)) ret = Belos::Unconverged;
   }
   if (ret == Belos::Converged) return;
   d.measuredResidual.reset();
