@@ -21,7 +21,11 @@ crank's angle less the first crank's over the rows (zero on the
 parallelogram branch: a value near 1 is a switch to another branch of the
 mechanism at a singular position). Every whole run is made at each of
 `--tolerances` (Dormand-Prince's absolute and relative tolerance; the
-steps are at most the output interval, 0.05 s).
+steps are at most the output interval, 0.05 s). `catena accel` repeats one
+evaluation, whose warm start is then exact (no Krylov iteration); the runs
+give the cost per evaluation along the motion too (`run_us_per_eval`: the
+run's own timer over its evaluations, the integrator and output included),
+beside the uncut tree's along its own run at the same tolerance.
 """
 import argparse
 import csv
@@ -99,12 +103,27 @@ def run(catena, deck, n, timeout):
         phi = q[:, names.index("hinge0.q0")]
         cranks = np.array([q[:, names.index(f"hinge{i}.q0")] for i in range(n + 1)])
         evals = int(h["stats/evaluations"][()][-1])
+        run_wall = float(h["stats/wall_time"][()][-1])
         singular = int(h["solver/singular_solves"][()][-1]) if "solver/singular_solves" in h else 0
+        iterations = float(h["solver/iterations"][()][-1]) if "solver/iterations" in h else float("nan")
     ref = np.array(ladder.four_bar_ladder_reference(n, list(t)))
     err = np.hypot(np.cos(phi) - np.cos(ref), np.sin(phi) - np.sin(ref))
     branch = float(np.abs(np.sin(cranks - cranks[0])).max())
     return {"wall_s": wall, "evaluations": evals, "tip_error": float(err.max()), "branch": branch,
-            "singular_solves": singular, "simulated_s": float(t[-1]), "status": "ok"}
+            "singular_solves": singular, "simulated_s": float(t[-1]), "status": "ok",
+            "iterations_per_solve": iterations, "run_us_per_eval": 1e6 * run_wall / max(evals, 1)}
+
+
+def tree_run_us_per_eval(catena, deck, timeout):
+    """The uncut tree's wall per evaluation along its own 20 s run (the run's
+    own timer, stats/wall_time: integrator and output included, start-up not)"""
+    out = deck.replace(".xml", ".h5")
+    if os.path.exists(out):
+        os.remove(out)
+    subprocess.run([catena, "run", deck, "--output", out, "--quiet"], capture_output=True, text=True, timeout=timeout,
+                   check=True)
+    with h5py.File(out, "r") as h:
+        return 1e6 * float(h["stats/wall_time"][()][-1]) / int(h["stats/evaluations"][()][-1])
 
 
 def main():
@@ -125,6 +144,7 @@ def main():
     before_runs = {int(x) for x in a.before_runs.split(",") if x}
     after_runs = {int(x) for x in a.runs.split(",") if x}
     rows = []
+    tree_runs = {}
     for n in [int(x) for x in a.n.split(",")]:
         tree = os.path.join(tmp, f"tree-{n}.xml")
         write_deck(tree, n, a.final_time, "Direct", None, loops=False)
@@ -146,11 +166,18 @@ def main():
                 write_deck(runDeck, n, a.final_time, solver, prec, tolerance=tol, baumgarte=a.baumgarte)
                 r = dict(row, tolerance=tol)
                 r.update(run(a.catena, runDeck, n, a.timeout))
+                if (n, tol) not in tree_runs:
+                    treeRun = tree.replace(".xml", f"-{tol:g}.xml")
+                    write_deck(treeRun, n, a.final_time, "Direct", None, loops=False, tolerance=tol)
+                    tree_runs[(n, tol)] = tree_run_us_per_eval(a.catena, treeRun, a.timeout)
+                r["tree_run_us_per_eval"] = tree_runs[(n, tol)]
+                if "run_us_per_eval" in r:
+                    r["run_eval_over_tree"] = r["run_us_per_eval"] / r["tree_run_us_per_eval"]
                 rows.append(r)
                 print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()), flush=True)
     keys = ["N", "bodies", "solver", "baumgarte", "gamma_rows", "gamma_rows_kept", "eval_median_us", "eval_min_us",
             "tree_sweep_us", "eval_over_tree", "tolerance", "wall_s", "evaluations", "tip_error", "branch", "singular_solves",
-            "simulated_s", "status"]
+            "simulated_s", "status", "iterations_per_solve", "run_us_per_eval", "tree_run_us_per_eval", "run_eval_over_tree"]
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
