@@ -198,25 +198,29 @@ struct TrilinosCutSolver::Impl {
   /// |Psi - Gamma x| and |Psi| of the Trilinos system (collective).
   std::pair<double, double> residualNorms() const
   {
-    // the difference and both sums of squares in one pass over the local
-    // rows, one sum over the ranks (Tpetra's update and two norm2 cost more
-    // in views and checks than the arithmetic of a few hundred rows)
-    mv_type& r = *residual;
-    gammaOp->apply(*x, r);
-    double sums[2] = {0.0, 0.0}, global[2] = {0.0, 0.0};
-    {
-      const auto rv = r.getLocalViewHost(Tpetra::Access::ReadWrite);
-      const auto pv = psi->getLocalViewHost(Tpetra::Access::ReadOnly);
-      for (std::size_t i = 0; i < rv.extent(0); ++i) {
-        const double b = pv(i, 0), e = b - rv(i, 0);
-        rv(i, 0) = e;
-        sums[0] += e * e;
-        sums[1] += b * b;
-      }
-    }
+    double sums[2], global[2];
+    localResidual(sums);
     if (comm->getSize() > 1) Teuchos::reduceAll(*comm, Teuchos::REDUCE_SUM, 2, sums, global);
     else std::copy(sums, sums + 2, global);
     return {std::sqrt(global[0]), std::sqrt(global[1])};
+  }
+  /// `residual` = Psi - Gamma x, and |Psi - Gamma x|^2, |Psi|^2 on the local
+  /// rows (local): the difference and both sums in one pass over the rows
+  /// (Tpetra's update and two norm2 cost more in views and checks than the
+  /// arithmetic of a few hundred rows).
+  void localResidual(double sums[2]) const
+  {
+    mv_type& r = *residual;
+    gammaOp->apply(*x, r);
+    sums[0] = sums[1] = 0.0;
+    const auto rv = r.getLocalViewHost(Tpetra::Access::ReadWrite);
+    const auto pv = psi->getLocalViewHost(Tpetra::Access::ReadOnly);
+    for (std::size_t i = 0; i < rv.extent(0); ++i) {
+      const double b = pv(i, 0), e = b - rv(i, 0);
+      rv(i, 0) = e;
+      sums[0] += e * e;
+      sums[1] += b * b;
+    }
   }
   /// residualNorms() of this solve where solveKrylov() measured them already.
   std::optional<std::pair<double, double>> measuredResidual;

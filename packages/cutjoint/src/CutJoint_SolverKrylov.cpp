@@ -160,19 +160,8 @@ bool TrilinosCutSolver::Impl::solveKeptCg(std::string& breakdown)
     problem->setLSIndex(std::vector<int>{0});  // the current system is x itself, for good
     cgProblemSet = true;
   }
-  gammaOp->apply(*x, *residual);
-  double sums[2] = {0.0, 0.0};  // |Psi - Gamma x|^2 and |Psi|^2 on the local rows
-  {
-    // Psi - Gamma x in place, on the local rows (Tpetra's update costs more in views than a few hundred rows)
-    const auto rv = residual->getLocalViewHost(Tpetra::Access::ReadWrite);
-    const auto pv = psi->getLocalViewHost(Tpetra::Access::ReadOnly);
-    for (std::size_t i = 0; i < rv.extent(0); ++i) {
-      const double b = pv(i, 0), e = b - rv(i, 0);
-      rv(i, 0) = e;
-      sums[0] += e * e;
-      sums[1] += b * b;
-    }
-  }
+  double sums[2];  // |Psi - Gamma x|^2 and |Psi|^2 on the local rows
+  localResidual(sums);
   if (comm->getSize() == 1) {
     // Belos' first test, as Belos makes it (the implicit residual, here the
     // start's own, over |Psi|; absolute where Psi is zero): an exact warm
